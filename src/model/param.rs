@@ -101,7 +101,9 @@ impl fmt::Display for ParamPath {
                     TeamParam::Coordination => "coordination",
                     TeamParam::Plan => "plan",
                     TeamParam::Strategy => "strategy",
-                    TeamParam::StrategySetting(s) => return write!(f, "{}.strategy.{s}", role.name()),
+                    TeamParam::StrategySetting(s) => {
+                        return write!(f, "{}.strategy.{s}", role.name())
+                    }
                 };
                 write!(f, "{}.{tail}", role.name())
             }
