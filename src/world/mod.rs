@@ -1,1 +1,82 @@
-//! placeholder
+//! The hunter-and-gatherer world on top of the kernel: board, sensing, paths, tasks, agents,
+//! measures, and the stepping pipeline that runs a mission (MODEL M1–M6, M9).
+//!
+//! [`World`] is the mission's data; [`engine`] is the pipeline that advances it event by
+//! event; decisions see the world through [`decision::DecisionCtx`]; everything that happens
+//! leaves through a [`crate::kernel::Sink`] of [`trace::Event`]s.
+
+pub mod agents;
+pub mod board;
+pub mod cache;
+pub mod decision;
+pub mod engine;
+pub mod measures;
+pub mod paths;
+pub mod sensing;
+pub mod tasks;
+#[doc(hidden)]
+pub mod testing;
+pub mod trace;
+
+use std::sync::Arc;
+
+use crate::kernel::Tick;
+use crate::model::{DistanceKind, Grid, Moves, PlanOn};
+
+use agents::{Agent, AgentId, Team};
+use board::Board;
+use cache::{MapKind, Maps};
+use tasks::Tasks;
+
+pub use engine::{run_mission, Mission};
+pub use measures::{AgentOutcome, RunOutcome};
+
+/// All the data of one running mission.
+#[derive(Debug, Clone)]
+pub struct World {
+    pub grid: Arc<Grid>,
+    pub moves: Moves,
+    pub metric: DistanceKind,
+    pub board: Board,
+    pub tasks: Tasks,
+    pub agents: Vec<Agent>,
+    pub teams: Vec<Team>,
+    pub now: Tick,
+    /// Decay delay in ticks (MODEL M3.5), if knowledge decays.
+    pub decay: Option<Tick>,
+    /// The perpetual mode (MODEL M3.4).
+    pub respawn: bool,
+    /// m, the number of tasks.
+    pub task_count: u32,
+}
+
+impl World {
+    pub fn maps(&self) -> Maps<'_> {
+        Maps {
+            board: &self.board,
+            grid: &self.grid,
+        }
+    }
+
+    pub fn team_of(&self, agent: AgentId) -> &Team {
+        &self.teams[self.agents[agent as usize].team]
+    }
+
+    /// The map an agent's team plans its paths on (MODEL M2.6).
+    pub fn plan_map(&self, agent: AgentId) -> MapKind {
+        match self.team_of(agent).plan() {
+            PlanOn::Board => MapKind::Board,
+            PlanOn::True => MapKind::True,
+        }
+    }
+
+    /// The team whose jobs are frontiers, if any.
+    pub fn hunting_team(&self) -> Option<usize> {
+        self.teams.iter().position(|t| t.hunts())
+    }
+
+    /// The team whose jobs are tasks, if any.
+    pub fn gathering_team(&self) -> Option<usize> {
+        self.teams.iter().position(|t| t.gathers())
+    }
+}

@@ -1,0 +1,330 @@
+//! What a decision rule sees and what it returns.
+//!
+//! A [`Strategy`] is asked to [`Strategy::choose`] a job for an agent that holds none. It reads
+//! the world through a [`DecisionCtx`]: the board, the tasks, the agents, the selectability of
+//! jobs (MODEL M4.4), their distances (M4.1), the counters CF/UF (M4.3) and neighbourhoods
+//! (M4.5). The engine applies the choice (status, holds, paths): rules differ only in what they
+//! choose, which is what makes comparisons between them fair (MODEL M8).
+
+use std::collections::HashMap;
+
+use crate::kernel::Tick;
+use crate::model::CellIndex;
+use crate::rng::StreamRng;
+
+use super::agents::{Agent, AgentId, JobTarget, Team};
+use super::board::HoldStatus;
+use super::cache::{MapKind, PathCache};
+use super::paths::length_le;
+use super::tasks::TaskId;
+use super::trace::{Candidate, JobRef, Margin, Xy};
+use super::World;
+
+/// A decision rule, one instance per agent (so each may keep its own state and draws from its
+/// agent's own random stream, MODEL M7.1).
+pub trait Strategy: Send {
+    /// The rule's name, as scenario files write it.
+    fn name(&self) -> &str;
+
+    /// Chooses a job for the agent of `ctx`, which holds none, or `None` to stay idle.
+    fn choose(&mut self, ctx: &mut DecisionCtx<'_>) -> Option<Choice>;
+}
+
+/// A chosen job.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Choice {
+    pub job: JobTarget,
+    /// In which margin the job was found: it becomes locked (CPM) or pending (UPM) (M4.7).
+    pub margin: Margin,
+    /// The distance to the job (M4.1).
+    pub distance: f64,
+    /// The rule's score of the job (the expected gain for `eg`), for traces.
+    pub gain: f64,
+}
+
+/// Sizes and counter sums of a neighbourhood (MODEL M4.5).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Neighbourhood {
+    /// λ_z for frontiers, κ_z for tasks: jobs of the same kind within R_c, `z` included.
+    pub jobs: u32,
+    /// Σ CF over those jobs.
+    pub certain: u32,
+    /// Σ (CF + UF) over those jobs (computed only when asked for).
+    pub both: u32,
+    /// λ_z of a task: frontiers within R_c on the board (0 for frontiers).
+    pub frontiers: u32,
+}
+
+/// The world as one decision sees it.
+pub struct DecisionCtx<'a> {
+    world: &'a World,
+    cache: &'a mut PathCache,
+    agent: AgentId,
+    rng: &'a mut StreamRng,
+    candidates: Option<Vec<Candidate>>,
+    counters: HashMap<(bool, CellIndex, bool), (u32, u32)>,
+}
+
+impl<'a> DecisionCtx<'a> {
+    /// A context for `agent`'s decision. `detail` asks to record every candidate weighed.
+    pub fn new(world: &'a World, cache: &'a mut PathCache, agent: AgentId, rng: &'a mut StreamRng, detail: bool) -> Self {
+        DecisionCtx {
+            world,
+            cache,
+            agent,
+            rng,
+            candidates: detail.then(Vec::new),
+            counters: HashMap::new(),
+        }
+    }
+
+    pub fn world(&self) -> &World {
+        self.world
+    }
+
+    pub fn now(&self) -> Tick {
+        self.world.now
+    }
+
+    /// The deciding agent.
+    pub fn agent(&self) -> &Agent {
+        &self.world.agents[self.agent as usize]
+    }
+
+    /// The deciding agent's team.
+    pub fn team(&self) -> &Team {
+        self.world.team_of(self.agent)
+    }
+
+    /// The deciding agent's own random stream (MODEL M7.1).
+    pub fn rng(&mut self) -> &mut StreamRng {
+        self.rng
+    }
+
+    /// The team's certainty and uncertainty radii.
+    pub fn margins(&self) -> (f64, f64) {
+        let m = self.team().spec.margins;
+        (m.certain, m.uncertain)
+    }
+
+    /// Whether a trace asked to see every candidate.
+    pub fn wants_candidates(&self) -> bool {
+        self.candidates.is_some()
+    }
+
+    /// Records a candidate the rule weighed (kept only when the trace asked for detail).
+    pub fn record(&mut self, job: JobTarget, margin: Margin, distance: f64, gain: f64) {
+        if let Some(c) = self.candidates.as_mut() {
+            let job = match job {
+                JobTarget::Frontier(cell) => JobRef::Frontier(Xy::of(&self.world.grid, cell)),
+                JobTarget::Task(t) => JobRef::Task(t),
+            };
+            c.push(Candidate {
+                job,
+                margin,
+                distance,
+                gain,
+            });
+        }
+    }
+
+    /// The recorded candidates.
+    pub fn take_candidates(&mut self) -> Option<Vec<Candidate>> {
+        self.candidates.take()
+    }
+
+    /// Frontiers within `radius` of the deciding agent, with their distances. Distances to
+    /// frontiers are taken on the board (MODEL M4.1); unreachable frontiers are absent (M9.10).
+    pub fn frontiers_within(&mut self, radius: f64) -> Vec<(CellIndex, f64)> {
+        let maps = self.world.maps();
+        let me = self.agent();
+        let (id, pos) = (me.id, me.pos);
+        let board = &self.world.board;
+        if board.frontiers().len() * 4 < (radius * radius).min(1e12) as usize {
+            // Few frontiers: look each up rather than list the whole disc.
+            let mut out: Vec<(CellIndex, f64)> = Vec::new();
+            for &f in board.frontiers() {
+                let d = self.cache.agent_distance(&maps, MapKind::Board, id, pos, f, radius);
+                if length_le(d, radius) {
+                    out.push((f, d));
+                }
+            }
+            out.sort_by_key(|&(f, _)| f);
+            out
+        } else {
+            self.cache
+                .agent_reach(&maps, MapKind::Board, id, pos, radius)
+                .into_iter()
+                .filter(|&(c, _)| board.is_frontier(c))
+                .collect()
+        }
+    }
+
+    /// Detected tasks within `radius` of the deciding agent on its team's planning map.
+    pub fn tasks_within(&mut self, radius: f64) -> Vec<(TaskId, f64)> {
+        let maps = self.world.maps();
+        let kind = self.world.plan_map(self.agent);
+        let me = self.agent();
+        let (id, pos) = (me.id, me.pos);
+        let mut out = Vec::new();
+        for &t in self.world.tasks.detected() {
+            let cell = self.world.tasks.get(t).cell;
+            let d = self.cache.agent_distance(&maps, kind, id, pos, cell, radius);
+            if length_le(d, radius) {
+                out.push((t, d));
+            }
+        }
+        out
+    }
+
+    /// Whether the deciding agent may select the frontier job at `cell` (MODEL M4.4): open,
+    /// its own, or pending for another agent and within its own CPM.
+    pub fn frontier_selectable(&self, cell: CellIndex, in_cpm: bool) -> bool {
+        selectable(self.world.board.hold(cell), self.agent, in_cpm)
+    }
+
+    /// Whether the deciding agent may select task `t` (MODEL M4.4).
+    pub fn task_selectable(&self, t: TaskId, in_cpm: bool) -> bool {
+        selectable(self.world.tasks.get(t).hold, self.agent, in_cpm)
+    }
+
+    /// CF and CF + UF of a job cell (MODEL M4.3): how many agents of the deciding agent's team
+    /// have it within R_c, and within R_u. `both` computes the second (else it is 0).
+    fn counters(&mut self, cell: CellIndex, frontier: bool, both: bool) -> (u32, u32) {
+        if let Some(&c) = self.counters.get(&(frontier, cell, both)) {
+            return c;
+        }
+        let (rc, ru) = self.margins();
+        let maps = self.world.maps();
+        // Distances to frontiers are board distances; to tasks, on the team's planning map.
+        let kind = if frontier {
+            MapKind::Board
+        } else {
+            self.world.plan_map(self.agent)
+        };
+        let w = self.world.grid.width() as i64;
+        let (cx, cy) = (cell as i64 % w, cell as i64 / w);
+        let team = self.team().members();
+        let reach = if both { ru } else { rc };
+        let (mut cf, mut cfuf) = (0, 0);
+        for a in team {
+            let pos = self.world.agents[a as usize].pos;
+            let (ax, ay) = (pos as i64 % w, pos as i64 / w);
+            // Chebyshev distance is a lower bound of path length under both move models.
+            let cheb = (ax - cx).abs().max((ay - cy).abs()) as f64;
+            if !length_le(cheb, reach) {
+                continue;
+            }
+            let d = self.cache.agent_distance(&maps, kind, a, pos, cell, reach);
+            if length_le(d, rc) {
+                cf += 1;
+            }
+            if both && length_le(d, ru) {
+                cfuf += 1;
+            }
+        }
+        self.counters.insert((frontier, cell, both), (cf, cfuf));
+        (cf, cfuf)
+    }
+
+    /// The neighbourhood of frontier `z` (MODEL M4.5): frontiers within R_c of it on the board,
+    /// and the sums of their counters; `both` also sums CF + UF (for UPM candidates).
+    pub fn frontier_neighbourhood(&mut self, z: CellIndex, both: bool) -> Neighbourhood {
+        let (rc, _) = self.margins();
+        let maps = self.world.maps();
+        let ball = self.cache.ball(&maps, MapKind::Board, z, rc);
+        let mut n = Neighbourhood::default();
+        for &(p, _) in ball.iter() {
+            if self.world.board.is_frontier(p) {
+                n.jobs += 1;
+                let (cf, cfuf) = self.counters(p, true, both);
+                n.certain += cf;
+                n.both += cfuf;
+            }
+        }
+        n
+    }
+
+    /// The neighbourhood of task `z` (MODEL M4.5): detected tasks within R_c of it on the team's
+    /// planning map with their counter sums, and the frontiers within R_c on the board (λ_z).
+    pub fn task_neighbourhood(&mut self, z: TaskId, both: bool) -> Neighbourhood {
+        let (rc, _) = self.margins();
+        let maps = self.world.maps();
+        let kind = self.world.plan_map(self.agent);
+        let cell = self.world.tasks.get(z).cell;
+        let mut n = Neighbourhood::default();
+        let near_tasks: Vec<CellIndex> = {
+            let ball = self.cache.ball(&maps, kind, cell, rc);
+            let tasks = &self.world.tasks;
+            ball.iter()
+                .filter(|&&(c, _)| tasks.at(c).is_some_and(|t| tasks.get(t).is_detected()))
+                .map(|&(c, _)| c)
+                .collect()
+        };
+        for c in near_tasks {
+            n.jobs += 1;
+            let (cf, cfuf) = self.counters(c, false, both);
+            n.certain += cf;
+            n.both += cfuf;
+        }
+        let frontier_ball = self.cache.ball(&maps, MapKind::Board, cell, rc);
+        n.frontiers = frontier_ball
+            .iter()
+            .filter(|&&(c, _)| self.world.board.is_frontier(c))
+            .count() as u32;
+        n
+    }
+}
+
+/// MODEL M4.4: open; held by `me`; or pending for another and within `me`'s CPM.
+fn selectable(hold: Option<super::board::Hold>, me: AgentId, in_cpm: bool) -> bool {
+    match hold {
+        None => true,
+        Some(h) if h.agent == me => true,
+        Some(h) => in_cpm && h.status == HoldStatus::Pending,
+    }
+}
+
+/// Picks the best of scored candidates (MODEL M4.7, M9.9): the highest score, scores within a
+/// relative 1e-12 of the best counting as equal; then the smaller distance (lengths within
+/// 1e-9 relative equal); then the smaller cell index.
+pub fn best_candidate<T: Copy>(cands: &[(T, CellIndex, f64, f64)]) -> Option<(T, CellIndex, f64, f64)> {
+    let best = cands.iter().map(|c| c.3).fold(f64::NEG_INFINITY, f64::max);
+    if cands.is_empty() {
+        return None;
+    }
+    let threshold = if best.is_infinite() { best } else { best * (1.0 - 1e-12) };
+    let tied = cands.iter().filter(|c| c.3 >= threshold);
+    let nearest = tied.clone().map(|c| c.2).fold(f64::INFINITY, f64::min);
+    tied.filter(|c| super::paths::length_eq(c.2, nearest) || c.2 <= nearest)
+        .min_by_key(|c| c.1)
+        .copied()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ties_go_to_the_nearer_then_the_smaller_cell_index() {
+        // (payload, cell, distance, gain)
+        let c = [(0, 9, 2.0, 0.5), (1, 4, 3.0, 0.5), (2, 7, 2.0, 0.5 * (1.0 - 1e-13))];
+        assert_eq!(best_candidate(&c).unwrap().0, 2, "gains within 1e-12 tie; d 2 beats 3; cell 7 beats 9");
+        let c = [(0, 9, 2.0, 0.5), (1, 4, 3.0, 0.6)];
+        assert_eq!(best_candidate(&c).unwrap().0, 1, "a clearly higher gain wins");
+        let none: [(u8, u32, f64, f64); 0] = [];
+        assert!(best_candidate(&none).is_none());
+    }
+
+    #[test]
+    fn selectability_follows_m4_4() {
+        use super::super::board::Hold;
+        let pending = Some(Hold { agent: 1, status: HoldStatus::Pending });
+        let locked = Some(Hold { agent: 1, status: HoldStatus::Locked });
+        assert!(selectable(None, 0, false));
+        assert!(selectable(locked, 1, false), "own job");
+        assert!(!selectable(locked, 0, true), "never a job locked by another");
+        assert!(selectable(pending, 0, true), "takeover from within the CPM");
+        assert!(!selectable(pending, 0, false), "no takeover from the UPM");
+    }
+}

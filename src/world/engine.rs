@@ -1,0 +1,730 @@
+//! The stepping pipeline: runs one mission event by event (MODEL M1.5, M3, M5, M9).
+//!
+//! The pipeline holds no mission data of its own beyond the kernel's queue; it reads and
+//! changes the [`World`], asks each agent's [`Strategy`] for decisions, and reports every
+//! change through a [`Sink`]. Within one event (M9.1) it does the event's own work, then the
+//! acting agent's decision, then the wakes of idle agents in agent order.
+
+use std::collections::BTreeSet;
+use std::sync::Arc;
+
+use crate::kernel::{Fired, LaneId, Scheduler, Sink, Tick};
+use crate::model::{time_to_ticks, CellIndex, Grid, Point, Role, Scenario, Start, TICKS_PER_UNIT};
+use crate::rng::{self, RngExt, Stream, StreamRng};
+
+use super::agents::{step_ticks, Agent, AgentId, Job, JobTarget, Team};
+use super::board::{Board, Hold, HoldStatus, Known};
+use super::cache::{MapKind, PathCache};
+use super::decision::{Choice, DecisionCtx, Strategy};
+use super::measures::{AgentOutcome, RunOutcome};
+use super::paths::{self, length_le, SQRT2};
+use super::sensing::Sensor;
+use super::tasks::{TaskId, Tasks};
+use super::trace::{Event, JobRef, Margin, Xy};
+use super::World;
+
+/// Keys of the kernel's keyed events.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+enum Key {
+    /// The agent's step in flight completes.
+    Arrival(AgentId),
+    /// The n-th detection (its tasks are kept in `Mission::detections`).
+    Detection(u32),
+}
+
+/// One mission, ready to run or running.
+pub struct Mission {
+    world: World,
+    sched: Scheduler<Key>,
+    decay_lane: Option<LaneId>,
+    cache: PathCache,
+    strategies: Vec<Box<dyn Strategy>>,
+    rngs: Vec<StreamRng>,
+    task_rng: StreamRng,
+    detections: Vec<(AgentId, Vec<TaskId>)>,
+    horizon: Tick,
+    run: u32,
+    seed: u64,
+    events: u64,
+    tasks_gathered: u32,
+    tasks_detected: u32,
+    gather_delays: Vec<Tick>,
+    /// Idle agents to wake at the end of the current event (MODEL M5.7).
+    wake_hunters: bool,
+    wake_gatherers: bool,
+    area_series: Vec<f64>,
+    free_cells: usize,
+    observed: Vec<CellIndex>,
+}
+
+/// Runs run `run` of a scenario with the given strategies (one per agent, in agent order) and
+/// returns its measures; every event goes to `sink`.
+pub fn run_mission(
+    scenario: &Scenario,
+    run: u32,
+    strategies: Vec<Box<dyn Strategy>>,
+    sink: &mut dyn Sink<Event>,
+) -> RunOutcome {
+    let mut m = Mission::new(scenario, run, strategies);
+    m.run(sink)
+}
+
+impl Mission {
+    /// Prepares run `run` of `scenario`; agents and tasks are placed when it starts.
+    pub fn new(scenario: &Scenario, run: u32, strategies: Vec<Box<dyn Strategy>>) -> Mission {
+        let grid: Arc<Grid> = Arc::clone(&scenario.grid);
+        let seed = rng::run_seed(scenario.seed, run as u64);
+        let mut teams = Vec::new();
+        let mut first = 0;
+        for spec in scenario.teams() {
+            let sensor = spec.role.senses().then(|| Sensor::new(spec.sensor));
+            teams.push(Team {
+                spec: spec.clone(),
+                first,
+                count: spec.count,
+                sensor,
+                step_ticks: (step_ticks(1.0, spec.speed), step_ticks(SQRT2, spec.speed)),
+            });
+            first += spec.count;
+        }
+        let agents_n = first as usize;
+        assert_eq!(strategies.len(), agents_n, "one strategy per agent");
+        let mut sched = Scheduler::new();
+        let decay = scenario.knowledge.decay.map(|d| time_to_ticks(d).max(1));
+        let decay_lane = decay.map(|_| sched.add_lane(grid.len()));
+        let world = World {
+            moves: scenario.map.moves,
+            metric: scenario.knowledge.distance,
+            board: Board::new(grid.width(), grid.height()),
+            tasks: Tasks::new(grid.len()),
+            agents: Vec::with_capacity(agents_n),
+            teams,
+            now: 0,
+            decay,
+            respawn: scenario.tasks.respawn,
+            task_count: scenario.tasks.count,
+            grid: Arc::clone(&grid),
+        };
+        let cache = PathCache::new(&grid, world.moves, world.metric, agents_n);
+        Mission {
+            rngs: (0..agents_n as u32).map(|a| rng::stream(seed, Stream::Agent(a))).collect(),
+            task_rng: rng::stream(seed, Stream::Tasks),
+            free_cells: grid.free_count(),
+            world,
+            sched,
+            decay_lane,
+            cache,
+            strategies,
+            detections: Vec::new(),
+            horizon: scenario.horizon_ticks(),
+            run,
+            seed,
+            events: 0,
+            tasks_gathered: 0,
+            tasks_detected: 0,
+            gather_delays: Vec::new(),
+            wake_hunters: false,
+            wake_gatherers: false,
+            area_series: Vec::new(),
+            observed: Vec::new(),
+        }
+    }
+
+    /// The mission's data (for inspection between or after runs).
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    fn xy(&self, cell: CellIndex) -> Xy {
+        Xy::of(&self.world.grid, cell)
+    }
+
+    fn job_ref(&self, target: JobTarget) -> JobRef {
+        match target {
+            JobTarget::Frontier(c) => JobRef::Frontier(self.xy(c)),
+            JobTarget::Task(t) => JobRef::Task(t),
+        }
+    }
+
+    /// Runs the mission to its end and returns its measures.
+    pub fn run(&mut self, sink: &mut dyn Sink<Event>) -> RunOutcome {
+        self.start(sink);
+        let checkpoints: Vec<Tick> = (0..=20).map(|k| self.horizon / 20 * k + (self.horizon % 20) * k / 20).collect();
+        let mut next_checkpoint = 0;
+        let all_gathered = |m: &Mission| !m.world.respawn && m.tasks_gathered >= m.world.task_count;
+        while !all_gathered(self) {
+            let Some(t) = self.sched.peek_time().filter(|&t| t <= self.horizon) else {
+                break;
+            };
+            while next_checkpoint < checkpoints.len() && checkpoints[next_checkpoint] < t {
+                self.area_series.push(self.area());
+                next_checkpoint += 1;
+            }
+            let (at, fired) = self.sched.pop_until(self.horizon).expect("peeked");
+            self.world.now = at;
+            self.events += 1;
+            match fired {
+                Fired::Keyed(Key::Arrival(a)) => {
+                    self.arrival(a, sink);
+                    self.wake_round(sink, Some(a));
+                }
+                Fired::Keyed(Key::Detection(id)) => {
+                    self.detection(id, sink);
+                    self.wake_round(sink, None);
+                }
+                Fired::Lane(_, cell) => {
+                    self.decay(cell as CellIndex, sink);
+                    self.wake_round(sink, None);
+                }
+            }
+        }
+        let end = if all_gathered(self) { self.world.now } else { self.horizon };
+        while self.area_series.len() < checkpoints.len() {
+            self.area_series.push(self.area());
+        }
+        self.outcome(end)
+    }
+
+    fn area(&self) -> f64 {
+        if self.free_cells == 0 {
+            0.0
+        } else {
+            self.world.board.known_free() as f64 / self.free_cells as f64
+        }
+    }
+
+    // ----- time 0 (MODEL M9.2) -------------------------------------------------------------
+
+    fn start(&mut self, sink: &mut dyn Sink<Event>) {
+        let grid = Arc::clone(&self.world.grid);
+        let mut start_rng = rng::stream(self.seed, Stream::Starts);
+        let starts = place_agents(&grid, &self.world.teams, &mut start_rng);
+        for (team_index, team) in self.world.teams.iter().enumerate() {
+            for (k, a) in team.members().enumerate() {
+                self.world.agents.push(Agent {
+                    id: a,
+                    role: team.role(),
+                    team: team_index,
+                    index: k as u32,
+                    pos: starts[a as usize],
+                    job: None,
+                    in_flight: None,
+                    idle_since: None,
+                    idle_ticks: 0,
+                    distance: 0.0,
+                    steps: 0,
+                    tasks: 0,
+                    hunted: 0,
+                });
+            }
+        }
+        for a in &self.world.agents {
+            sink.record(0, &Event::Place { agent: a.id, team: a.role, cell: Xy::of(&grid, a.pos) });
+        }
+        // M3.1: m tasks on distinct free cells that are no agent's start cell.
+        let mut candidates: Vec<CellIndex> = (0..grid.len() as CellIndex)
+            .filter(|&c| grid.is_free(c) && !starts.contains(&c))
+            .collect();
+        let m = (self.world.task_count as usize).min(candidates.len());
+        for i in 0..m {
+            let j = self.task_rng.random_range(i..candidates.len());
+            candidates.swap(i, j);
+            let cell = candidates[i];
+            let id = self.world.tasks.place(cell, 0);
+            sink.record(0, &Event::Task { task: id, cell: Xy::of(&grid, cell) });
+        }
+        let ids: Vec<AgentId> = self.world.agents.iter().map(|a| a.id).collect();
+        for &a in &ids {
+            if self.world.team_of(a).sensor.is_some() {
+                self.sense(a, sink);
+            }
+        }
+        for &a in &ids {
+            self.decide(a, sink);
+            self.advance(a, sink);
+        }
+        // Nobody was idle before time 0: the first decisions need no wake round.
+        self.wake_hunters = false;
+        self.wake_gatherers = false;
+    }
+
+    // ----- events ----------------------------------------------------------------------------
+
+    fn arrival(&mut self, a: AgentId, sink: &mut dyn Sink<Event>) {
+        let now = self.world.now;
+        let agent = &mut self.world.agents[a as usize];
+        let step = agent.in_flight.take().expect("an arrival has a step in flight");
+        agent.pos = step.to;
+        agent.distance += step.length();
+        agent.steps += 1;
+        sink.record(now, &Event::Arrive { agent: a, cell: self.xy(step.to) });
+        if self.world.team_of(a).sensor.is_some() {
+            self.sense(a, sink);
+        }
+        self.check_job(a, sink);
+        if self.world.agents[a as usize].job.is_none() {
+            self.decide(a, sink);
+        }
+        self.advance(a, sink);
+    }
+
+    /// MODEL M9.8: lost, then done, then a pending job within R_c becomes locked.
+    fn check_job(&mut self, a: AgentId, sink: &mut dyn Sink<Event>) {
+        let now = self.world.now;
+        let Some(job) = self.world.agents[a as usize].job else {
+            return;
+        };
+        let holder = self.hold_of(job.target);
+        let job_ref = self.job_ref(job.target);
+        if holder.is_none_or(|h| h.agent != a) {
+            self.world.agents[a as usize].job = None;
+            self.cache.drop_plan(a);
+            sink.record(now, &Event::Lost { agent: a, job: job_ref });
+            return;
+        }
+        match job.target {
+            JobTarget::Frontier(f) => {
+                if !self.world.board.is_frontier(f) {
+                    self.world.board.set_hold(f, None);
+                    self.world.agents[a as usize].job = None;
+                    self.cache.drop_plan(a);
+                    sink.record(now, &Event::Done { agent: a, job: job_ref });
+                    return;
+                }
+            }
+            JobTarget::Task(t) => {
+                if self.world.agents[a as usize].pos == self.world.tasks.get(t).cell {
+                    self.gather(a, t, sink);
+                    return;
+                }
+            }
+        }
+        if job.status == HoldStatus::Pending {
+            let rc = self.world.team_of(a).spec.margins.certain;
+            let d = self.job_distance(a, job, rc);
+            if length_le(d, rc) {
+                self.set_hold(job.target, Some(Hold { agent: a, status: HoldStatus::Locked }));
+                if let Some(j) = self.world.agents[a as usize].job.as_mut() {
+                    j.status = HoldStatus::Locked;
+                }
+                sink.record(now, &Event::Lock { agent: a, job: job_ref });
+            }
+        }
+    }
+
+    /// The distance from an agent to its job as decisions measure it (MODEL M4.1).
+    fn job_distance(&mut self, a: AgentId, job: Job, limit: f64) -> f64 {
+        let maps = self.world.maps();
+        let pos = self.world.agents[a as usize].pos;
+        let kind = match job.target {
+            JobTarget::Frontier(_) => MapKind::Board,
+            JobTarget::Task(_) => self.world.plan_map(a),
+        };
+        self.cache.agent_distance(&maps, kind, a, pos, job.cell, limit)
+    }
+
+    fn hold_of(&self, target: JobTarget) -> Option<Hold> {
+        match target {
+            JobTarget::Frontier(f) => self.world.board.hold(f),
+            JobTarget::Task(t) => {
+                let task = self.world.tasks.get(t);
+                if task.is_live() {
+                    task.hold
+                } else {
+                    None
+                }
+            }
+        }
+    }
+
+    fn set_hold(&mut self, target: JobTarget, hold: Option<Hold>) {
+        match target {
+            JobTarget::Frontier(f) => self.world.board.set_hold(f, hold),
+            JobTarget::Task(t) => self.world.tasks.get_mut(t).hold = hold,
+        }
+    }
+
+    fn detection(&mut self, id: u32, sink: &mut dyn Sink<Event>) {
+        let now = self.world.now;
+        let (hunter, tasks) = std::mem::take(&mut self.detections[id as usize]);
+        let mut shown = Vec::new();
+        for t in tasks {
+            if self.world.tasks.get(t).is_live() && self.world.tasks.get(t).detected_at.is_none() {
+                self.world.tasks.detect(t, now);
+                shown.push(t);
+            }
+        }
+        if shown.is_empty() {
+            return;
+        }
+        let h = &mut self.world.agents[hunter as usize];
+        h.hunted += shown.len() as u32;
+        if h.role == Role::Hunters {
+            h.tasks += shown.len() as u32;
+        }
+        self.tasks_detected += shown.len() as u32;
+        sink.record(now, &Event::Detect { hunter, tasks: shown });
+        self.wake_gatherers = true;
+    }
+
+    fn decay(&mut self, cell: CellIndex, sink: &mut dyn Sink<Event>) {
+        if self.world.board.known(cell) == Known::Unknown {
+            return;
+        }
+        let change = self.world.board.set_known(cell, Known::Unknown);
+        sink.record(self.world.now, &Event::Decay { cell: self.xy(cell) });
+        if change.new_frontiers > 0 {
+            self.wake_hunters = true;
+        }
+    }
+
+    // ----- sensing, gathering, spawning ------------------------------------------------------
+
+    /// MODEL M2.4, M9.3: observe the disc in cell-index order; tasks seen for the first time
+    /// are detected together in one detection event at the current tick.
+    fn sense(&mut self, a: AgentId, _sink: &mut dyn Sink<Event>) {
+        let now = self.world.now;
+        let pos = self.world.agents[a as usize].pos;
+        let mut observed = std::mem::take(&mut self.observed);
+        observed.clear();
+        let team = self.world.agents[a as usize].team;
+        self.world.teams[team]
+            .sensor
+            .as_ref()
+            .expect("sensing agent")
+            .observe(&self.world.grid, pos, &mut observed);
+        let mut seen = Vec::new();
+        for &q in &observed {
+            self.observe_cell(q, now);
+            if let Some(t) = self.world.tasks.at(q) {
+                let task = self.world.tasks.get_mut(t);
+                if task.seen_by.is_none() {
+                    task.seen_by = Some(a);
+                    seen.push(t);
+                }
+            }
+        }
+        self.observed = observed;
+        if !seen.is_empty() {
+            let id = self.detections.len() as u32;
+            self.detections.push((a, seen));
+            self.sched
+                .schedule(Key::Detection(id), now)
+                .expect("a detection is scheduled now");
+        }
+    }
+
+    /// A cell takes its true state and last-seen time `now` (M2.4), with a new decay (M3.5).
+    fn observe_cell(&mut self, q: CellIndex, now: Tick) {
+        let truth = if self.world.grid.is_free(q) { Known::Free } else { Known::Obstacle };
+        self.world.board.touch(q, now);
+        let change = self.world.board.set_known(q, truth);
+        if change.new_frontiers > 0 {
+            self.wake_hunters = true;
+        }
+        if let (Some(d), Some(lane)) = (self.world.decay, self.decay_lane) {
+            self.sched
+                .schedule_lane(lane, q as usize, now + d)
+                .expect("decays are scheduled in time order");
+        }
+    }
+
+    /// MODEL M3.3, M3.4: the gatherer is credited, the task leaves, a new one is placed.
+    fn gather(&mut self, a: AgentId, t: TaskId, sink: &mut dyn Sink<Event>) {
+        let now = self.world.now;
+        let detected_at = self.world.tasks.get(t).detected_at.unwrap_or(now);
+        self.world.tasks.gather(t, now);
+        self.gather_delays.push(now - detected_at);
+        self.tasks_gathered += 1;
+        let agent = &mut self.world.agents[a as usize];
+        agent.tasks += 1;
+        if agent.job.is_some_and(|j| j.target == JobTarget::Task(t)) {
+            agent.job = None;
+        }
+        self.cache.drop_plan(a);
+        sink.record(now, &Event::Gather { agent: a, task: t });
+        if self.world.respawn {
+            self.respawn(sink);
+        }
+    }
+
+    /// A new task uniformly on a free cell that is unknown on the board and holds no task
+    /// and no agent; any free cell without task or agent if none is unknown; none if neither.
+    fn respawn(&mut self, sink: &mut dyn Sink<Event>) {
+        let grid = &self.world.grid;
+        let occupied: BTreeSet<CellIndex> = self.world.agents.iter().map(|a| a.pos).collect();
+        let allowed = |c: CellIndex| grid.is_free(c) && self.world.tasks.at(c).is_none() && !occupied.contains(&c);
+        let unknown: Vec<CellIndex> = (0..grid.len() as CellIndex)
+            .filter(|&c| allowed(c) && self.world.board.known(c) == Known::Unknown)
+            .collect();
+        let pool = if unknown.is_empty() {
+            (0..grid.len() as CellIndex).filter(|&c| allowed(c)).collect()
+        } else {
+            unknown
+        };
+        if pool.is_empty() {
+            return;
+        }
+        let cell = pool[self.task_rng.random_range(0..pool.len())];
+        let id = self.world.tasks.place(cell, self.world.now);
+        sink.record(self.world.now, &Event::Spawn { task: id, cell: self.xy(cell) });
+    }
+
+    // ----- decisions and steps ---------------------------------------------------------------
+
+    /// MODEL M4.7 / M5.1 for an agent without a job.
+    fn decide(&mut self, a: AgentId, sink: &mut dyn Sink<Event>) {
+        let now = self.world.now;
+        debug_assert!(self.world.agents[a as usize].job.is_none());
+        // M4.6: a gatherer standing on a selectable task gathers it without a decision.
+        if self.world.team_of(a).gathers() {
+            let pos = self.world.agents[a as usize].pos;
+            if let Some(t) = self.world.tasks.at(pos) {
+                let task = self.world.tasks.get(t);
+                let free = task.hold.is_none_or(|h| h.agent == a || h.status == HoldStatus::Pending);
+                if task.is_detected() && free {
+                    self.gather(a, t, sink);
+                }
+            }
+        }
+        let detail = sink.wants_detail();
+        let (choice, candidates) = {
+            let mut ctx = DecisionCtx::new(&self.world, &mut self.cache, a, &mut self.rngs[a as usize], detail);
+            let choice = self.strategies[a as usize].choose(&mut ctx);
+            (choice, ctx.take_candidates())
+        };
+        match choice {
+            Some(choice) => self.take_job(a, choice, candidates, sink),
+            None => {
+                let agent = &mut self.world.agents[a as usize];
+                if agent.idle_since.is_none() {
+                    agent.idle_since = Some(now);
+                }
+                sink.record(now, &Event::Idle { agent: a });
+            }
+        }
+    }
+
+    fn take_job(&mut self, a: AgentId, choice: Choice, candidates: Option<Vec<super::trace::Candidate>>, sink: &mut dyn Sink<Event>) {
+        let now = self.world.now;
+        let status = match choice.margin {
+            Margin::Cpm => HoldStatus::Locked,
+            Margin::Upm => HoldStatus::Pending,
+        };
+        let cell = match choice.job {
+            JobTarget::Frontier(c) => c,
+            JobTarget::Task(t) => self.world.tasks.get(t).cell,
+        };
+        let before = self.hold_of(choice.job);
+        let took_from = before.filter(|h| h.agent != a).map(|h| h.agent);
+        self.set_hold(choice.job, Some(Hold { agent: a, status }));
+        let agent = &mut self.world.agents[a as usize];
+        agent.job = Some(Job { target: choice.job, cell, status });
+        if let Some(since) = agent.idle_since.take() {
+            agent.idle_ticks += now - since;
+        }
+        self.cache.drop_plan(a);
+        sink.record(
+            now,
+            &Event::Decide {
+                agent: a,
+                job: self.job_ref(choice.job),
+                margin: choice.margin,
+                distance: choice.distance,
+                gain: choice.gain,
+                took_from,
+                candidates,
+            },
+        );
+    }
+
+    /// Plans the next step towards the agent's job and schedules its arrival (M5.1, M9.5,
+    /// M9.6); releases jobs without a path (M5.5).
+    fn advance(&mut self, a: AgentId, sink: &mut dyn Sink<Event>) {
+        let now = self.world.now;
+        // Each bump marks a new obstacle and each release drops a job, so this ends.
+        loop {
+            let Some(job) = self.world.agents[a as usize].job else {
+                return;
+            };
+            let kind = self.world.plan_map(a);
+            let pos = self.world.agents[a as usize].pos;
+            let moves = self.world.moves;
+            let maps = self.world.maps();
+            let field = self.cache.plan_field(&maps, kind, a, job.cell, pos);
+            let step = match kind {
+                MapKind::Board => paths::next_step(&self.world.board, moves, field, pos),
+                MapKind::True => paths::next_step(self.world.grid.as_ref(), moves, field, pos),
+            };
+            let Some(step) = step else {
+                // M5.5: no path (or, impossibly, already there): release and decide anew.
+                self.set_hold(job.target, None);
+                self.world.agents[a as usize].job = None;
+                self.cache.drop_plan(a);
+                sink.record(now, &Event::Release { agent: a, job: self.job_ref(job.target) });
+                match job.target {
+                    JobTarget::Frontier(_) => self.wake_hunters = true,
+                    JobTarget::Task(_) => self.wake_gatherers = true,
+                }
+                self.decide(a, sink);
+                continue;
+            };
+            // M9.6: check the next cell and, for a diagonal, the two cells it passes.
+            let mut bumped = false;
+            for c in step_cells(&self.world.grid, pos, step.to, step.diagonal) {
+                if !self.world.grid.is_free(c) {
+                    self.observe_cell(c, now);
+                    sink.record(now, &Event::Bump { agent: a, cell: self.xy(c) });
+                    bumped = true;
+                }
+            }
+            if bumped {
+                continue;
+            }
+            let ticks = self.world.team_of(a).ticks(step);
+            self.world.agents[a as usize].in_flight = Some(step);
+            self.sched
+                .schedule(Key::Arrival(a), now + ticks)
+                .expect("arrivals are in the future");
+            return;
+        }
+    }
+
+    /// MODEL M5.7, M9.1: idle agents of the teams whose jobs the board gained, in agent order;
+    /// a woken hunter senses (which may wake others, never itself), then every woken agent
+    /// decides once. The acting agent of an arrival has just decided after the event's
+    /// changes, so it is not woken by them.
+    fn wake_round(&mut self, sink: &mut dyn Sink<Event>, acting: Option<AgentId>) {
+        let mut pending = BTreeSet::new();
+        self.collect_wakes(&mut pending, acting);
+        while let Some(a) = pending.pop_first() {
+            if !self.world.agents[a as usize].is_idle() {
+                continue;
+            }
+            sink.record(self.world.now, &Event::Wake { agent: a });
+            if self.world.team_of(a).sensor.is_some() {
+                self.sense(a, sink);
+            }
+            self.decide(a, sink);
+            self.advance(a, sink);
+            self.collect_wakes(&mut pending, Some(a));
+        }
+    }
+
+    fn collect_wakes(&mut self, pending: &mut BTreeSet<AgentId>, except: Option<AgentId>) {
+        let (hunters, gatherers) = (self.wake_hunters, self.wake_gatherers);
+        self.wake_hunters = false;
+        self.wake_gatherers = false;
+        if !hunters && !gatherers {
+            return;
+        }
+        for agent in &self.world.agents {
+            let team = &self.world.teams[agent.team];
+            let woken = (hunters && team.hunts()) || (gatherers && team.gathers());
+            if woken && agent.is_idle() && Some(agent.id) != except {
+                pending.insert(agent.id);
+            }
+        }
+    }
+
+    fn outcome(&self, end: Tick) -> RunOutcome {
+        let unit = TICKS_PER_UNIT as f64;
+        let mut cost = 0.0;
+        let agents: Vec<AgentOutcome> = self
+            .world
+            .agents
+            .iter()
+            .map(|a| {
+                let weight = self.world.teams[a.team].spec.weight;
+                cost += weight * a.distance;
+                let idle = a.idle_ticks + a.idle_since.map_or(0, |s| end.saturating_sub(s));
+                AgentOutcome {
+                    id: a.id,
+                    team: a.role,
+                    index: a.index,
+                    distance: a.distance,
+                    tasks: a.tasks,
+                    hunted: a.hunted,
+                    eta: (a.distance > 0.0).then(|| a.tasks as f64 / a.distance),
+                    idle: idle as f64 / unit,
+                }
+            })
+            .collect();
+        let idle_time = if agents.is_empty() {
+            0.0
+        } else {
+            agents.iter().map(|a| a.idle).sum::<f64>() / agents.len() as f64
+        };
+        RunOutcome {
+            run: self.run,
+            seed: self.seed,
+            eta_total: (cost > 0.0).then(|| self.tasks_gathered as f64 / cost),
+            cost_total: cost,
+            tasks_gathered: self.tasks_gathered,
+            tasks_detected: self.tasks_detected,
+            area_explored: self.area(),
+            area_series: self.area_series.clone(),
+            gather_delay: (!self.gather_delays.is_empty()).then(|| {
+                self.gather_delays.iter().sum::<Tick>() as f64 / self.gather_delays.len() as f64 / unit
+            }),
+            idle_time,
+            events: self.events,
+            end_time: end as f64 / unit,
+            agents,
+        }
+    }
+}
+
+/// The cells a step checks for obstacles (M9.6): the cell entered, and for a diagonal the two
+/// orthogonal cells it passes.
+fn step_cells(grid: &Grid, from: CellIndex, to: CellIndex, diagonal: bool) -> Vec<CellIndex> {
+    if !diagonal {
+        return vec![to];
+    }
+    let w = grid.width();
+    let (fx, fy) = (from % w, from / w);
+    let (tx, ty) = (to % w, to / w);
+    vec![fy * w + tx, ty * w + fx, to]
+}
+
+/// MODEL M3.1, M9.2: fixed starts as given; `border` and `random` starts distinct across all
+/// teams and from fixed starts, drawn in agent order from the starts stream.
+fn place_agents(grid: &Grid, teams: &[Team], rng: &mut StreamRng) -> Vec<CellIndex> {
+    let total: u32 = teams.iter().map(|t| t.count).sum();
+    let mut starts = vec![CellIndex::MAX; total as usize];
+    let mut used = BTreeSet::new();
+    for team in teams {
+        if let Start::Cells(cells) = &team.spec.start {
+            for (k, a) in team.members().enumerate() {
+                let p: Point = if cells.len() == 1 { cells[0] } else { cells[k] };
+                let c = grid.index(p).expect("validated start cell");
+                starts[a as usize] = c;
+                used.insert(c);
+            }
+        }
+    }
+    let w = grid.width();
+    let h = grid.height();
+    let on_border = |c: CellIndex| {
+        let (x, y) = (c % w, c / w);
+        x == 0 || y == 0 || x == w - 1 || y == h - 1
+    };
+    for team in teams {
+        let border = match team.spec.start {
+            Start::Border => true,
+            Start::Random => false,
+            Start::Cells(_) => continue,
+        };
+        let mut pool: Vec<CellIndex> = (0..grid.len() as CellIndex)
+            .filter(|&c| grid.is_free(c) && (!border || on_border(c)))
+            .collect();
+        for a in team.members() {
+            pool.retain(|c| !used.contains(c));
+            assert!(!pool.is_empty(), "validation ensures enough start cells");
+            let c = pool[rng.random_range(0..pool.len())];
+            starts[a as usize] = c;
+            used.insert(c);
+        }
+    }
+    starts
+}

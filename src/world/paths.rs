@@ -1,0 +1,417 @@
+//! Shortest paths on grids (MODEL M1.3, M4.1, M9.5, M9.9).
+//!
+//! Moves are 4-connected (steps of length 1) or 8-connected (diagonals of length √2, allowed
+//! only when both orthogonal cells they pass are passable: no corner cutting). A search is a
+//! bounded BFS (4-connected) or Dijkstra (8-connected) from one source that stops at a length
+//! limit; its results stay readable in the [`Search`] until the next run, so one search serves
+//! many distance lookups. Octile lengths are kept as step counts `(a, b)` and compared as
+//! `a + b·√2`, so equal paths have bit-identical lengths whatever order they were found in.
+
+use std::cmp::Reverse;
+use std::collections::{BinaryHeap, VecDeque};
+
+use crate::model::{CellIndex, Grid, Moves};
+
+/// √2, the length of a diagonal step.
+pub const SQRT2: f64 = std::f64::consts::SQRT_2;
+
+/// Path lengths within this relative difference are equal (MODEL M9.9).
+pub const LENGTH_TOLERANCE: f64 = 1e-9;
+
+/// `a ≤ b`, with lengths within [`LENGTH_TOLERANCE`] counted as equal.
+#[inline]
+pub fn length_le(a: f64, b: f64) -> bool {
+    a <= b || (a - b) <= LENGTH_TOLERANCE * a.abs().max(b.abs())
+}
+
+/// Whether two lengths are equal within [`LENGTH_TOLERANCE`].
+#[inline]
+pub fn length_eq(a: f64, b: f64) -> bool {
+    length_le(a, b) && length_le(b, a)
+}
+
+/// A map to plan on: which cells may be entered.
+pub trait PassMap {
+    fn width(&self) -> u32;
+    fn height(&self) -> u32;
+    fn passable(&self, cell: CellIndex) -> bool;
+}
+
+impl PassMap for Grid {
+    #[inline]
+    fn width(&self) -> u32 {
+        Grid::width(self)
+    }
+    #[inline]
+    fn height(&self) -> u32 {
+        Grid::height(self)
+    }
+    #[inline]
+    fn passable(&self, cell: CellIndex) -> bool {
+        self.is_free(cell)
+    }
+}
+
+/// One allowed step: the cell entered and whether it is diagonal.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Step {
+    pub to: CellIndex,
+    pub diagonal: bool,
+}
+
+impl Step {
+    /// The step's length: 1 or √2.
+    #[inline]
+    pub fn length(self) -> f64 {
+        if self.diagonal {
+            SQRT2
+        } else {
+            1.0
+        }
+    }
+}
+
+/// The allowed steps out of `cell`, in increasing index of the cell entered (the order M9.5's
+/// "smallest cell index" tie-break reads them in). Returns how many were written.
+#[inline]
+pub fn steps<M: PassMap + ?Sized>(map: &M, moves: Moves, cell: CellIndex, out: &mut [Step; 8]) -> usize {
+    let w = map.width() as i64;
+    let h = map.height() as i64;
+    let x = (cell as i64) % w;
+    let y = (cell as i64) / w;
+    let at = |dx: i64, dy: i64| -> Option<CellIndex> {
+        let (nx, ny) = (x + dx, y + dy);
+        (nx >= 0 && ny >= 0 && nx < w && ny < h).then(|| (ny * w + nx) as CellIndex)
+    };
+    let open = |dx: i64, dy: i64| at(dx, dy).filter(|&c| map.passable(c));
+    let mut n = 0;
+    let mut push = |to: CellIndex, diagonal: bool| {
+        out[n] = Step { to, diagonal };
+        n += 1;
+    };
+    match moves {
+        Moves::Four => {
+            for (dx, dy) in [(0, -1), (-1, 0), (1, 0), (0, 1)] {
+                if let Some(c) = open(dx, dy) {
+                    push(c, false);
+                }
+            }
+        }
+        Moves::Eight => {
+            let up = open(0, -1).is_some();
+            let down = open(0, 1).is_some();
+            let left = open(-1, 0).is_some();
+            let right = open(1, 0).is_some();
+            let order: [(i64, i64, bool); 8] = [
+                (-1, -1, up && left),
+                (0, -1, true),
+                (1, -1, up && right),
+                (-1, 0, true),
+                (1, 0, true),
+                (-1, 1, down && left),
+                (0, 1, true),
+                (1, 1, down && right),
+            ];
+            for (dx, dy, corners_free) in order {
+                if !corners_free {
+                    continue;
+                }
+                if let Some(c) = open(dx, dy) {
+                    push(c, dx != 0 && dy != 0);
+                }
+            }
+        }
+    }
+    n
+}
+
+/// Reusable state of one bounded shortest-path search over a grid of a fixed size.
+///
+/// After [`Search::run`], [`Search::distance`] answers for every cell in O(1) and
+/// [`Search::reached`] lists the cells within the limit in the order they were settled
+/// (non-decreasing length).
+#[derive(Debug, Clone)]
+pub struct Search {
+    /// Octile step counts (straight, diagonal) of the best path found.
+    counts: Vec<(u32, u32)>,
+    stamp: Vec<u32>,
+    settled_stamp: Vec<u32>,
+    epoch: u32,
+    reached: Vec<(CellIndex, f64)>,
+    fifo: VecDeque<CellIndex>,
+    heap: BinaryHeap<Reverse<(OrdLen, CellIndex)>>,
+    source: Option<CellIndex>,
+    limit: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, PartialOrd)]
+struct OrdLen(f64);
+impl Eq for OrdLen {}
+impl Ord for OrdLen {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        self.0.total_cmp(&other.0)
+    }
+}
+
+#[inline]
+fn octile(counts: (u32, u32)) -> f64 {
+    counts.0 as f64 + counts.1 as f64 * SQRT2
+}
+
+impl Search {
+    /// A search for grids of `cells` cells.
+    pub fn new(cells: usize) -> Search {
+        Search {
+            counts: vec![(0, 0); cells],
+            stamp: vec![0; cells],
+            settled_stamp: vec![0; cells],
+            epoch: 0,
+            reached: Vec::new(),
+            fifo: VecDeque::new(),
+            heap: BinaryHeap::new(),
+            source: None,
+            limit: 0.0,
+        }
+    }
+
+    /// The source of the last run.
+    pub fn source(&self) -> Option<CellIndex> {
+        self.source
+    }
+
+    /// The limit of the last run.
+    pub fn limit(&self) -> f64 {
+        self.limit
+    }
+
+    fn next_epoch(&mut self) {
+        self.epoch = self.epoch.wrapping_add(1);
+        if self.epoch == 0 {
+            self.stamp.fill(0);
+            self.settled_stamp.fill(0);
+            self.epoch = 1;
+        }
+    }
+
+    /// Finds every cell within `limit` of `source` (the source itself at 0, whether or not
+    /// it is passable). With `stop_at`, stops as soon as that cell is settled.
+    pub fn run<M: PassMap + ?Sized>(
+        &mut self,
+        map: &M,
+        moves: Moves,
+        source: CellIndex,
+        limit: f64,
+        stop_at: Option<CellIndex>,
+    ) {
+        self.next_epoch();
+        self.reached.clear();
+        self.source = Some(source);
+        self.limit = limit;
+        let e = self.epoch;
+        self.stamp[source as usize] = e;
+        self.counts[source as usize] = (0, 0);
+        let mut buf = [Step { to: 0, diagonal: false }; 8];
+        match moves {
+            Moves::Four => {
+                self.fifo.clear();
+                self.fifo.push_back(source);
+                while let Some(c) = self.fifo.pop_front() {
+                    let d = self.counts[c as usize].0;
+                    self.settled_stamp[c as usize] = e;
+                    self.reached.push((c, d as f64));
+                    if stop_at == Some(c) {
+                        break;
+                    }
+                    if !length_le(d as f64 + 1.0, limit) {
+                        continue;
+                    }
+                    let n = steps(map, moves, c, &mut buf);
+                    for s in &buf[..n] {
+                        let t = s.to as usize;
+                        if self.stamp[t] != e {
+                            self.stamp[t] = e;
+                            self.counts[t] = (d + 1, 0);
+                            self.fifo.push_back(s.to);
+                        }
+                    }
+                }
+            }
+            Moves::Eight => {
+                self.heap.clear();
+                self.heap.push(Reverse((OrdLen(0.0), source)));
+                while let Some(Reverse((OrdLen(d), c))) = self.heap.pop() {
+                    if self.settled_stamp[c as usize] == e {
+                        continue;
+                    }
+                    self.settled_stamp[c as usize] = e;
+                    self.reached.push((c, d));
+                    if stop_at == Some(c) {
+                        break;
+                    }
+                    let base = self.counts[c as usize];
+                    let n = steps(map, moves, c, &mut buf);
+                    for s in &buf[..n] {
+                        let t = s.to as usize;
+                        if self.settled_stamp[t] == e {
+                            continue;
+                        }
+                        let cand = if s.diagonal {
+                            (base.0, base.1 + 1)
+                        } else {
+                            (base.0 + 1, base.1)
+                        };
+                        let len = octile(cand);
+                        if !length_le(len, limit) {
+                            continue;
+                        }
+                        if self.stamp[t] != e || len < octile(self.counts[t]) {
+                            self.stamp[t] = e;
+                            self.counts[t] = cand;
+                            self.heap.push(Reverse((OrdLen(len), s.to)));
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// The length from the last run's source to `cell`, if it was settled within the limit.
+    #[inline]
+    pub fn distance(&self, cell: CellIndex) -> Option<f64> {
+        (self.settled_stamp[cell as usize] == self.epoch).then(|| octile(self.counts[cell as usize]))
+    }
+
+    /// The length to `cell`, or infinity.
+    #[inline]
+    pub fn distance_or_inf(&self, cell: CellIndex) -> f64 {
+        self.distance(cell).unwrap_or(f64::INFINITY)
+    }
+
+    /// Cells within the limit of the last run, in the order they were settled.
+    pub fn reached(&self) -> &[(CellIndex, f64)] {
+        &self.reached
+    }
+}
+
+/// The next step from `from` along a shortest path to the source of `field` (a search run from
+/// the goal): the allowed step whose cell is on a shortest path, smallest cell index first
+/// (MODEL M9.5). `None` if `from` was not reached or is the goal itself.
+pub fn next_step<M: PassMap + ?Sized>(map: &M, moves: Moves, field: &Search, from: CellIndex) -> Option<Step> {
+    let here = field.distance(from)?;
+    if here == 0.0 {
+        return None;
+    }
+    let mut buf = [Step { to: 0, diagonal: false }; 8];
+    let n = steps(map, moves, from, &mut buf);
+    buf[..n].iter().copied().find(|s| {
+        field
+            .distance(s.to)
+            .is_some_and(|d| length_eq(d + s.length(), here))
+    })
+}
+
+/// The shortest path length between two cells, `None` without a path.
+pub fn distance<M: PassMap + ?Sized>(map: &M, moves: Moves, a: CellIndex, b: CellIndex) -> Option<f64> {
+    let mut s = Search::new(map.width() as usize * map.height() as usize);
+    s.run(map, moves, a, f64::INFINITY, Some(b));
+    s.distance(b)
+}
+
+/// Connected regions of passable cells: a label per cell (`u32::MAX` for blocked cells) and
+/// the size of each region, regions numbered in order of their smallest cell index.
+pub fn regions<M: PassMap + ?Sized>(map: &M, moves: Moves) -> (Vec<u32>, Vec<usize>) {
+    let cells = map.width() as usize * map.height() as usize;
+    let mut label = vec![u32::MAX; cells];
+    let mut sizes = Vec::new();
+    let mut stack = Vec::new();
+    let mut buf = [Step { to: 0, diagonal: false }; 8];
+    for start in 0..cells as CellIndex {
+        if label[start as usize] != u32::MAX || !map.passable(start) {
+            continue;
+        }
+        let id = sizes.len() as u32;
+        let mut size = 0;
+        label[start as usize] = id;
+        stack.push(start);
+        while let Some(c) = stack.pop() {
+            size += 1;
+            let n = steps(map, moves, c, &mut buf);
+            for s in &buf[..n] {
+                if label[s.to as usize] == u32::MAX {
+                    label[s.to as usize] = id;
+                    stack.push(s.to);
+                }
+            }
+        }
+        sizes.push(size);
+    }
+    (label, sizes)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::Point;
+
+    fn grid(rows: &[&str]) -> Grid {
+        let h = rows.len() as u32;
+        let w = rows[0].len() as u32;
+        let cells = rows.iter().flat_map(|r| r.chars().map(|c| c == '.')).collect();
+        Grid::from_cells(w, h, cells).unwrap()
+    }
+
+    fn idx(g: &Grid, x: i64, y: i64) -> CellIndex {
+        g.index(Point::new(x, y)).unwrap()
+    }
+
+    #[test]
+    fn four_connected_lengths_go_around_walls() {
+        let g = grid(&["....", ".@@.", "...."]);
+        assert_eq!(distance(&g, Moves::Four, idx(&g, 0, 1), idx(&g, 3, 1)), Some(5.0));
+        assert_eq!(distance(&g, Moves::Four, idx(&g, 0, 0), idx(&g, 3, 2)), Some(5.0));
+    }
+
+    #[test]
+    fn eight_connected_lengths_are_octile_without_corner_cutting() {
+        let open = grid(&["...", "...", "..."]);
+        let d = distance(&open, Moves::Eight, idx(&open, 0, 0), idx(&open, 2, 2)).unwrap();
+        assert!((d - 2.0 * SQRT2).abs() < 1e-12);
+        // A diagonal past an obstacle corner is forbidden (M1.3): (0,0) -> (1,1) with (1,0)
+        // blocked must go around: down then right, length 2.
+        let g = grid(&[".@", ".."]);
+        assert_eq!(distance(&g, Moves::Eight, idx(&g, 0, 0), idx(&g, 1, 1)), Some(2.0));
+    }
+
+    #[test]
+    fn no_path_is_none_and_regions_count_components() {
+        let g = grid(&[".@.", ".@.", ".@."]);
+        assert_eq!(distance(&g, Moves::Four, idx(&g, 0, 0), idx(&g, 2, 0)), None);
+        let (labels, sizes) = regions(&g, Moves::Eight);
+        assert_eq!(sizes, vec![3, 3]);
+        assert_eq!(labels[idx(&g, 1, 1) as usize], u32::MAX);
+        let diag = grid(&[".@", "@."]);
+        assert_eq!(regions(&diag, Moves::Eight).1.len(), 2, "no corner cutting");
+    }
+
+    #[test]
+    fn bounded_search_stops_at_the_limit() {
+        let g = grid(&["......"]);
+        let mut s = Search::new(g.len());
+        s.run(&g, Moves::Four, 0, 3.0, None);
+        assert_eq!(s.reached().len(), 4);
+        assert_eq!(s.distance(3), Some(3.0));
+        assert_eq!(s.distance(4), None);
+    }
+
+    #[test]
+    fn next_step_takes_the_smallest_index_on_a_shortest_path() {
+        // From (0,0) to (1,1) on an open 4-connected grid both (1,0) [index 1] and (0,1)
+        // [index 3] are on shortest paths: M9.5 takes index 1.
+        let g = grid(&["...", "...", "..."]);
+        let mut field = Search::new(g.len());
+        field.run(&g, Moves::Four, idx(&g, 1, 1), f64::INFINITY, None);
+        let s = next_step(&g, Moves::Four, &field, idx(&g, 0, 0)).unwrap();
+        assert_eq!(s.to, 1);
+        assert!(next_step(&g, Moves::Four, &field, idx(&g, 1, 1)).is_none());
+    }
+}

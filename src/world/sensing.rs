@@ -1,0 +1,149 @@
+//! Line-of-sight sensing (MODEL M2.4, M9.3, M9.4).
+//!
+//! A sensor of radius `r` observes the cells `q` with `dx² + dy² ≤ r²` whose integer
+//! Bresenham line from the sensing cell has no true obstacle strictly between the endpoints.
+//! The disc and each offset's line depend only on the offset, so they are computed once per
+//! radius; a sensing then costs one obstacle lookup per line cell.
+
+use crate::model::{CellIndex, Grid};
+
+/// One cell of the sensor disc, relative to the sensing cell, with the cells strictly between.
+#[derive(Debug, Clone)]
+struct Ray {
+    dx: i32,
+    dy: i32,
+    between: Vec<(i32, i32)>,
+}
+
+/// The precomputed sensor disc of one radius.
+#[derive(Debug, Clone)]
+pub struct Sensor {
+    rays: Vec<Ray>,
+}
+
+/// The cells strictly between `(0, 0)` and `(x1, y1)` on the all-octant integer Bresenham
+/// line of MODEL M9.4.
+pub fn bresenham_between(x1: i32, y1: i32) -> Vec<(i32, i32)> {
+    line(0, 0, x1, y1)
+        .into_iter()
+        .filter(|&p| p != (0, 0) && p != (x1, y1))
+        .collect()
+}
+
+/// Every cell of the all-octant integer Bresenham line from `(x0, y0)` to `(x1, y1)`,
+/// endpoints included (MODEL M9.4: `err = dx − dy; e2 = 2·err; step x if e2 ≥ −dy;
+/// step y if e2 ≤ dx`).
+pub fn line(x0: i32, y0: i32, x1: i32, y1: i32) -> Vec<(i32, i32)> {
+    let dx = (x1 - x0).abs();
+    let dy = (y1 - y0).abs();
+    let sx = if x0 < x1 { 1 } else { -1 };
+    let sy = if y0 < y1 { 1 } else { -1 };
+    let mut err = dx - dy;
+    let (mut x, mut y) = (x0, y0);
+    let mut out = vec![(x, y)];
+    while (x, y) != (x1, y1) {
+        let e2 = 2 * err;
+        if e2 >= -dy {
+            err -= dy;
+            x += sx;
+        }
+        if e2 <= dx {
+            err += dx;
+            y += sy;
+        }
+        out.push((x, y));
+    }
+    out
+}
+
+impl Sensor {
+    /// The disc of radius `radius` (cells, ≥ 0), its cells in cell-index order (row, then
+    /// column), as M9.3 observes them.
+    pub fn new(radius: f64) -> Sensor {
+        let r = radius.max(0.0);
+        let reach = r.floor() as i32;
+        let mut rays = Vec::new();
+        for dy in -reach..=reach {
+            for dx in -reach..=reach {
+                if ((dx * dx + dy * dy) as f64) <= r * r {
+                    rays.push(Ray {
+                        dx,
+                        dy,
+                        between: bresenham_between(dx, dy),
+                    });
+                }
+            }
+        }
+        Sensor { rays }
+    }
+
+    /// Number of cells in the disc.
+    pub fn disc_size(&self) -> usize {
+        self.rays.len()
+    }
+
+    /// Appends to `out` the cells observed from `at` on the true map `grid`, in cell-index
+    /// order. Cells off the grid are not cells and are skipped.
+    pub fn observe(&self, grid: &Grid, at: CellIndex, out: &mut Vec<CellIndex>) {
+        let w = grid.width() as i32;
+        let h = grid.height() as i32;
+        let x0 = (at % grid.width()) as i32;
+        let y0 = (at / grid.width()) as i32;
+        let cells = grid.cells();
+        'rays: for ray in &self.rays {
+            let (x, y) = (x0 + ray.dx, y0 + ray.dy);
+            if x < 0 || y < 0 || x >= w || y >= h {
+                continue;
+            }
+            for &(bx, by) in &ray.between {
+                // Cells between two on-grid cells are on the grid (inside their bounding box).
+                let c = ((y0 + by) * w + x0 + bx) as usize;
+                if !cells[c] {
+                    continue 'rays;
+                }
+            }
+            out.push((y * w + x) as CellIndex);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::Point;
+
+    #[test]
+    fn radius_three_disc_has_29_cells() {
+        assert_eq!(Sensor::new(3.0).disc_size(), 29);
+        assert_eq!(Sensor::new(0.0).disc_size(), 1, "radius 0 sees its own cell");
+        assert_eq!(Sensor::new(1.0).disc_size(), 5);
+        assert_eq!(Sensor::new(1.5).disc_size(), 9);
+    }
+
+    #[test]
+    fn bresenham_follows_the_m9_4_recipe() {
+        // (0,0) -> (3,1): err = 2; e2 = 4 ≥ -1 → x; 4 ≤ 3? no. err = 1: e2 = 2 → x; 2 ≤ 3 → y.
+        assert_eq!(line(0, 0, 3, 1), vec![(0, 0), (1, 0), (2, 1), (3, 1)]);
+        assert_eq!(line(0, 0, -2, -2), vec![(0, 0), (-1, -1), (-2, -2)]);
+        assert_eq!(bresenham_between(0, 3), vec![(0, 1), (0, 2)]);
+    }
+
+    #[test]
+    fn obstacles_block_the_cells_behind_them_but_are_seen_themselves() {
+        // Row: sensor at x=0, obstacle at x=2. Cells 0..=2 seen, x=3 hidden.
+        let mut g = Grid::new(5, 1).unwrap();
+        g.set_free_at(Point::new(2, 0), false);
+        let mut out = Vec::new();
+        Sensor::new(3.0).observe(&g, 0, &mut out);
+        assert_eq!(out, vec![0, 1, 2]);
+    }
+
+    #[test]
+    fn observations_come_in_cell_index_order() {
+        let g = Grid::new(7, 7).unwrap();
+        let mut out = Vec::new();
+        Sensor::new(3.0).observe(&g, 3 * 7 + 3, &mut out);
+        assert_eq!(out.len(), 29);
+        assert!(out.windows(2).all(|w| w[0] < w[1]));
+    }
+}
