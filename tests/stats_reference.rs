@@ -438,6 +438,12 @@ fn welch_with_margins() {
     close(less.p_value, 0.12215196512164628);
     close(less.t_critical, -1.8199455769824864);
     assert!(!less.reject);
+    assert_eq!(
+        less.verdict("eta_total", "four robots", "six robots"),
+        "retain H0 at α = 0.05: insufficient evidence that mean eta_total of \"four robots\" \
+         falls short of that of \"six robots\" by more than 10% of the \"six robots\" mean \
+         (t = -1.24 ≥ -1.82, p = 0.12; absent values left out: 1 of \"four robots\")"
+    );
 }
 
 // --- The paper's reported numbers ---------------------------------------------------------

@@ -41,7 +41,7 @@ pub use crate::model::{Alternative, TestMargin};
 pub enum StatsError {
     /// A present value is NaN or infinite. `sample` is 0 for a single sample or `a`, 1 for
     /// `b`, and the group's index for ANOVA; `index` is the value's position in it.
-    #[error("value {index} of sample {sample} is not a finite number")]
+    #[error("the value at index {index} of sample {sample} is not a finite number")]
     NonFinite { sample: usize, index: usize },
     /// The values are so large that sums of squares overflow `f64`.
     #[error("the values are too large for the statistic to be computed in f64")]
@@ -71,7 +71,10 @@ pub enum StatsError {
     AllValuesEqual,
     #[error("paired samples differ in length: {a} and {b}")]
     LengthMismatch { a: usize, b: usize },
-    #[error("a paired t-test needs at least 2 complete pairs, got {pairs} ({dropped} dropped for an absent value)")]
+    #[error(
+        "a paired t-test needs at least 2 complete pairs, got {pairs} ({dropped} dropped for \
+         an absent value)"
+    )]
     TooFewPairs { pairs: usize, dropped: usize },
     #[error("sample {sample} has {n} present values; a t-test needs at least 2")]
     TooFewValues { sample: usize, n: usize },
