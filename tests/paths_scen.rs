@@ -6,7 +6,9 @@ use std::path::Path;
 use hgsim::diagnostic::SourceFile;
 use hgsim::lang::movingai;
 use hgsim::model::{Grid, Moves, Point};
-use hgsim::world::paths::Search;
+use std::sync::Arc;
+
+use hgsim::world::paths::{Search, Topology};
 
 fn load(path: &Path) -> Grid {
     let text = std::fs::read_to_string(path).unwrap();
@@ -18,7 +20,7 @@ fn check_scen(scen: &str, map: &str, rel_tol: f64) -> usize {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/maps/movingai");
     let grid = load(&dir.join(map));
     let text = std::fs::read_to_string(dir.join(scen)).unwrap();
-    let mut search = Search::new(grid.len());
+    let mut search = Search::new(&Arc::new(Topology::of(&grid, Moves::Eight)));
     let mut rows = 0;
     for line in text.lines().skip(1).filter(|l| !l.trim().is_empty()) {
         let f: Vec<&str> = line.split('\t').collect();
@@ -27,8 +29,10 @@ fn check_scen(scen: &str, map: &str, rel_tol: f64) -> usize {
         let optimal: f64 = f[8].trim().parse().unwrap();
         let s = grid.index(Point::new(sx, sy)).unwrap();
         let g = grid.index(Point::new(gx, gy)).unwrap();
-        search.run(&grid, Moves::Eight, s, f64::INFINITY, Some(g));
-        let got = search.distance(g).unwrap_or_else(|| panic!("{scen}: no path in {line}"));
+        search.run(&grid, s, f64::INFINITY, Some(g));
+        let got = search
+            .distance(g)
+            .unwrap_or_else(|| panic!("{scen}: no path in {line}"));
         assert!(
             (got - optimal).abs() <= rel_tol * optimal.max(1.0),
             "{scen}: {line}: got {got}, optimal {optimal}"
@@ -49,7 +53,11 @@ fn octile_lengths_match_every_movingai_scenario_file() {
         ("maze-128-128-1-even-1.scen", "maze-128-128-1.map", 2040),
         ("den312d-even-10.scen", "den312d.map", 189),
         ("ht_chantry-even-1.scen", "ht_chantry.map", 460),
-        ("warehouse-10-20-10-2-1-even-10.scen", "warehouse-10-20-10-2-1.map", 450),
+        (
+            "warehouse-10-20-10-2-1-even-10.scen",
+            "warehouse-10-20-10-2-1.map",
+            450,
+        ),
         ("Berlin_1_256-even-10.scen", "Berlin_1_256.map", 950),
         ("arena.map.scen", "arena.map", 130),
     ];

@@ -82,7 +82,9 @@ pub fn choose_task(ctx: &mut DecisionCtx<'_>) -> Option<Choice> {
         let cands: Vec<(u32, f64)> = within
             .iter()
             .copied()
-            .filter(|&(t, d)| length_le(d, rc) == in_cpm && d > 0.0 && ctx.task_selectable(t, in_cpm))
+            .filter(|&(t, d)| {
+                length_le(d, rc) == in_cpm && d > 0.0 && ctx.task_selectable(t, in_cpm)
+            })
             .collect();
         if cands.is_empty() {
             continue;
@@ -92,7 +94,8 @@ pub fn choose_task(ctx: &mut DecisionCtx<'_>) -> Option<Choice> {
             let n = ctx.task_neighbourhood(t, !in_cpm);
             let counters = if in_cpm { n.certain } else { n.both };
             // EG = κ_z / (d · Σ counters) · (1 + μ λ_z).
-            let gain = n.jobs as f64 / (d * counters.max(1) as f64) * (1.0 + mu * n.frontiers as f64);
+            let gain =
+                n.jobs as f64 / (d * counters.max(1) as f64) * (1.0 + mu * n.frontiers as f64);
             ctx.record(JobTarget::Task(t), margin, d, gain);
             let cell = ctx.world().tasks.get(t).cell;
             scored.push((t, cell, d, gain));
@@ -105,4 +108,204 @@ pub fn choose_task(ctx: &mut DecisionCtx<'_>) -> Option<Choice> {
         });
     }
     None
+}
+
+#[cfg(test)]
+mod tests {
+    //! Hand-computed decisions, one per rule. Every case is checked with the bit-parallel
+    //! neighbourhood searches and with the plain ones.
+    use super::*;
+    use crate::model::Point;
+    use crate::rng::{stream, Stream};
+    use crate::world::board::{Hold, HoldStatus};
+    use crate::world::cache::PathCache;
+    use crate::world::testing::{grid, reveal, world};
+    use crate::world::World;
+
+    fn p(x: i64, y: i64) -> Point {
+        Point::new(x, y)
+    }
+
+    fn decide(world: &World, cache: &mut PathCache, agent: u32) -> Option<Choice> {
+        let mut rng = stream(1, Stream::Agent(agent));
+        let mut ctx = DecisionCtx::new(world, cache, agent, &mut rng, false);
+        ExpectedGain.choose(&mut ctx)
+    }
+
+    fn both_ways(world: &World, cache: &mut PathCache, agent: u32) -> Option<Choice> {
+        let fast = decide(world, cache, agent);
+        cache.bit_parallel = false;
+        let slow = decide(world, cache, agent);
+        cache.bit_parallel = true;
+        assert_eq!(fast, slow, "the bit-parallel and plain searches must agree");
+        fast
+    }
+
+    /// Two hunters on an open 9 × 3 board; hunter A at (1,1) knows the strip (1..4, 1),
+    /// hunter B at (7,1) its own cell. 14 frontiers (MODEL M2.3).
+    fn strip(rc: f64, ru: f64) -> (World, PathCache) {
+        let (mut w, c) = world(
+            grid(&["........."; 3]),
+            &[p(1, 1), p(7, 1)],
+            (rc, ru),
+            &[],
+            (30.0, 40.0),
+        );
+        reveal(&mut w, &[p(1, 1), p(2, 1), p(3, 1), p(4, 1), p(7, 1)]);
+        assert_eq!(w.board.frontiers().len(), 14);
+        (w, c)
+    }
+
+    #[test]
+    fn m4_6_hunter_cpm_gain_is_lambda_over_distance_times_summed_cf() {
+        // R_c = 3. For z = (1,0) at d = 1: N(z) = {(1,0), (0,1), (1,2), (2,0), (2,2), (3,0),
+        // (4,0)}, λ = 7; CF is 1 for each but (4,0), which no hunter has within 3: ΣCF = 6.
+        // EG = 7 / (1 · 6). (1,2) ties by symmetry at the same d; the smaller index wins (M4.7).
+        let (w, mut c) = strip(3.0, 6.0);
+        let choice = both_ways(&w, &mut c, 0).unwrap();
+        assert_eq!(choice.job, JobTarget::Frontier(1));
+        assert_eq!(choice.margin, Margin::Cpm);
+        assert_eq!(choice.distance, 1.0);
+        assert!((choice.gain - 7.0 / 6.0).abs() < 1e-12, "{}", choice.gain);
+    }
+
+    #[test]
+    fn m4_5_neighbourhoods_and_m4_3_counters_count_every_hunter() {
+        // z = (3,0): N(z) = {(1,0), (2,0), (2,2), (3,0), (3,2), (4,0), (4,2), (5,1)}, λ = 8;
+        // CF: (4,0), (4,2) have none; (5,1) is within 3 of B only; the rest of A: ΣCF = 6.
+        let (w, mut c) = strip(3.0, 6.0);
+        let mut rng = stream(1, Stream::Agent(0));
+        let mut ctx = DecisionCtx::new(&w, &mut c, 0, &mut rng, false);
+        let n = ctx.frontier_neighbourhood(3, false);
+        assert_eq!((n.jobs, n.certain), (8, 6));
+        // With R_u = 6, CF + UF of (5,1) counts both hunters (d 4 and 2).
+        let n = ctx.frontier_neighbourhood(9 + 5, true);
+        // N((5,1)) within 3: (3,0), (3,2), (4,0), (4,2), (5,1), (6,1), (7,0), (7,2), (8,1).
+        assert_eq!(n.jobs, 9);
+        // Within 6 of A: (3,0) 3, (3,2) 3, (4,0) 4, (4,2) 4, (5,1) 4, (6,1) 5; of B: all but
+        // (3,0) and (3,2) (5 each: also within 6). So every one counts B, six count A.
+        assert_eq!(n.both, 9 + 6);
+    }
+
+    #[test]
+    fn m9_9_with_every_cpm_job_locked_by_others_the_upm_is_used() {
+        // R_c = 1, R_u = 4; A's CPM frontiers (1,0), (0,1), (1,2) are locked by B. UPM:
+        // z = (2,0) at d = 2 has N(z) = {(1,0), (2,0), (3,0)}, each within R_u of A only:
+        // EG = 3 / (2 · 3) = 0.5 (M4.6 hunter UPM), tied with (2,2); the smaller index wins.
+        let (mut w, mut c) = strip(1.0, 4.0);
+        for cell in [1, 9, 19] {
+            w.board.set_hold(
+                cell,
+                Some(Hold {
+                    agent: 1,
+                    status: HoldStatus::Locked,
+                }),
+            );
+        }
+        let choice = both_ways(&w, &mut c, 0).unwrap();
+        assert_eq!(choice.job, JobTarget::Frontier(2));
+        assert_eq!(choice.margin, Margin::Upm);
+        assert!((choice.gain - 0.5).abs() < 1e-12, "{}", choice.gain);
+    }
+
+    #[test]
+    fn m4_4_a_pending_job_in_the_cpm_may_be_taken_over_but_not_a_locked_one() {
+        let (mut w, mut c) = strip(3.0, 6.0);
+        w.board.set_hold(
+            1,
+            Some(Hold {
+                agent: 1,
+                status: HoldStatus::Pending,
+            }),
+        );
+        assert_eq!(
+            both_ways(&w, &mut c, 0).unwrap().job,
+            JobTarget::Frontier(1),
+            "takeover"
+        );
+        // Locked: (1,0) and its twin (1,2) are out; next best is (0,1): N = 5 frontiers, ΣCF 5,
+        // d 1: EG 1, above (2,0)'s 8 / (2 · 7).
+        w.board.set_hold(
+            1,
+            Some(Hold {
+                agent: 1,
+                status: HoldStatus::Locked,
+            }),
+        );
+        w.board.set_hold(
+            19,
+            Some(Hold {
+                agent: 1,
+                status: HoldStatus::Locked,
+            }),
+        );
+        let choice = both_ways(&w, &mut c, 0).unwrap();
+        assert_eq!(choice.job, JobTarget::Frontier(9));
+        assert!((choice.gain - 1.0).abs() < 1e-12);
+    }
+
+    /// Gatherers G1 at (0,2) and G2 at (9,2) on an open 10 × 5 map, R_c = 3, R_u = 6, μ = 0.5;
+    /// tasks detected at (2,2), (3,2), (6,2); the board knows (2,4), whose frontiers are
+    /// (1,4), (3,4) and (2,3).
+    fn tasks_case() -> (World, PathCache) {
+        let (mut w, c) = world(
+            grid(&[".........."; 5]),
+            &[],
+            (10.0, 110.0),
+            &[p(0, 2), p(9, 2)],
+            (3.0, 6.0),
+        );
+        w.teams[0].spec.coordination = 0.5;
+        reveal(&mut w, &[p(2, 4)]);
+        for (x, y) in [(2, 2), (3, 2), (6, 2)] {
+            let t = w.tasks.place(w.grid.index(p(x, y)).unwrap(), 0);
+            w.tasks.detect(t, 0);
+        }
+        (w, c)
+    }
+
+    #[test]
+    fn m4_6_gatherer_cpm_gain_with_coordination() {
+        // z = (2,2) at d = 2: tasks within 3 are (2,2) and (3,2), κ = 2, each with CF 1 (G1
+        // only): ΣCF = 2; frontiers within 3 on the board: all three, λ = 3.
+        // EG = 2 / (2 · 2) · (1 + 0.5 · 3) = 1.25, above (3,2)'s 3 / (3 · 3) · (1 + 0.5 · 2).
+        let (w, mut c) = tasks_case();
+        let choice = both_ways(&w, &mut c, 0).unwrap();
+        assert_eq!(choice.job, JobTarget::Task(0));
+        assert_eq!((choice.margin, choice.distance), (Margin::Cpm, 2.0));
+        assert!((choice.gain - 1.25).abs() < 1e-12, "{}", choice.gain);
+    }
+
+    #[test]
+    fn m4_6_gatherer_upm_gain_and_m4_2_margin_bounds() {
+        // G2's only CPM task (6,2) is locked by G1. (3,2) is at d = 6 = R_u: in the UPM
+        // (M4.2); (2,2) at 7 is ignored. N((3,2)) = all three tasks; CF + UF: (2,2) G1 only,
+        // (3,2) and (6,2) both: Σ = 5; λ = 2. EG = 3 / (6 · 5) · (1 + 0.5 · 2) = 0.2.
+        let (mut w, mut c) = tasks_case();
+        w.tasks.get_mut(2).hold = Some(Hold {
+            agent: 0,
+            status: HoldStatus::Locked,
+        });
+        let choice = both_ways(&w, &mut c, 1).unwrap();
+        assert_eq!(choice.job, JobTarget::Task(1));
+        assert_eq!((choice.margin, choice.distance), (Margin::Upm, 6.0));
+        assert!((choice.gain - 0.2).abs() < 1e-12, "{}", choice.gain);
+        // μ = 0 removes the coordination term: 3 / (6 · 5).
+        w.teams[0].spec.coordination = 0.0;
+        let choice = both_ways(&w, &mut c, 1).unwrap();
+        assert!((choice.gain - 0.1).abs() < 1e-12, "{}", choice.gain);
+    }
+
+    #[test]
+    fn m4_7_nothing_within_the_margins_means_no_choice() {
+        let (w, mut c) = tasks_case();
+        let (mut w2, mut c2) = (w.clone(), c.clone());
+        // Move both gatherers' tasks out of reach: only (6,2) detected, gatherer 0 at d 6 > R_u?
+        // (d = 6 = R_u is in the UPM), so use R_u = 5.
+        w2.teams[0].spec.margins.uncertain = 5.0;
+        w2.tasks.gather(0, 0);
+        w2.tasks.gather(1, 0);
+        assert_eq!(both_ways(&w2, &mut c2, 0), None);
+        assert!(both_ways(&w, &mut c, 0).is_some());
+    }
 }

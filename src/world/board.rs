@@ -8,6 +8,7 @@
 use crate::kernel::Tick;
 use crate::model::CellIndex;
 
+use super::bits::BitRows;
 use super::paths::PassMap;
 
 /// What the board knows of a cell.
@@ -64,6 +65,9 @@ pub struct Board {
     pass_changes: u64,
     block_changed: Vec<u64>,
     blocks_wide: u32,
+    /// Bit sets mirroring `known != Obstacle` and the frontier set, for bit-parallel searches.
+    pass_bits: BitRows,
+    frontier_bits: BitRows,
 }
 
 impl Board {
@@ -85,6 +89,8 @@ impl Board {
             pass_changes: 0,
             block_changed: vec![0; blocks_wide as usize * blocks_high as usize],
             blocks_wide,
+            pass_bits: BitRows::new(width, height, true),
+            frontier_bits: BitRows::new(width, height, false),
         }
     }
 
@@ -148,11 +154,13 @@ impl Board {
     }
 
     fn refresh_frontier(&mut self, c: CellIndex, change: &mut Change) {
-        let should = self.known[c as usize] == Known::Unknown && self.free_neighbours[c as usize] > 0;
+        let should =
+            self.known[c as usize] == Known::Unknown && self.free_neighbours[c as usize] > 0;
         let is = self.is_frontier(c);
         if should && !is {
             self.frontier_pos[c as usize] = self.frontiers.len() as u32;
             self.frontiers.push(c);
+            self.frontier_bits.set(c, true);
             change.new_frontiers += 1;
         } else if !should && is {
             let pos = self.frontier_pos[c as usize] as usize;
@@ -161,6 +169,7 @@ impl Board {
                 self.frontier_pos[moved as usize] = pos as u32;
             }
             self.frontier_pos[c as usize] = u32::MAX;
+            self.frontier_bits.set(c, false);
         }
     }
 
@@ -175,6 +184,7 @@ impl Board {
         self.known[c as usize] = state;
         if (old == Known::Obstacle) != (state == Known::Obstacle) {
             change.passability = true;
+            self.pass_bits.set(c, state != Known::Obstacle);
             self.pass_changes += 1;
             let b = self.block_of(c);
             self.block_changed[b] = self.pass_changes;
@@ -202,6 +212,16 @@ impl Board {
         }
         self.refresh_frontier(c, &mut change);
         change
+    }
+
+    /// The board's planning map as bits: set where not known to be an obstacle.
+    pub fn pass_bits(&self) -> &BitRows {
+        &self.pass_bits
+    }
+
+    /// The frontier set as bits.
+    pub fn frontier_bits(&self) -> &BitRows {
+        &self.frontier_bits
     }
 
     /// Records that a cell was seen now.
@@ -309,10 +329,16 @@ mod tests {
         let mut b = Board::new(40, 40);
         let v = b.pass_version();
         b.set_known(0, Known::Free);
-        assert!(!b.changed_near(0, 5.0, v), "free cells do not change board passability");
+        assert!(
+            !b.changed_near(0, 5.0, v),
+            "free cells do not change board passability"
+        );
         b.set_known(39 * 40 + 39, Known::Obstacle);
         assert!(b.changed_near(39 * 40 + 30, 2.0, v));
-        assert!(!b.changed_near(0, 10.0, v), "a far change does not touch a near search");
+        assert!(
+            !b.changed_near(0, 10.0, v),
+            "a far change does not touch a near search"
+        );
         assert!(b.changed_near(0, f64::INFINITY, v));
     }
 }

@@ -17,8 +17,12 @@ use std::rc::Rc;
 
 use crate::model::{CellIndex, DistanceKind, Grid, Moves};
 
+use super::bits::{self, BitRows, Window};
 use super::board::Board;
-use super::paths::{self, PassMap, Search};
+use crate::kernel::hash::FxBuildHasher;
+use std::sync::Arc;
+
+use super::paths::{self, PassMap, Search, Topology};
 
 /// Which map a distance is taken on (MODEL M2.6).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -51,10 +55,17 @@ impl Maps<'_> {
         }
     }
 
-    fn run(&self, kind: MapKind, search: &mut Search, moves: Moves, source: CellIndex, limit: f64, stop: Option<CellIndex>) {
+    fn run(
+        &self,
+        kind: MapKind,
+        search: &mut Search,
+        source: CellIndex,
+        limit: f64,
+        stop: Option<CellIndex>,
+    ) {
         match kind {
-            MapKind::Board => search.run(self.board, moves, source, limit, stop),
-            MapKind::True => search.run(self.grid, moves, source, limit, stop),
+            MapKind::Board => search.run(self.board, source, limit, stop),
+            MapKind::True => search.run(self.grid, source, limit, stop),
         }
     }
 
@@ -77,11 +88,14 @@ pub struct CachedSearch {
     reach: f64,
     version: u64,
     stop: Option<CellIndex>,
+    /// Cleared when the caller knows the search is of no more use; the allocation stays.
+    valid: bool,
 }
 
 impl CachedSearch {
     fn empty() -> CachedSearch {
         CachedSearch {
+            valid: false,
             search: None,
             kind: MapKind::Board,
             source: 0,
@@ -93,7 +107,8 @@ impl CachedSearch {
     }
 
     fn is_valid_for(&self, maps: &Maps, kind: MapKind, source: CellIndex, limit: f64) -> bool {
-        self.search.is_some()
+        self.valid
+            && self.search.is_some()
             && self.kind == kind
             && self.source == source
             && self.stop.is_none()
@@ -102,10 +117,18 @@ impl CachedSearch {
     }
 
     /// Makes this a search of radius at least `limit` from `source`, reusing it if possible.
-    fn ensure(&mut self, maps: &Maps, moves: Moves, cells: usize, kind: MapKind, source: CellIndex, limit: f64) -> &Search {
+    fn ensure(
+        &mut self,
+        maps: &Maps,
+        topology: &Arc<Topology>,
+        kind: MapKind,
+        source: CellIndex,
+        limit: f64,
+    ) -> &Search {
         if !self.is_valid_for(maps, kind, source, limit) {
-            let search = self.search.get_or_insert_with(|| Search::new(cells));
-            maps.run(kind, search, moves, source, limit, None);
+            let search = self.search.get_or_insert_with(|| Search::new(topology));
+            maps.run(kind, search, source, limit, None);
+            self.valid = true;
             let far = search.reached().last().map_or(0.0, |r| r.1);
             self.kind = kind;
             self.source = source;
@@ -119,21 +142,36 @@ impl CachedSearch {
 
     /// Makes this a search from `source` that has settled `target` (or found it unreachable),
     /// reusing the previous one if it still holds. Used for path fields from a goal.
-    fn ensure_reaching(&mut self, maps: &Maps, moves: Moves, cells: usize, kind: MapKind, source: CellIndex, target: CellIndex) -> &Search {
-        let reusable = self.search.as_ref().is_some_and(|s| {
-            self.kind == kind
-                && self.source == source
-                && (s.distance(target).is_some() || self.stop.is_none() && self.limit.is_infinite())
-        }) && !maps.changed_near(kind, source, self.reach, self.version);
+    fn ensure_reaching(
+        &mut self,
+        maps: &Maps,
+        topology: &Arc<Topology>,
+        kind: MapKind,
+        source: CellIndex,
+        target: CellIndex,
+    ) -> &Search {
+        let reusable = self.valid
+            && self.search.as_ref().is_some_and(|s| {
+                self.kind == kind
+                    && self.source == source
+                    && (s.distance(target).is_some()
+                        || self.stop.is_none() && self.limit.is_infinite())
+            })
+            && !maps.changed_near(kind, source, self.reach, self.version);
         if !reusable {
-            let search = self.search.get_or_insert_with(|| Search::new(cells));
-            maps.run(kind, search, moves, source, f64::INFINITY, Some(target));
+            let search = self.search.get_or_insert_with(|| Search::new(topology));
+            maps.run(kind, search, source, f64::INFINITY, Some(target));
+            self.valid = true;
             let far = search.reached().last().map_or(0.0, |r| r.1);
             self.kind = kind;
             self.source = source;
             self.limit = f64::INFINITY;
             // An exhausted search (target unreachable) depends on everything it touched.
-            self.reach = if search.distance(target).is_some() { far + 2.0 } else { f64::INFINITY };
+            self.reach = if search.distance(target).is_some() {
+                far + 2.0
+            } else {
+                f64::INFINITY
+            };
             self.version = maps.version(kind);
             self.stop = search.distance(target).map(|_| target);
         }
@@ -171,9 +209,9 @@ struct Components {
 /// Every distance cache of one mission.
 #[derive(Debug, Clone)]
 pub struct PathCache {
+    topology: Arc<Topology>,
     moves: Moves,
     metric: DistanceKind,
-    cells: usize,
     width: u32,
     /// Per agent: its distances on the board, to the radius last asked for.
     agent_board: Vec<CachedSearch>,
@@ -184,22 +222,82 @@ pub struct PathCache {
     balls: HashMap<BallKey, CachedBall>,
     scratch: Search,
     components: [Components; 2],
+    /// Bit-parallel reach sets (4-connected path metric only), by map, centre and radius.
+    windows: HashMap<(MapKind, CellIndex, u32), (Rc<Window>, u64), FxBuildHasher>,
+    true_pass: BitRows,
+    scratch_bits: bits::Scratch,
+    /// Whether the bit-parallel fast path may be used (tests compare it with the plain one).
+    pub(crate) bit_parallel: bool,
+    /// Counters of the current decision, by (cell, kind of counter); see [`CounterMemo`].
+    pub(crate) memo: CounterMemo,
+}
+
+/// Per-decision memory of counters (MODEL M4.3), valid for one decision only: positions do not
+/// change during a decision, so a job's counters are computed once however many neighbourhoods
+/// it belongs to. Dense and stamped, so starting a decision costs nothing.
+#[derive(Debug, Clone)]
+pub(crate) struct CounterMemo {
+    stamp: Vec<u32>,
+    value: Vec<(u32, u32)>,
+    epoch: u32,
+}
+
+impl CounterMemo {
+    fn new(cells: usize) -> CounterMemo {
+        CounterMemo {
+            stamp: vec![0; cells * 4],
+            value: vec![(0, 0); cells * 4],
+            epoch: 1,
+        }
+    }
+
+    /// Forgets everything (a new decision).
+    pub(crate) fn clear(&mut self) {
+        self.epoch = self.epoch.wrapping_add(1);
+        if self.epoch == 0 {
+            self.stamp.fill(0);
+            self.epoch = 1;
+        }
+    }
+
+    #[inline]
+    fn slot(cell: CellIndex, frontier: bool, both: bool) -> usize {
+        cell as usize * 4 + (frontier as usize) * 2 + both as usize
+    }
+
+    #[inline]
+    pub(crate) fn get(&self, cell: CellIndex, frontier: bool, both: bool) -> Option<(u32, u32)> {
+        let i = Self::slot(cell, frontier, both);
+        (self.stamp[i] == self.epoch).then(|| self.value[i])
+    }
+
+    #[inline]
+    pub(crate) fn set(&mut self, cell: CellIndex, frontier: bool, both: bool, v: (u32, u32)) {
+        let i = Self::slot(cell, frontier, both);
+        self.stamp[i] = self.epoch;
+        self.value[i] = v;
+    }
 }
 
 impl PathCache {
     pub fn new(grid: &Grid, moves: Moves, metric: DistanceKind, agents: usize) -> PathCache {
-        let cells = grid.len();
+        let topology = Arc::new(Topology::new(grid.width(), grid.height(), moves));
         PathCache {
             moves,
             metric,
-            cells,
             width: grid.width(),
             agent_board: vec![CachedSearch::empty(); agents],
             agent_true: vec![CachedSearch::empty(); agents],
             plan: vec![CachedSearch::empty(); agents],
             balls: HashMap::new(),
-            scratch: Search::new(cells),
+            scratch: Search::new(&topology),
+            memo: CounterMemo::new(grid.len()),
+            windows: HashMap::default(),
+            bit_parallel: true,
+            scratch_bits: bits::Scratch::default(),
+            true_pass: BitRows::from_fn(grid.width(), grid.height(), |c| grid.is_free(c)),
             components: [Components::default(), Components::default()],
+            topology,
         }
     }
 
@@ -237,42 +335,32 @@ impl PathCache {
         &self.components[slot].labels
     }
 
-    /// Whether a path joins `a` and `b` (either may be an impassable start cell).
+    /// Whether a path joins `a` and `b`: both passable and in one region. (Agents always stand
+    /// on passable cells of both maps: free on the true map, so never a known obstacle.)
     fn connected(&mut self, maps: &Maps, kind: MapKind, a: CellIndex, b: CellIndex) -> bool {
-        if a == b {
-            return true;
-        }
-        let moves = self.moves;
         let labels = self.component_labels(maps, kind);
-        // A cell that is not itself passable (a start cell on an unknown obstacle, say) joins
-        // the regions of its passable neighbours.
-        let regions_of = |c: CellIndex, labels: &[u32]| -> Vec<u32> {
-            if labels[c as usize] != u32::MAX {
-                return vec![labels[c as usize]];
-            }
-            let mut buf = [paths::Step { to: 0, diagonal: false }; 8];
-            let n = match kind {
-                MapKind::Board => paths::steps(maps.board, moves, c, &mut buf),
-                MapKind::True => paths::steps(maps.grid, moves, c, &mut buf),
-            };
-            buf[..n].iter().map(|s| labels[s.to as usize]).collect()
-        };
-        let ra = regions_of(a, labels);
-        let rb = regions_of(b, labels);
-        ra.iter().any(|r| rb.contains(r))
+        labels[a as usize] != u32::MAX && labels[a as usize] == labels[b as usize]
     }
 
     /// The distance from agent `agent` standing on `from` to `to` on map `kind`, where the
     /// caller needs exact answers up to `limit` (beyond it, infinity may be returned).
-    pub fn agent_distance(&mut self, maps: &Maps, kind: MapKind, agent: u32, from: CellIndex, to: CellIndex, limit: f64) -> f64 {
+    pub fn agent_distance(
+        &mut self,
+        maps: &Maps,
+        kind: MapKind,
+        agent: u32,
+        from: CellIndex,
+        to: CellIndex,
+        limit: f64,
+    ) -> f64 {
         match self.metric {
             DistanceKind::Path => {
-                let (moves, cells) = (self.moves, self.cells);
                 let slot = match kind {
                     MapKind::Board => &mut self.agent_board[agent as usize],
                     MapKind::True => &mut self.agent_true[agent as usize],
                 };
-                slot.ensure(maps, moves, cells, kind, from, limit).distance_or_inf(to)
+                slot.ensure(maps, &self.topology, kind, from, limit)
+                    .distance_or_inf(to)
             }
             DistanceKind::Euclidean => {
                 let d = self.euclid(from, to);
@@ -287,15 +375,21 @@ impl PathCache {
 
     /// The cells within `radius` of agent `agent` standing on `from`, with distances, on `kind`.
     /// Only cells a path reaches are listed (MODEL M9.10).
-    pub fn agent_reach(&mut self, maps: &Maps, kind: MapKind, agent: u32, from: CellIndex, radius: f64) -> Vec<(CellIndex, f64)> {
+    pub fn agent_reach(
+        &mut self,
+        maps: &Maps,
+        kind: MapKind,
+        agent: u32,
+        from: CellIndex,
+        radius: f64,
+    ) -> Vec<(CellIndex, f64)> {
         match self.metric {
             DistanceKind::Path => {
-                let (moves, cells) = (self.moves, self.cells);
                 let slot = match kind {
                     MapKind::Board => &mut self.agent_board[agent as usize],
                     MapKind::True => &mut self.agent_true[agent as usize],
                 };
-                let s = slot.ensure(maps, moves, cells, kind, from, radius);
+                let s = slot.ensure(maps, &self.topology, kind, from, radius);
                 s.reached()
                     .iter()
                     .copied()
@@ -320,7 +414,7 @@ impl PathCache {
         }
         let cells: Vec<(CellIndex, f64)> = match self.metric {
             DistanceKind::Path => {
-                maps.run(kind, &mut self.scratch, self.moves, centre, radius, None);
+                maps.run(kind, &mut self.scratch, centre, radius, None);
                 self.scratch.reached().to_vec()
             }
             DistanceKind::Euclidean => {
@@ -363,15 +457,105 @@ impl PathCache {
 
     /// The path field from `goal` that has settled `from`, for agent `agent`'s stepping. Its
     /// distances are path lengths whatever the metric: agents move along paths.
-    pub fn plan_field(&mut self, maps: &Maps, kind: MapKind, agent: u32, goal: CellIndex, from: CellIndex) -> &Search {
-        let (moves, cells) = (self.moves, self.cells);
-        self.plan[agent as usize].ensure_reaching(maps, moves, cells, kind, goal, from)
+    pub fn plan_field(
+        &mut self,
+        maps: &Maps,
+        kind: MapKind,
+        agent: u32,
+        goal: CellIndex,
+        from: CellIndex,
+    ) -> &Search {
+        self.plan[agent as usize].ensure_reaching(maps, &self.topology, kind, goal, from)
     }
 
-    /// Forgets an agent's plan field (its job changed).
+    /// Forgets an agent's plan field (its job changed); keeps its memory for the next one.
     pub fn drop_plan(&mut self, agent: u32) {
-        self.plan[agent as usize].search.take();
+        self.plan[agent as usize].valid = false;
     }
+
+    /// The whole-cell radius of the bit-parallel fast path for a distance limit, if it applies:
+    /// 4-connected path lengths are whole numbers, so `d ≤ radius` is "within ⌊radius⌋ steps".
+    pub fn window_radius(&self, radius: f64) -> Option<u32> {
+        let r = (radius * (1.0 + paths::LENGTH_TOLERANCE)).floor();
+        (self.bit_parallel
+            && self.metric == DistanceKind::Path
+            && self.moves == Moves::Four
+            && r >= 0.0
+            && r <= bits::MAX_WINDOW_RADIUS as f64)
+            .then_some(r as u32)
+    }
+
+    /// The cells within `r` steps of `centre` on `kind` (cached until a passability change
+    /// inside the window).
+    pub fn window(&mut self, maps: &Maps, kind: MapKind, centre: CellIndex, r: u32) -> Rc<Window> {
+        let key = (kind, centre, r);
+        if let Some((w, version)) = self.windows.get(&key) {
+            if !maps.changed_near(kind, centre, r as f64 + 1.0, *version) {
+                return Rc::clone(w);
+            }
+        }
+        let mut w = Window::empty();
+        let pass = match kind {
+            MapKind::Board => maps.board.pass_bits(),
+            MapKind::True => &self.true_pass,
+        };
+        bits::reach4_layers(
+            pass,
+            centre,
+            r,
+            &mut w,
+            &mut self.scratch_bits,
+            |_, _, _, _| {},
+        );
+        if self.windows.len() >= 4 * MAX_BALLS {
+            self.windows.clear();
+        }
+        let w = Rc::new(w);
+        self.windows
+            .insert(key, (Rc::clone(&w), maps.version(kind)));
+        w
+    }
+
+    /// The cells of `set` within `r` steps of `centre` on `kind`, with their distances, in
+    /// increasing cell index (one layered bit-parallel search; not cached).
+    pub fn window_members(
+        &mut self,
+        maps: &Maps,
+        kind: MapKind,
+        centre: CellIndex,
+        r: u32,
+        set: &BitRows,
+    ) -> Vec<(CellIndex, f64)> {
+        let pass = match kind {
+            MapKind::Board => maps.board.pass_bits(),
+            MapKind::True => &self.true_pass,
+        };
+        let w = self.width as i64;
+        let mut out = Vec::new();
+        let mut window = Window::empty();
+        bits::reach4_layers(
+            pass,
+            centre,
+            r,
+            &mut window,
+            &mut self.scratch_bits,
+            |k, y, x0, layer| {
+                let row = set_row(set, y, x0, 2 * r + 1) & layer;
+                bits::for_each_bit(row, x0, |x| out.push(((y * w + x) as CellIndex, k as f64)));
+            },
+        );
+        out.sort_unstable_by_key(|&(c, _)| c);
+        out
+    }
+
+    /// The grid's neighbourhood structure.
+    pub fn topology(&self) -> &Arc<Topology> {
+        &self.topology
+    }
+}
+
+fn set_row(set: &BitRows, y: i64, x0: i64, len: u32) -> u128 {
+    set.window_row(y, x0, len)
 }
 
 #[cfg(test)]
@@ -384,17 +568,26 @@ mod tests {
         let grid = Grid::new(40, 40).unwrap();
         let mut board = Board::new(40, 40);
         let mut cache = PathCache::new(&grid, Moves::Four, DistanceKind::Path, 1);
-        let maps = Maps { board: &board, grid: &grid };
+        let maps = Maps {
+            board: &board,
+            grid: &grid,
+        };
         let a = cache.ball(&maps, MapKind::Board, 0, 3.0);
         assert_eq!(a.len(), 10, "a 4-connected ball of radius 3 in a corner");
         let b = cache.ball(&maps, MapKind::Board, 0, 3.0);
         assert!(Rc::ptr_eq(&a, &b), "reused");
         // A far obstacle leaves it alone; a near one forces a recomputation.
         board.set_known(39 * 40 + 39, Known::Obstacle);
-        let maps = Maps { board: &board, grid: &grid };
+        let maps = Maps {
+            board: &board,
+            grid: &grid,
+        };
         assert!(Rc::ptr_eq(&a, &cache.ball(&maps, MapKind::Board, 0, 3.0)));
         board.set_known(1, Known::Obstacle);
-        let maps = Maps { board: &board, grid: &grid };
+        let maps = Maps {
+            board: &board,
+            grid: &grid,
+        };
         let c = cache.ball(&maps, MapKind::Board, 0, 3.0);
         assert!(!Rc::ptr_eq(&a, &c));
         // (0,0); (0,1); (0,2), (1,1); (0,3), (1,2), (2,1): the obstacle at (1,0) cuts the rest.
@@ -407,9 +600,22 @@ mod tests {
         grid.set_free(2, false);
         let board = Board::new(5, 1);
         let mut cache = PathCache::new(&grid, Moves::Four, DistanceKind::Euclidean, 1);
-        let maps = Maps { board: &board, grid: &grid };
-        assert_eq!(cache.agent_distance(&maps, MapKind::True, 0, 0, 1, 10.0), 1.0);
-        assert_eq!(cache.agent_distance(&maps, MapKind::True, 0, 0, 4, 10.0), f64::INFINITY);
-        assert_eq!(cache.agent_distance(&maps, MapKind::Board, 0, 0, 4, 10.0), 4.0, "unknown counts as free");
+        let maps = Maps {
+            board: &board,
+            grid: &grid,
+        };
+        assert_eq!(
+            cache.agent_distance(&maps, MapKind::True, 0, 0, 1, 10.0),
+            1.0
+        );
+        assert_eq!(
+            cache.agent_distance(&maps, MapKind::True, 0, 0, 4, 10.0),
+            f64::INFINITY
+        );
+        assert_eq!(
+            cache.agent_distance(&maps, MapKind::Board, 0, 0, 4, 10.0),
+            4.0,
+            "unknown counts as free"
+        );
     }
 }

@@ -6,13 +6,12 @@
 //! (M4.5). The engine applies the choice (status, holds, paths): rules differ only in what they
 //! choose, which is what makes comparisons between them fair (MODEL M8).
 
-use std::collections::HashMap;
-
 use crate::kernel::Tick;
 use crate::model::CellIndex;
 use crate::rng::StreamRng;
 
 use super::agents::{Agent, AgentId, JobTarget, Team};
+use super::bits::Window;
 use super::board::HoldStatus;
 use super::cache::{MapKind, PathCache};
 use super::paths::length_le;
@@ -62,19 +61,26 @@ pub struct DecisionCtx<'a> {
     agent: AgentId,
     rng: &'a mut StreamRng,
     candidates: Option<Vec<Candidate>>,
-    counters: HashMap<(bool, CellIndex, bool), (u32, u32)>,
+    scratch: Window,
 }
 
 impl<'a> DecisionCtx<'a> {
     /// A context for `agent`'s decision. `detail` asks to record every candidate weighed.
-    pub fn new(world: &'a World, cache: &'a mut PathCache, agent: AgentId, rng: &'a mut StreamRng, detail: bool) -> Self {
+    pub fn new(
+        world: &'a World,
+        cache: &'a mut PathCache,
+        agent: AgentId,
+        rng: &'a mut StreamRng,
+        detail: bool,
+    ) -> Self {
+        cache.memo.clear();
         DecisionCtx {
             world,
             cache,
             agent,
             rng,
             candidates: detail.then(Vec::new),
-            counters: HashMap::new(),
+            scratch: Window::empty(),
         }
     }
 
@@ -136,27 +142,52 @@ impl<'a> DecisionCtx<'a> {
     /// Frontiers within `radius` of the deciding agent, with their distances. Distances to
     /// frontiers are taken on the board (MODEL M4.1); unreachable frontiers are absent (M9.10).
     pub fn frontiers_within(&mut self, radius: f64) -> Vec<(CellIndex, f64)> {
+        let mut out = self.frontiers_on_board(radius);
+        // M9.10: a frontier with no path on the agent's planning map is not selectable by it.
+        if self.world.plan_map(self.agent) == MapKind::True {
+            let maps = self.world.maps();
+            let (id, pos) = (self.agent, self.agent().pos);
+            out.retain(|&(f, _)| {
+                self.cache
+                    .agent_distance(&maps, MapKind::True, id, pos, f, f64::INFINITY)
+                    .is_finite()
+            });
+        }
+        out
+    }
+
+    fn frontiers_on_board(&mut self, radius: f64) -> Vec<(CellIndex, f64)> {
         let maps = self.world.maps();
         let me = self.agent();
         let (id, pos) = (me.id, me.pos);
         let board = &self.world.board;
+        if let Some(r) = self.cache.window_radius(radius) {
+            return self
+                .cache
+                .window_members(&maps, MapKind::Board, pos, r, board.frontier_bits());
+        }
         if board.frontiers().len() * 4 < (radius * radius).min(1e12) as usize {
             // Few frontiers: look each up rather than list the whole disc.
             let mut out: Vec<(CellIndex, f64)> = Vec::new();
             for &f in board.frontiers() {
-                let d = self.cache.agent_distance(&maps, MapKind::Board, id, pos, f, radius);
+                let d = self
+                    .cache
+                    .agent_distance(&maps, MapKind::Board, id, pos, f, radius);
                 if length_le(d, radius) {
                     out.push((f, d));
                 }
             }
-            out.sort_by_key(|&(f, _)| f);
+            out.sort_unstable_by_key(|&(f, _)| f);
             out
         } else {
-            self.cache
+            let mut out: Vec<(CellIndex, f64)> = self
+                .cache
                 .agent_reach(&maps, MapKind::Board, id, pos, radius)
                 .into_iter()
                 .filter(|&(c, _)| board.is_frontier(c))
-                .collect()
+                .collect();
+            out.sort_unstable_by_key(|&(c, _)| c);
+            out
         }
     }
 
@@ -169,7 +200,9 @@ impl<'a> DecisionCtx<'a> {
         let mut out = Vec::new();
         for &t in self.world.tasks.detected() {
             let cell = self.world.tasks.get(t).cell;
-            let d = self.cache.agent_distance(&maps, kind, id, pos, cell, radius);
+            let d = self
+                .cache
+                .agent_distance(&maps, kind, id, pos, cell, radius);
             if length_le(d, radius) {
                 out.push((t, d));
             }
@@ -191,7 +224,7 @@ impl<'a> DecisionCtx<'a> {
     /// CF and CF + UF of a job cell (MODEL M4.3): how many agents of the deciding agent's team
     /// have it within R_c, and within R_u. `both` computes the second (else it is 0).
     fn counters(&mut self, cell: CellIndex, frontier: bool, both: bool) -> (u32, u32) {
-        if let Some(&c) = self.counters.get(&(frontier, cell, both)) {
+        if let Some(c) = self.cache.memo.get(cell, frontier, both) {
             return c;
         }
         let (rc, ru) = self.margins();
@@ -223,14 +256,25 @@ impl<'a> DecisionCtx<'a> {
                 cfuf += 1;
             }
         }
-        self.counters.insert((frontier, cell, both), (cf, cfuf));
+        self.cache.memo.set(cell, frontier, both, (cf, cfuf));
         (cf, cfuf)
     }
 
     /// The neighbourhood of frontier `z` (MODEL M4.5): frontiers within R_c of it on the board,
     /// and the sums of their counters; `both` also sums CF + UF (for UPM candidates).
     pub fn frontier_neighbourhood(&mut self, z: CellIndex, both: bool) -> Neighbourhood {
-        let (rc, _) = self.margins();
+        let (rc, ru) = self.margins();
+        let _ = ru;
+        if let Some(r) = self.cache.window_radius(rc) {
+            return self.window_neighbourhood(
+                MapKind::Board,
+                z,
+                r,
+                both,
+                self.world.board.frontier_bits(),
+                true,
+            );
+        }
         let maps = self.world.maps();
         let ball = self.cache.ball(&maps, MapKind::Board, z, rc);
         let mut n = Neighbourhood::default();
@@ -245,13 +289,106 @@ impl<'a> DecisionCtx<'a> {
         n
     }
 
+    /// Neighbourhood sums with bit-parallel reach sets (4-connected path lengths): jobs are the
+    /// cells of `jobs` within `r` steps of `z` on `kind`; Σ CF(p) = Σ over team agents of
+    /// |N(z) ∩ B_a(r)|, and Σ (CF + UF) likewise with B_a(r_u) when `both` (per job with the
+    /// plain searches when R_u is beyond a window); agents too far to reach any job of N(z)
+    /// are skipped (Chebyshev distance bounds path length from below).
+    fn window_neighbourhood(
+        &mut self,
+        kind: MapKind,
+        z: CellIndex,
+        r: u32,
+        both: bool,
+        jobs: &super::bits::BitRows,
+        frontier: bool,
+    ) -> Neighbourhood {
+        let maps = self.world.maps();
+        let (_, ru) = self.margins();
+        let mut wz = std::mem::replace(&mut self.scratch, Window::empty());
+        self.cache
+            .window(&maps, kind, z, r)
+            .intersect_into(jobs, &mut wz);
+        let n = self.sum_counters(&wz, kind, z, r, both, frontier);
+        self.scratch = wz;
+        n
+    }
+
+    fn sum_counters(
+        &mut self,
+        wz: &Window,
+        kind: MapKind,
+        z: CellIndex,
+        r: u32,
+        both: bool,
+        frontier: bool,
+    ) -> Neighbourhood {
+        let maps = self.world.maps();
+        let (_, ru) = self.margins();
+        let mut n = Neighbourhood {
+            jobs: wz.len(),
+            ..Neighbourhood::default()
+        };
+        if n.jobs == 0 {
+            return n;
+        }
+        let w = self.world.grid.width() as i64;
+        let (zx, zy) = (z as i64 % w, z as i64 / w);
+        let r_both = if both {
+            self.cache.window_radius(ru)
+        } else {
+            None
+        };
+        for a in self.team().members() {
+            let pos = self.world.agents[a as usize].pos;
+            let cheb = ((pos as i64 % w) - zx)
+                .abs()
+                .max(((pos as i64 / w) - zy).abs());
+            if cheb <= 2 * r as i64 {
+                let wa = self.cache.window(&maps, kind, pos, r);
+                n.certain += wz.count_and(&wa);
+            }
+            if let Some(rb) = r_both {
+                if cheb <= (r + rb) as i64 {
+                    let wa = self.cache.window(&maps, kind, pos, rb);
+                    n.both += wz.count_and(&wa);
+                }
+            }
+        }
+        if both && r_both.is_none() {
+            let mut cells = Vec::new();
+            wz.for_each(|x, y| cells.push((y * w + x) as CellIndex));
+            for p in cells {
+                n.both += self.counters(p, frontier, true).1;
+            }
+        }
+        n
+    }
+
     /// The neighbourhood of task `z` (MODEL M4.5): detected tasks within R_c of it on the team's
     /// planning map with their counter sums, and the frontiers within R_c on the board (λ_z).
     pub fn task_neighbourhood(&mut self, z: TaskId, both: bool) -> Neighbourhood {
-        let (rc, _) = self.margins();
-        let maps = self.world.maps();
+        let (rc, ru) = self.margins();
         let kind = self.world.plan_map(self.agent);
         let cell = self.world.tasks.get(z).cell;
+        let _ = ru;
+        if let Some(r) = self.cache.window_radius(rc) {
+            let mut n = self.window_neighbourhood(
+                kind,
+                cell,
+                r,
+                both,
+                self.world.tasks.detected_bits(),
+                false,
+            );
+            let maps = self.world.maps();
+            n.frontiers = self
+                .cache
+                .window(&maps, MapKind::Board, cell, r)
+                .count_with(self.world.board.frontier_bits());
+            return n;
+        }
+        let maps = self.world.maps();
         let mut n = Neighbourhood::default();
         let near_tasks: Vec<CellIndex> = {
             let ball = self.cache.ball(&maps, kind, cell, rc);
@@ -288,12 +425,18 @@ fn selectable(hold: Option<super::board::Hold>, me: AgentId, in_cpm: bool) -> bo
 /// Picks the best of scored candidates (MODEL M4.7, M9.9): the highest score, scores within a
 /// relative 1e-12 of the best counting as equal; then the smaller distance (lengths within
 /// 1e-9 relative equal); then the smaller cell index.
-pub fn best_candidate<T: Copy>(cands: &[(T, CellIndex, f64, f64)]) -> Option<(T, CellIndex, f64, f64)> {
+pub fn best_candidate<T: Copy>(
+    cands: &[(T, CellIndex, f64, f64)],
+) -> Option<(T, CellIndex, f64, f64)> {
     let best = cands.iter().map(|c| c.3).fold(f64::NEG_INFINITY, f64::max);
     if cands.is_empty() {
         return None;
     }
-    let threshold = if best.is_infinite() { best } else { best * (1.0 - 1e-12) };
+    let threshold = if best.is_infinite() {
+        best
+    } else {
+        best * (1.0 - 1e-12)
+    };
     let tied = cands.iter().filter(|c| c.3 >= threshold);
     let nearest = tied.clone().map(|c| c.2).fold(f64::INFINITY, f64::min);
     tied.filter(|c| super::paths::length_eq(c.2, nearest) || c.2 <= nearest)
@@ -308,10 +451,22 @@ mod tests {
     #[test]
     fn ties_go_to_the_nearer_then_the_smaller_cell_index() {
         // (payload, cell, distance, gain)
-        let c = [(0, 9, 2.0, 0.5), (1, 4, 3.0, 0.5), (2, 7, 2.0, 0.5 * (1.0 - 1e-13))];
-        assert_eq!(best_candidate(&c).unwrap().0, 2, "gains within 1e-12 tie; d 2 beats 3; cell 7 beats 9");
+        let c = [
+            (0, 9, 2.0, 0.5),
+            (1, 4, 3.0, 0.5),
+            (2, 7, 2.0, 0.5 * (1.0 - 1e-13)),
+        ];
+        assert_eq!(
+            best_candidate(&c).unwrap().0,
+            2,
+            "gains within 1e-12 tie; d 2 beats 3; cell 7 beats 9"
+        );
         let c = [(0, 9, 2.0, 0.5), (1, 4, 3.0, 0.6)];
-        assert_eq!(best_candidate(&c).unwrap().0, 1, "a clearly higher gain wins");
+        assert_eq!(
+            best_candidate(&c).unwrap().0,
+            1,
+            "a clearly higher gain wins"
+        );
         let none: [(u8, u32, f64, f64); 0] = [];
         assert!(best_candidate(&none).is_none());
     }
@@ -319,11 +474,20 @@ mod tests {
     #[test]
     fn selectability_follows_m4_4() {
         use super::super::board::Hold;
-        let pending = Some(Hold { agent: 1, status: HoldStatus::Pending });
-        let locked = Some(Hold { agent: 1, status: HoldStatus::Locked });
+        let pending = Some(Hold {
+            agent: 1,
+            status: HoldStatus::Pending,
+        });
+        let locked = Some(Hold {
+            agent: 1,
+            status: HoldStatus::Locked,
+        });
         assert!(selectable(None, 0, false));
         assert!(selectable(locked, 1, false), "own job");
-        assert!(!selectable(locked, 0, true), "never a job locked by another");
+        assert!(
+            !selectable(locked, 0, true),
+            "never a job locked by another"
+        );
         assert!(selectable(pending, 0, true), "takeover from within the CPM");
         assert!(!selectable(pending, 0, false), "no takeover from the UPM");
     }

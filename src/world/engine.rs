@@ -55,6 +55,8 @@ pub struct Mission {
     area_series: Vec<f64>,
     free_cells: usize,
     observed: Vec<CellIndex>,
+    /// Check the world's invariants after every event (for tests; slow).
+    checking: bool,
 }
 
 /// Runs run `run` of a scenario with the given strategies (one per agent, in agent order) and
@@ -96,7 +98,7 @@ impl Mission {
             moves: scenario.map.moves,
             metric: scenario.knowledge.distance,
             board: Board::new(grid.width(), grid.height()),
-            tasks: Tasks::new(grid.len()),
+            tasks: Tasks::new(grid.width(), grid.height()),
             agents: Vec::with_capacity(agents_n),
             teams,
             now: 0,
@@ -107,7 +109,9 @@ impl Mission {
         };
         let cache = PathCache::new(&grid, world.moves, world.metric, agents_n);
         Mission {
-            rngs: (0..agents_n as u32).map(|a| rng::stream(seed, Stream::Agent(a))).collect(),
+            rngs: (0..agents_n as u32)
+                .map(|a| rng::stream(seed, Stream::Agent(a)))
+                .collect(),
             task_rng: rng::stream(seed, Stream::Tasks),
             free_cells: grid.free_count(),
             world,
@@ -127,7 +131,109 @@ impl Mission {
             wake_gatherers: false,
             area_series: Vec::new(),
             observed: Vec::new(),
+            checking: false,
         }
+    }
+
+    /// After every event, check the world's invariants and panic with the first violation.
+    /// For tests: it recomputes the frontier set each time.
+    pub fn set_checking(&mut self, on: bool) {
+        self.checking = on;
+    }
+
+    /// The invariants that hold between events: agents stand on free cells; the frontier set
+    /// is exactly the unknown cells with a known-free orthogonal neighbour (M2.3); every hold
+    /// belongs to an agent that has that job with that status, and no agent believes it
+    /// holds a locked job that another holds (M4.4); in the perpetual mode there are m tasks
+    /// (M3.4) unless the map has no room for them; steps in flight have arrivals scheduled.
+    pub fn check_invariants(&self) -> Result<(), String> {
+        let w = &self.world;
+        for a in &w.agents {
+            if !w.grid.is_free(a.pos) {
+                return Err(format!(
+                    "agent {} stands on an obstacle at {:?}",
+                    a.id,
+                    self.xy(a.pos)
+                ));
+            }
+            if a.in_flight.is_some() != self.sched.pending(&Key::Arrival(a.id)).is_some() {
+                return Err(format!(
+                    "agent {}: step in flight and scheduled arrival disagree",
+                    a.id
+                ));
+            }
+            if let Some(job) = a.job {
+                let holder = self.hold_of(job.target);
+                match holder {
+                    Some(h) if h.agent == a.id && h.status != job.status => {
+                        return Err(format!(
+                            "agent {}: job status {:?}, hold {:?}",
+                            a.id, job.status, h.status
+                        ))
+                    }
+                    Some(h) if h.agent != a.id && job.status == HoldStatus::Locked => {
+                        return Err(format!(
+                            "agent {} holds a locked job that agent {} holds",
+                            a.id, h.agent
+                        ))
+                    }
+                    _ => {}
+                }
+            }
+        }
+        let width = w.grid.width();
+        for c in 0..w.grid.len() as CellIndex {
+            let (x, y) = (c % width, c / width);
+            let free_neighbour = [
+                (y > 0).then(|| c - width),
+                (x > 0).then(|| c - 1),
+                (x + 1 < width).then(|| c + 1),
+                (y + 1 < w.grid.height()).then(|| c + width),
+            ]
+            .into_iter()
+            .flatten()
+            .any(|n| w.board.known(n) == Known::Free);
+            let should = w.board.known(c) == Known::Unknown && free_neighbour;
+            if should != w.board.is_frontier(c) {
+                return Err(format!("frontier set wrong at {:?}", self.xy(c)));
+            }
+            if let Some(h) = w.board.hold(c) {
+                let job = w.agents[h.agent as usize].job;
+                if job.is_none_or(|j| j.target != JobTarget::Frontier(c) || j.status != h.status) {
+                    return Err(format!(
+                        "hold at {:?} by agent {} who does not have that job",
+                        self.xy(c),
+                        h.agent
+                    ));
+                }
+            }
+        }
+        for t in w.tasks.all().iter().filter(|t| t.is_live()) {
+            if let Some(h) = t.hold {
+                let job = w.agents[h.agent as usize].job;
+                if job.is_none_or(|j| j.target != JobTarget::Task(t.id) || j.status != h.status) {
+                    return Err(format!(
+                        "task {} held by agent {} who does not have that job",
+                        t.id, h.agent
+                    ));
+                }
+            }
+        }
+        let room = w.grid.free_count() >= w.task_count as usize + w.agents.len();
+        if w.respawn && room && w.tasks.live() != w.task_count as usize {
+            return Err(format!(
+                "{} tasks in the perpetual mode, not {}",
+                w.tasks.live(),
+                w.task_count
+            ));
+        }
+        Ok(())
+    }
+
+    /// Turns the bit-parallel neighbourhood searches off or on. Results must not change; this
+    /// exists so that tests can check exactly that.
+    pub fn set_bit_parallel(&mut self, on: bool) {
+        self.cache.bit_parallel = on;
     }
 
     /// The mission's data (for inspection between or after runs).
@@ -149,7 +255,13 @@ impl Mission {
     /// Runs the mission to its end and returns its measures.
     pub fn run(&mut self, sink: &mut dyn Sink<Event>) -> RunOutcome {
         self.start(sink);
-        let checkpoints: Vec<Tick> = (0..=20).map(|k| self.horizon / 20 * k + (self.horizon % 20) * k / 20).collect();
+        if self.checking {
+            self.check_invariants()
+                .unwrap_or_else(|e| panic!("after time 0: {e}"));
+        }
+        let checkpoints: Vec<Tick> = (0..=20)
+            .map(|k| self.horizon / 20 * k + (self.horizon % 20) * k / 20)
+            .collect();
         let mut next_checkpoint = 0;
         let all_gathered = |m: &Mission| !m.world.respawn && m.tasks_gathered >= m.world.task_count;
         while !all_gathered(self) {
@@ -177,8 +289,16 @@ impl Mission {
                     self.wake_round(sink, None);
                 }
             }
+            if self.checking {
+                self.check_invariants()
+                    .unwrap_or_else(|e| panic!("after event {} at tick {at}: {e}", self.events));
+            }
         }
-        let end = if all_gathered(self) { self.world.now } else { self.horizon };
+        let end = if all_gathered(self) {
+            self.world.now
+        } else {
+            self.horizon
+        };
         while self.area_series.len() < checkpoints.len() {
             self.area_series.push(self.area());
         }
@@ -219,7 +339,14 @@ impl Mission {
             }
         }
         for a in &self.world.agents {
-            sink.record(0, &Event::Place { agent: a.id, team: a.role, cell: Xy::of(&grid, a.pos) });
+            sink.record(
+                0,
+                &Event::Place {
+                    agent: a.id,
+                    team: a.role,
+                    cell: Xy::of(&grid, a.pos),
+                },
+            );
         }
         // M3.1: m tasks on distinct free cells that are no agent's start cell.
         let mut candidates: Vec<CellIndex> = (0..grid.len() as CellIndex)
@@ -231,7 +358,13 @@ impl Mission {
             candidates.swap(i, j);
             let cell = candidates[i];
             let id = self.world.tasks.place(cell, 0);
-            sink.record(0, &Event::Task { task: id, cell: Xy::of(&grid, cell) });
+            sink.record(
+                0,
+                &Event::Task {
+                    task: id,
+                    cell: Xy::of(&grid, cell),
+                },
+            );
         }
         let ids: Vec<AgentId> = self.world.agents.iter().map(|a| a.id).collect();
         for &a in &ids {
@@ -253,11 +386,20 @@ impl Mission {
     fn arrival(&mut self, a: AgentId, sink: &mut dyn Sink<Event>) {
         let now = self.world.now;
         let agent = &mut self.world.agents[a as usize];
-        let step = agent.in_flight.take().expect("an arrival has a step in flight");
+        let step = agent
+            .in_flight
+            .take()
+            .expect("an arrival has a step in flight");
         agent.pos = step.to;
         agent.distance += step.length();
         agent.steps += 1;
-        sink.record(now, &Event::Arrive { agent: a, cell: self.xy(step.to) });
+        sink.record(
+            now,
+            &Event::Arrive {
+                agent: a,
+                cell: self.xy(step.to),
+            },
+        );
         if self.world.team_of(a).sensor.is_some() {
             self.sense(a, sink);
         }
@@ -279,7 +421,13 @@ impl Mission {
         if holder.is_none_or(|h| h.agent != a) {
             self.world.agents[a as usize].job = None;
             self.cache.drop_plan(a);
-            sink.record(now, &Event::Lost { agent: a, job: job_ref });
+            sink.record(
+                now,
+                &Event::Lost {
+                    agent: a,
+                    job: job_ref,
+                },
+            );
             return;
         }
         match job.target {
@@ -288,7 +436,13 @@ impl Mission {
                     self.world.board.set_hold(f, None);
                     self.world.agents[a as usize].job = None;
                     self.cache.drop_plan(a);
-                    sink.record(now, &Event::Done { agent: a, job: job_ref });
+                    sink.record(
+                        now,
+                        &Event::Done {
+                            agent: a,
+                            job: job_ref,
+                        },
+                    );
                     return;
                 }
             }
@@ -303,11 +457,23 @@ impl Mission {
             let rc = self.world.team_of(a).spec.margins.certain;
             let d = self.job_distance(a, job, rc);
             if length_le(d, rc) {
-                self.set_hold(job.target, Some(Hold { agent: a, status: HoldStatus::Locked }));
+                self.set_hold(
+                    job.target,
+                    Some(Hold {
+                        agent: a,
+                        status: HoldStatus::Locked,
+                    }),
+                );
                 if let Some(j) = self.world.agents[a as usize].job.as_mut() {
                     j.status = HoldStatus::Locked;
                 }
-                sink.record(now, &Event::Lock { agent: a, job: job_ref });
+                sink.record(
+                    now,
+                    &Event::Lock {
+                        agent: a,
+                        job: job_ref,
+                    },
+                );
             }
         }
     }
@@ -320,7 +486,8 @@ impl Mission {
             JobTarget::Frontier(_) => MapKind::Board,
             JobTarget::Task(_) => self.world.plan_map(a),
         };
-        self.cache.agent_distance(&maps, kind, a, pos, job.cell, limit)
+        self.cache
+            .agent_distance(&maps, kind, a, pos, job.cell, limit)
     }
 
     fn hold_of(&self, target: JobTarget) -> Option<Hold> {
@@ -363,7 +530,13 @@ impl Mission {
             h.tasks += shown.len() as u32;
         }
         self.tasks_detected += shown.len() as u32;
-        sink.record(now, &Event::Detect { hunter, tasks: shown });
+        sink.record(
+            now,
+            &Event::Detect {
+                hunter,
+                tasks: shown,
+            },
+        );
         self.wake_gatherers = true;
     }
 
@@ -372,7 +545,12 @@ impl Mission {
             return;
         }
         let change = self.world.board.set_known(cell, Known::Unknown);
-        sink.record(self.world.now, &Event::Decay { cell: self.xy(cell) });
+        sink.record(
+            self.world.now,
+            &Event::Decay {
+                cell: self.xy(cell),
+            },
+        );
         if change.new_frontiers > 0 {
             self.wake_hunters = true;
         }
@@ -416,7 +594,11 @@ impl Mission {
 
     /// A cell takes its true state and last-seen time `now` (M2.4), with a new decay (M3.5).
     fn observe_cell(&mut self, q: CellIndex, now: Tick) {
-        let truth = if self.world.grid.is_free(q) { Known::Free } else { Known::Obstacle };
+        let truth = if self.world.grid.is_free(q) {
+            Known::Free
+        } else {
+            Known::Obstacle
+        };
         self.world.board.touch(q, now);
         let change = self.world.board.set_known(q, truth);
         if change.new_frontiers > 0 {
@@ -453,12 +635,16 @@ impl Mission {
     fn respawn(&mut self, sink: &mut dyn Sink<Event>) {
         let grid = &self.world.grid;
         let occupied: BTreeSet<CellIndex> = self.world.agents.iter().map(|a| a.pos).collect();
-        let allowed = |c: CellIndex| grid.is_free(c) && self.world.tasks.at(c).is_none() && !occupied.contains(&c);
+        let allowed = |c: CellIndex| {
+            grid.is_free(c) && self.world.tasks.at(c).is_none() && !occupied.contains(&c)
+        };
         let unknown: Vec<CellIndex> = (0..grid.len() as CellIndex)
             .filter(|&c| allowed(c) && self.world.board.known(c) == Known::Unknown)
             .collect();
         let pool = if unknown.is_empty() {
-            (0..grid.len() as CellIndex).filter(|&c| allowed(c)).collect()
+            (0..grid.len() as CellIndex)
+                .filter(|&c| allowed(c))
+                .collect()
         } else {
             unknown
         };
@@ -467,7 +653,13 @@ impl Mission {
         }
         let cell = pool[self.task_rng.random_range(0..pool.len())];
         let id = self.world.tasks.place(cell, self.world.now);
-        sink.record(self.world.now, &Event::Spawn { task: id, cell: self.xy(cell) });
+        sink.record(
+            self.world.now,
+            &Event::Spawn {
+                task: id,
+                cell: self.xy(cell),
+            },
+        );
     }
 
     // ----- decisions and steps ---------------------------------------------------------------
@@ -481,7 +673,9 @@ impl Mission {
             let pos = self.world.agents[a as usize].pos;
             if let Some(t) = self.world.tasks.at(pos) {
                 let task = self.world.tasks.get(t);
-                let free = task.hold.is_none_or(|h| h.agent == a || h.status == HoldStatus::Pending);
+                let free = task
+                    .hold
+                    .is_none_or(|h| h.agent == a || h.status == HoldStatus::Pending);
                 if task.is_detected() && free {
                     self.gather(a, t, sink);
                 }
@@ -489,7 +683,13 @@ impl Mission {
         }
         let detail = sink.wants_detail();
         let (choice, candidates) = {
-            let mut ctx = DecisionCtx::new(&self.world, &mut self.cache, a, &mut self.rngs[a as usize], detail);
+            let mut ctx = DecisionCtx::new(
+                &self.world,
+                &mut self.cache,
+                a,
+                &mut self.rngs[a as usize],
+                detail,
+            );
             let choice = self.strategies[a as usize].choose(&mut ctx);
             (choice, ctx.take_candidates())
         };
@@ -505,7 +705,13 @@ impl Mission {
         }
     }
 
-    fn take_job(&mut self, a: AgentId, choice: Choice, candidates: Option<Vec<super::trace::Candidate>>, sink: &mut dyn Sink<Event>) {
+    fn take_job(
+        &mut self,
+        a: AgentId,
+        choice: Choice,
+        candidates: Option<Vec<super::trace::Candidate>>,
+        sink: &mut dyn Sink<Event>,
+    ) {
         let now = self.world.now;
         let status = match choice.margin {
             Margin::Cpm => HoldStatus::Locked,
@@ -519,7 +725,11 @@ impl Mission {
         let took_from = before.filter(|h| h.agent != a).map(|h| h.agent);
         self.set_hold(choice.job, Some(Hold { agent: a, status }));
         let agent = &mut self.world.agents[a as usize];
-        agent.job = Some(Job { target: choice.job, cell, status });
+        agent.job = Some(Job {
+            target: choice.job,
+            cell,
+            status,
+        });
         if let Some(since) = agent.idle_since.take() {
             agent.idle_ticks += now - since;
         }
@@ -542,29 +752,44 @@ impl Mission {
     /// M9.6); releases jobs without a path (M5.5).
     fn advance(&mut self, a: AgentId, sink: &mut dyn Sink<Event>) {
         let now = self.world.now;
-        // Each bump marks a new obstacle and each release drops a job, so this ends.
+        // Each bump marks a new obstacle, and a released job has no path and so is not
+        // selectable again (M9.10): this ends. The bound only guards against a bug.
+        let mut releases = 0;
         loop {
             let Some(job) = self.world.agents[a as usize].job else {
                 return;
             };
             let kind = self.world.plan_map(a);
             let pos = self.world.agents[a as usize].pos;
-            let moves = self.world.moves;
             let maps = self.world.maps();
             let field = self.cache.plan_field(&maps, kind, a, job.cell, pos);
             let step = match kind {
-                MapKind::Board => paths::next_step(&self.world.board, moves, field, pos),
-                MapKind::True => paths::next_step(self.world.grid.as_ref(), moves, field, pos),
+                MapKind::Board => paths::next_step(&self.world.board, field, pos),
+                MapKind::True => paths::next_step(self.world.grid.as_ref(), field, pos),
             };
             let Some(step) = step else {
                 // M5.5: no path (or, impossibly, already there): release and decide anew.
                 self.set_hold(job.target, None);
                 self.world.agents[a as usize].job = None;
                 self.cache.drop_plan(a);
-                sink.record(now, &Event::Release { agent: a, job: self.job_ref(job.target) });
+                sink.record(
+                    now,
+                    &Event::Release {
+                        agent: a,
+                        job: self.job_ref(job.target),
+                    },
+                );
                 match job.target {
                     JobTarget::Frontier(_) => self.wake_hunters = true,
                     JobTarget::Task(_) => self.wake_gatherers = true,
+                }
+                releases += 1;
+                if releases > 64 {
+                    debug_assert!(false, "agent {a} keeps choosing jobs without a path");
+                    let agent = &mut self.world.agents[a as usize];
+                    agent.idle_since.get_or_insert(now);
+                    sink.record(now, &Event::Idle { agent: a });
+                    return;
                 }
                 self.decide(a, sink);
                 continue;
@@ -574,7 +799,13 @@ impl Mission {
             for c in step_cells(&self.world.grid, pos, step.to, step.diagonal) {
                 if !self.world.grid.is_free(c) {
                     self.observe_cell(c, now);
-                    sink.record(now, &Event::Bump { agent: a, cell: self.xy(c) });
+                    sink.record(
+                        now,
+                        &Event::Bump {
+                            agent: a,
+                            cell: self.xy(c),
+                        },
+                    );
                     bumped = true;
                 }
             }
@@ -665,7 +896,9 @@ impl Mission {
             area_explored: self.area(),
             area_series: self.area_series.clone(),
             gather_delay: (!self.gather_delays.is_empty()).then(|| {
-                self.gather_delays.iter().sum::<Tick>() as f64 / self.gather_delays.len() as f64 / unit
+                self.gather_delays.iter().sum::<Tick>() as f64
+                    / self.gather_delays.len() as f64
+                    / unit
             }),
             idle_time,
             events: self.events,

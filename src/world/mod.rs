@@ -6,6 +6,7 @@
 //! leaves through a [`crate::kernel::Sink`] of [`trace::Event`]s.
 
 pub mod agents;
+pub mod bits;
 pub mod board;
 pub mod cache;
 pub mod decision;

@@ -9,6 +9,7 @@
 
 use std::cmp::Reverse;
 use std::collections::{BinaryHeap, VecDeque};
+use std::sync::Arc;
 
 use crate::model::{CellIndex, Grid, Moves};
 
@@ -21,7 +22,8 @@ pub const LENGTH_TOLERANCE: f64 = 1e-9;
 /// `a ≤ b`, with lengths within [`LENGTH_TOLERANCE`] counted as equal.
 #[inline]
 pub fn length_le(a: f64, b: f64) -> bool {
-    a <= b || (a - b) <= LENGTH_TOLERANCE * a.abs().max(b.abs())
+    // An infinite length is "no path": only ever ≤ another infinity.
+    a <= b || (a.is_finite() && (a - b) <= LENGTH_TOLERANCE * a.abs().max(b.abs()))
 }
 
 /// Whether two lengths are equal within [`LENGTH_TOLERANCE`].
@@ -71,58 +73,122 @@ impl Step {
     }
 }
 
-/// The allowed steps out of `cell`, in increasing index of the cell entered (the order M9.5's
-/// "smallest cell index" tie-break reads them in). Returns how many were written.
-#[inline]
-pub fn steps<M: PassMap + ?Sized>(map: &M, moves: Moves, cell: CellIndex, out: &mut [Step; 8]) -> usize {
-    let w = map.width() as i64;
-    let h = map.height() as i64;
-    let x = (cell as i64) % w;
-    let y = (cell as i64) / w;
-    let at = |dx: i64, dy: i64| -> Option<CellIndex> {
-        let (nx, ny) = (x + dx, y + dy);
-        (nx >= 0 && ny >= 0 && nx < w && ny < h).then(|| (ny * w + nx) as CellIndex)
-    };
-    let open = |dx: i64, dy: i64| at(dx, dy).filter(|&c| map.passable(c));
-    let mut n = 0;
-    let mut push = |to: CellIndex, diagonal: bool| {
-        out[n] = Step { to, diagonal };
-        n += 1;
-    };
-    match moves {
-        Moves::Four => {
-            for (dx, dy) in [(0, -1), (-1, 0), (1, 0), (0, 1)] {
-                if let Some(c) = open(dx, dy) {
-                    push(c, false);
+/// The static neighbourhood structure of a grid size and move model: each cell's on-grid
+/// neighbours, precomputed once so that searches spend their time on passability only.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Topology {
+    width: u32,
+    height: u32,
+    moves: Moves,
+    /// `k` entries per cell (4 or 8), `NONE` off the grid, in increasing cell index.
+    neighbours: Vec<CellIndex>,
+    k: usize,
+}
+
+const NONE: CellIndex = CellIndex::MAX;
+
+impl Topology {
+    pub fn new(width: u32, height: u32, moves: Moves) -> Topology {
+        let offsets: &[(i64, i64)] = match moves {
+            Moves::Four => &[(0, -1), (-1, 0), (1, 0), (0, 1)],
+            Moves::Eight => &[
+                (-1, -1),
+                (0, -1),
+                (1, -1),
+                (-1, 0),
+                (1, 0),
+                (-1, 1),
+                (0, 1),
+                (1, 1),
+            ],
+        };
+        let (w, h) = (width as i64, height as i64);
+        let mut neighbours = Vec::with_capacity(width as usize * height as usize * offsets.len());
+        for y in 0..h {
+            for x in 0..w {
+                for &(dx, dy) in offsets {
+                    let (nx, ny) = (x + dx, y + dy);
+                    neighbours.push(if nx >= 0 && ny >= 0 && nx < w && ny < h {
+                        (ny * w + nx) as CellIndex
+                    } else {
+                        NONE
+                    });
                 }
             }
         }
-        Moves::Eight => {
-            let up = open(0, -1).is_some();
-            let down = open(0, 1).is_some();
-            let left = open(-1, 0).is_some();
-            let right = open(1, 0).is_some();
-            let order: [(i64, i64, bool); 8] = [
-                (-1, -1, up && left),
-                (0, -1, true),
-                (1, -1, up && right),
-                (-1, 0, true),
-                (1, 0, true),
-                (-1, 1, down && left),
-                (0, 1, true),
-                (1, 1, down && right),
-            ];
-            for (dx, dy, corners_free) in order {
-                if !corners_free {
-                    continue;
-                }
-                if let Some(c) = open(dx, dy) {
-                    push(c, dx != 0 && dy != 0);
-                }
-            }
+        Topology {
+            width,
+            height,
+            moves,
+            neighbours,
+            k: offsets.len(),
         }
     }
-    n
+
+    pub fn of(map: &(impl PassMap + ?Sized), moves: Moves) -> Topology {
+        Topology::new(map.width(), map.height(), moves)
+    }
+
+    pub fn moves(&self) -> Moves {
+        self.moves
+    }
+
+    pub fn cells(&self) -> usize {
+        self.width as usize * self.height as usize
+    }
+
+    /// The allowed steps out of `cell` on `map`, in increasing index of the cell entered (the
+    /// order M9.5's "smallest cell index" tie-break reads them in). Returns how many.
+    #[inline]
+    pub fn steps<M: PassMap + ?Sized>(
+        &self,
+        map: &M,
+        cell: CellIndex,
+        out: &mut [Step; 8],
+    ) -> usize {
+        let row = &self.neighbours[cell as usize * self.k..(cell as usize + 1) * self.k];
+        let open = |c: CellIndex| c != NONE && map.passable(c);
+        let mut n = 0;
+        if self.k == 4 {
+            for &c in row {
+                if open(c) {
+                    out[n] = Step {
+                        to: c,
+                        diagonal: false,
+                    };
+                    n += 1;
+                }
+            }
+        } else {
+            let (up, left, right, down) = (open(row[1]), open(row[3]), open(row[4]), open(row[6]));
+            let allowed = [
+                up && left,
+                up,
+                up && right,
+                left,
+                right,
+                down && left,
+                down,
+                down && right,
+            ];
+            for i in 0..8 {
+                let diagonal = matches!(i, 0 | 2 | 5 | 7);
+                let ok = if diagonal {
+                    allowed[i] && open(row[i])
+                } else {
+                    allowed[i]
+                };
+                if ok {
+                    out[n] = Step {
+                        to: row[i],
+                        diagonal,
+                    };
+                    n += 1;
+                }
+            }
+        }
+        n
+    }
 }
 
 /// Reusable state of one bounded shortest-path search over a grid of a fixed size.
@@ -132,6 +198,7 @@ pub fn steps<M: PassMap + ?Sized>(map: &M, moves: Moves, cell: CellIndex, out: &
 /// (non-decreasing length).
 #[derive(Debug, Clone)]
 pub struct Search {
+    topology: Arc<Topology>,
     /// Octile step counts (straight, diagonal) of the best path found.
     counts: Vec<(u32, u32)>,
     stamp: Vec<u32>,
@@ -159,9 +226,11 @@ fn octile(counts: (u32, u32)) -> f64 {
 }
 
 impl Search {
-    /// A search for grids of `cells` cells.
-    pub fn new(cells: usize) -> Search {
+    /// A search over grids of the topology's size and move model.
+    pub fn new(topology: &Arc<Topology>) -> Search {
+        let cells = topology.cells();
         Search {
+            topology: Arc::clone(topology),
             counts: vec![(0, 0); cells],
             stamp: vec![0; cells],
             settled_stamp: vec![0; cells],
@@ -198,7 +267,6 @@ impl Search {
     pub fn run<M: PassMap + ?Sized>(
         &mut self,
         map: &M,
-        moves: Moves,
         source: CellIndex,
         limit: f64,
         stop_at: Option<CellIndex>,
@@ -210,8 +278,12 @@ impl Search {
         let e = self.epoch;
         self.stamp[source as usize] = e;
         self.counts[source as usize] = (0, 0);
-        let mut buf = [Step { to: 0, diagonal: false }; 8];
-        match moves {
+        let mut buf = [Step {
+            to: 0,
+            diagonal: false,
+        }; 8];
+        let topology = Arc::clone(&self.topology);
+        match topology.moves() {
             Moves::Four => {
                 self.fifo.clear();
                 self.fifo.push_back(source);
@@ -225,7 +297,7 @@ impl Search {
                     if !length_le(d as f64 + 1.0, limit) {
                         continue;
                     }
-                    let n = steps(map, moves, c, &mut buf);
+                    let n = topology.steps(map, c, &mut buf);
                     for s in &buf[..n] {
                         let t = s.to as usize;
                         if self.stamp[t] != e {
@@ -249,7 +321,7 @@ impl Search {
                         break;
                     }
                     let base = self.counts[c as usize];
-                    let n = steps(map, moves, c, &mut buf);
+                    let n = topology.steps(map, c, &mut buf);
                     for s in &buf[..n] {
                         let t = s.to as usize;
                         if self.settled_stamp[t] == e {
@@ -278,7 +350,8 @@ impl Search {
     /// The length from the last run's source to `cell`, if it was settled within the limit.
     #[inline]
     pub fn distance(&self, cell: CellIndex) -> Option<f64> {
-        (self.settled_stamp[cell as usize] == self.epoch).then(|| octile(self.counts[cell as usize]))
+        (self.settled_stamp[cell as usize] == self.epoch)
+            .then(|| octile(self.counts[cell as usize]))
     }
 
     /// The length to `cell`, or infinity.
@@ -296,13 +369,16 @@ impl Search {
 /// The next step from `from` along a shortest path to the source of `field` (a search run from
 /// the goal): the allowed step whose cell is on a shortest path, smallest cell index first
 /// (MODEL M9.5). `None` if `from` was not reached or is the goal itself.
-pub fn next_step<M: PassMap + ?Sized>(map: &M, moves: Moves, field: &Search, from: CellIndex) -> Option<Step> {
+pub fn next_step<M: PassMap + ?Sized>(map: &M, field: &Search, from: CellIndex) -> Option<Step> {
     let here = field.distance(from)?;
     if here == 0.0 {
         return None;
     }
-    let mut buf = [Step { to: 0, diagonal: false }; 8];
-    let n = steps(map, moves, from, &mut buf);
+    let mut buf = [Step {
+        to: 0,
+        diagonal: false,
+    }; 8];
+    let n = field.topology.steps(map, from, &mut buf);
     buf[..n].iter().copied().find(|s| {
         field
             .distance(s.to)
@@ -311,9 +387,14 @@ pub fn next_step<M: PassMap + ?Sized>(map: &M, moves: Moves, field: &Search, fro
 }
 
 /// The shortest path length between two cells, `None` without a path.
-pub fn distance<M: PassMap + ?Sized>(map: &M, moves: Moves, a: CellIndex, b: CellIndex) -> Option<f64> {
-    let mut s = Search::new(map.width() as usize * map.height() as usize);
-    s.run(map, moves, a, f64::INFINITY, Some(b));
+pub fn distance<M: PassMap + ?Sized>(
+    map: &M,
+    moves: Moves,
+    a: CellIndex,
+    b: CellIndex,
+) -> Option<f64> {
+    let mut s = Search::new(&Arc::new(Topology::of(map, moves)));
+    s.run(map, a, f64::INFINITY, Some(b));
     s.distance(b)
 }
 
@@ -324,7 +405,11 @@ pub fn regions<M: PassMap + ?Sized>(map: &M, moves: Moves) -> (Vec<u32>, Vec<usi
     let mut label = vec![u32::MAX; cells];
     let mut sizes = Vec::new();
     let mut stack = Vec::new();
-    let mut buf = [Step { to: 0, diagonal: false }; 8];
+    let mut buf = [Step {
+        to: 0,
+        diagonal: false,
+    }; 8];
+    let topology = Topology::of(map, moves);
     for start in 0..cells as CellIndex {
         if label[start as usize] != u32::MAX || !map.passable(start) {
             continue;
@@ -335,7 +420,7 @@ pub fn regions<M: PassMap + ?Sized>(map: &M, moves: Moves) -> (Vec<u32>, Vec<usi
         stack.push(start);
         while let Some(c) = stack.pop() {
             size += 1;
-            let n = steps(map, moves, c, &mut buf);
+            let n = topology.steps(map, c, &mut buf);
             for s in &buf[..n] {
                 if label[s.to as usize] == u32::MAX {
                     label[s.to as usize] = id;
@@ -356,7 +441,10 @@ mod tests {
     fn grid(rows: &[&str]) -> Grid {
         let h = rows.len() as u32;
         let w = rows[0].len() as u32;
-        let cells = rows.iter().flat_map(|r| r.chars().map(|c| c == '.')).collect();
+        let cells = rows
+            .iter()
+            .flat_map(|r| r.chars().map(|c| c == '.'))
+            .collect();
         Grid::from_cells(w, h, cells).unwrap()
     }
 
@@ -365,10 +453,25 @@ mod tests {
     }
 
     #[test]
+    fn no_path_is_never_within_a_limit() {
+        assert!(!length_le(f64::INFINITY, 10.0));
+        assert!(length_le(f64::INFINITY, f64::INFINITY));
+        assert!(length_le(10.0 + 1e-12, 10.0), "equal within the tolerance");
+        assert!(!length_le(10.001, 10.0));
+        assert!(length_eq(3.0 * SQRT2, SQRT2 + SQRT2 + SQRT2));
+    }
+
+    #[test]
     fn four_connected_lengths_go_around_walls() {
         let g = grid(&["....", ".@@.", "...."]);
-        assert_eq!(distance(&g, Moves::Four, idx(&g, 0, 1), idx(&g, 3, 1)), Some(5.0));
-        assert_eq!(distance(&g, Moves::Four, idx(&g, 0, 0), idx(&g, 3, 2)), Some(5.0));
+        assert_eq!(
+            distance(&g, Moves::Four, idx(&g, 0, 1), idx(&g, 3, 1)),
+            Some(5.0)
+        );
+        assert_eq!(
+            distance(&g, Moves::Four, idx(&g, 0, 0), idx(&g, 3, 2)),
+            Some(5.0)
+        );
     }
 
     #[test]
@@ -379,13 +482,19 @@ mod tests {
         // A diagonal past an obstacle corner is forbidden (M1.3): (0,0) -> (1,1) with (1,0)
         // blocked must go around: down then right, length 2.
         let g = grid(&[".@", ".."]);
-        assert_eq!(distance(&g, Moves::Eight, idx(&g, 0, 0), idx(&g, 1, 1)), Some(2.0));
+        assert_eq!(
+            distance(&g, Moves::Eight, idx(&g, 0, 0), idx(&g, 1, 1)),
+            Some(2.0)
+        );
     }
 
     #[test]
     fn no_path_is_none_and_regions_count_components() {
         let g = grid(&[".@.", ".@.", ".@."]);
-        assert_eq!(distance(&g, Moves::Four, idx(&g, 0, 0), idx(&g, 2, 0)), None);
+        assert_eq!(
+            distance(&g, Moves::Four, idx(&g, 0, 0), idx(&g, 2, 0)),
+            None
+        );
         let (labels, sizes) = regions(&g, Moves::Eight);
         assert_eq!(sizes, vec![3, 3]);
         assert_eq!(labels[idx(&g, 1, 1) as usize], u32::MAX);
@@ -396,8 +505,8 @@ mod tests {
     #[test]
     fn bounded_search_stops_at_the_limit() {
         let g = grid(&["......"]);
-        let mut s = Search::new(g.len());
-        s.run(&g, Moves::Four, 0, 3.0, None);
+        let mut s = Search::new(&Arc::new(Topology::of(&g, Moves::Four)));
+        s.run(&g, 0, 3.0, None);
         assert_eq!(s.reached().len(), 4);
         assert_eq!(s.distance(3), Some(3.0));
         assert_eq!(s.distance(4), None);
@@ -408,10 +517,10 @@ mod tests {
         // From (0,0) to (1,1) on an open 4-connected grid both (1,0) [index 1] and (0,1)
         // [index 3] are on shortest paths: M9.5 takes index 1.
         let g = grid(&["...", "...", "..."]);
-        let mut field = Search::new(g.len());
-        field.run(&g, Moves::Four, idx(&g, 1, 1), f64::INFINITY, None);
-        let s = next_step(&g, Moves::Four, &field, idx(&g, 0, 0)).unwrap();
+        let mut field = Search::new(&Arc::new(Topology::of(&g, Moves::Four)));
+        field.run(&g, idx(&g, 1, 1), f64::INFINITY, None);
+        let s = next_step(&g, &field, idx(&g, 0, 0)).unwrap();
         assert_eq!(s.to, 1);
-        assert!(next_step(&g, Moves::Four, &field, idx(&g, 1, 1)).is_none());
+        assert!(next_step(&g, &field, idx(&g, 1, 1)).is_none());
     }
 }

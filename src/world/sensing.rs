@@ -115,7 +115,11 @@ mod tests {
     #[test]
     fn radius_three_disc_has_29_cells() {
         assert_eq!(Sensor::new(3.0).disc_size(), 29);
-        assert_eq!(Sensor::new(0.0).disc_size(), 1, "radius 0 sees its own cell");
+        assert_eq!(
+            Sensor::new(0.0).disc_size(),
+            1,
+            "radius 0 sees its own cell"
+        );
         assert_eq!(Sensor::new(1.0).disc_size(), 5);
         assert_eq!(Sensor::new(1.5).disc_size(), 9);
     }

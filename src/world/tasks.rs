@@ -4,6 +4,7 @@
 use crate::kernel::Tick;
 use crate::model::CellIndex;
 
+use super::bits::BitRows;
 use super::board::Hold;
 
 /// Tasks are numbered in order of placement, from 0.
@@ -44,15 +45,19 @@ pub struct Tasks {
     at_cell: Vec<u32>,
     /// Detected, not yet gathered tasks, in increasing id.
     detected: Vec<TaskId>,
+    /// The cells of `detected`, as bits.
+    detected_bits: BitRows,
     live: usize,
 }
 
 impl Tasks {
-    pub fn new(cells: usize) -> Tasks {
+    pub fn new(width: u32, height: u32) -> Tasks {
+        let cells = width as usize * height as usize;
         Tasks {
             all: Vec::new(),
             at_cell: vec![NO_TASK; cells],
             detected: Vec::new(),
+            detected_bits: BitRows::new(width, height, false),
             live: 0,
         }
     }
@@ -97,6 +102,7 @@ impl Tasks {
         let t = &mut self.all[id as usize];
         debug_assert!(t.detected_at.is_none() && t.is_live());
         t.detected_at = Some(now);
+        self.detected_bits.set(t.cell, true);
         let pos = self.detected.partition_point(|&d| d < id);
         self.detected.insert(pos, id);
     }
@@ -108,6 +114,7 @@ impl Tasks {
         t.detected_at = None;
         t.seen_by = None;
         t.hold = None;
+        self.detected_bits.set(t.cell, false);
         self.detected.retain(|&d| d != id);
     }
 
@@ -118,6 +125,7 @@ impl Tasks {
         t.gathered_at = Some(now);
         t.hold = None;
         self.at_cell[t.cell as usize] = NO_TASK;
+        self.detected_bits.set(t.cell, false);
         self.detected.retain(|&d| d != id);
         self.live -= 1;
     }
@@ -126,6 +134,11 @@ impl Tasks {
     #[inline]
     pub fn detected(&self) -> &[TaskId] {
         &self.detected
+    }
+
+    /// The cells of the detected tasks, as bits.
+    pub fn detected_bits(&self) -> &BitRows {
+        &self.detected_bits
     }
 
     /// Number of tasks in the world now.

@@ -1,0 +1,37 @@
+//! Running a scenario's missions: one per run, in parallel, results in run order.
+//!
+//! Each run is independent and seeded from `(scenario seed, run)` alone (MODEL M7.1), and
+//! results are collected by run index, so the outcome is the same whatever the number of
+//! threads (M7.2).
+
+use rayon::prelude::*;
+
+use crate::kernel::{NullSink, Sink};
+use crate::model::Scenario;
+use crate::strategy;
+use crate::world::trace::Event;
+use crate::world::{run_mission, RunOutcome};
+
+/// Runs run `run` of a scenario with its own strategies, reporting events to `sink`.
+pub fn run_one(
+    scenario: &Scenario,
+    run: u32,
+    sink: &mut dyn Sink<Event>,
+) -> Result<RunOutcome, String> {
+    let strategies = strategy::for_agents(scenario)?;
+    Ok(run_mission(scenario, run, strategies, sink))
+}
+
+/// Runs runs `0 .. runs` on `jobs` threads (0: one per core) and returns them in run order.
+pub fn run_all(scenario: &Scenario, runs: u32, jobs: usize) -> Result<Vec<RunOutcome>, String> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .build()
+        .map_err(|e| format!("cannot start {jobs} worker threads: {e}"))?;
+    pool.install(|| {
+        (0..runs)
+            .into_par_iter()
+            .map(|run| run_one(scenario, run, &mut NullSink))
+            .collect()
+    })
+}
