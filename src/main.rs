@@ -4,18 +4,25 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand};
+use clap::{Args, Parser, Subcommand};
 use hgsim::app::{self, Exit, Io};
 
 #[derive(Parser)]
-#[command(
-    name = "hgsim",
-    version,
-    about = "Simulate hunter-and-gatherer multirobot missions"
-)]
+#[command(name = "hgsim", version, about = "Simulate hunter-and-gatherer multirobot missions")]
 struct Cli {
     #[command(subcommand)]
     command: Command,
+}
+
+/// Settings that change the scenario for this invocation only.
+#[derive(Args, Clone)]
+struct ScenarioFlags {
+    /// Override the scenario's seed.
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Override a setting, e.g. `--set gatherers.coordination=0.6` (repeatable).
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    sets: Vec<String>,
 }
 
 #[derive(Subcommand)]
@@ -29,6 +36,50 @@ enum Command {
         #[arg(long)]
         explain: bool,
     },
+    /// Run a scenario's missions and report their measures (LANGUAGE L4.1).
+    Run {
+        /// A scenario file (`.hgs`).
+        file: PathBuf,
+        /// Override the number of runs.
+        #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+        runs: Option<u32>,
+        #[command(flatten)]
+        scenario: ScenarioFlags,
+        /// Report format.
+        #[arg(long, default_value = "text", value_parser = ["text", "json", "ron", "csv"])]
+        format: String,
+        /// Write the report to this file (whole or not at all) instead of standard output.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Write the event trace of one run to this file, as RON (LANGUAGE L4.3).
+        #[arg(long)]
+        trace: Option<PathBuf>,
+        /// Which run `--trace` records (from 0).
+        #[arg(long, default_value_t = 0, requires = "trace")]
+        run: u32,
+        /// Worker threads (0: one per core).
+        #[arg(long, default_value_t = 0)]
+        jobs: usize,
+    },
+    /// Record a run's trace, check it against a golden trace, or print its fingerprint.
+    Trace {
+        /// A scenario file (`.hgs`).
+        file: PathBuf,
+        /// Which run (from 0).
+        #[arg(long, default_value_t = 0)]
+        run: u32,
+        #[command(flatten)]
+        scenario: ScenarioFlags,
+        /// Write the trace to this file.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Compare the trace with this golden trace; exit 1 at the first difference.
+        #[arg(long)]
+        check: Option<PathBuf>,
+        /// Print a short hash of the whole trace.
+        #[arg(long)]
+        fingerprint: bool,
+    },
     /// Print facts about a map: size, free cells, connected regions, a distance.
     Map {
         /// A MovingAI `.map` file or a `.hgs` scenario.
@@ -37,9 +88,17 @@ enum Command {
         #[arg(long, value_parser = ["4", "8"])]
         moves: Option<String>,
         /// Shortest path length between two cells, written `X,Y X,Y`.
-        #[arg(long, num_args = 2, value_names = ["X,Y", "X,Y"])]
+        #[arg(long, num_args = 2, value_names = ["X,Y", "X,Y"], allow_hyphen_values = true)]
         distance: Option<Vec<String>>,
     },
+}
+
+fn overrides(flags: ScenarioFlags, runs: Option<u32>) -> app::load::Overrides {
+    app::load::Overrides {
+        seed: flags.seed,
+        runs,
+        sets: flags.sets,
+    }
 }
 
 fn main() -> ExitCode {
@@ -55,6 +114,63 @@ fn main() -> ExitCode {
     let exit = match cli.command {
         Command::Check { files, explain } => {
             app::check::execute(&app::check::CheckOptions { files, explain }, &mut io)
+        }
+        Command::Run {
+            file,
+            runs,
+            scenario,
+            format,
+            out,
+            trace,
+            run,
+            jobs,
+        } => app::run::execute(
+            &app::run::RunOptions {
+                file,
+                overrides: overrides(scenario, runs),
+                format: format.parse().expect("clap checked the format"),
+                out,
+                trace,
+                trace_run: run,
+                jobs,
+            },
+            &mut io,
+        ),
+        Command::Trace {
+            file,
+            run,
+            scenario,
+            out,
+            check,
+            fingerprint,
+        } => {
+            let mut actions = Vec::new();
+            if let Some(p) = out {
+                actions.push(app::trace::TraceAction::Record(p));
+            }
+            if let Some(p) = check {
+                actions.push(app::trace::TraceAction::Check(p));
+            }
+            if fingerprint {
+                actions.push(app::trace::TraceAction::Fingerprint);
+            }
+            if actions.is_empty() {
+                let _ = std::io::Write::write_all(
+                    io.stderr,
+                    b"error: say what to do with the trace: --out FILE, --check GOLDEN or --fingerprint\n",
+                );
+                Exit::Invalid
+            } else {
+                app::trace::execute(
+                    &app::trace::TraceOptions {
+                        file,
+                        overrides: overrides(scenario, None),
+                        run,
+                        actions,
+                    },
+                    &mut io,
+                )
+            }
         }
         Command::Map {
             file,

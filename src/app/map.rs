@@ -1,17 +1,115 @@
-//! `hgsim map` (LANGUAGE L4.6). To be written with the path module.
+//! `hgsim map` (LANGUAGE L4.6): facts about a map — size, free cells, connected regions —
+//! and the shortest path length between two cells, printed last on its line.
 
+use std::io::Write;
 use std::path::PathBuf;
 
+use crate::diagnostic::SourceFile;
+use crate::lang::movingai;
+use crate::model::{Grid, Moves, Point};
+use crate::world::paths;
+
+use super::load::{self, Overrides};
 use super::{Exit, Io};
 
 pub struct MapOptions {
     pub file: PathBuf,
+    /// `4` or `8`; default the scenario's moves, or 8 for a MovingAI map (its own model).
     pub moves: Option<String>,
+    /// Two cells written `X,Y`.
     pub distance: Option<Vec<String>>,
 }
 
-pub fn execute(_options: &MapOptions, io: &mut Io) -> Exit {
-    let _ = writeln!(io.stderr, "hgsim map: not built yet");
-    Exit::Failed
+fn parse_cell(text: &str) -> Result<Point, String> {
+    let parts: Vec<&str> = text.trim().trim_start_matches('(').trim_end_matches(')').split(',').collect();
+    if let [x, y] = parts.as_slice() {
+        if let (Ok(x), Ok(y)) = (x.trim().parse::<i64>(), y.trim().parse::<i64>()) {
+            return Ok(Point::new(x, y));
+        }
+    }
+    Err(format!("`{text}` is not a cell: write it as X,Y, e.g. 3,4"))
 }
-use std::io::Write;
+
+pub fn execute(options: &MapOptions, io: &mut Io) -> Exit {
+    let is_movingai = options.file.extension().is_some_and(|e| e == "map");
+    let (grid, scenario_moves): (Grid, Moves) = if is_movingai {
+        let bytes = match std::fs::read(&options.file) {
+            Ok(b) => b,
+            Err(e) => {
+                let _ = writeln!(io.stderr, "error: cannot read {}: {e}", options.file.display());
+                return Exit::Failed;
+            }
+        };
+        let source = SourceFile::new(options.file.display().to_string(), String::from_utf8_lossy(&bytes).into_owned());
+        match movingai::parse(&source) {
+            Ok(g) => (g, Moves::Eight),
+            Err(diags) => {
+                load::print_diagnostics(io, &diags);
+                return Exit::Invalid;
+            }
+        }
+    } else {
+        match load::scenario(&options.file, &Overrides::default(), io) {
+            Ok(s) => ((*s.grid).clone(), s.map.moves),
+            Err(exit) => return exit,
+        }
+    };
+    let moves = match options.moves.as_deref() {
+        None => scenario_moves,
+        Some("4") => Moves::Four,
+        Some("8") => Moves::Eight,
+        Some(other) => {
+            let _ = writeln!(io.stderr, "error: --moves {other}: use 4 or 8");
+            return Exit::Invalid;
+        }
+    };
+    let (_, regions) = paths::regions(&grid, moves);
+    let largest = regions.iter().copied().max().unwrap_or(0);
+    let out = &mut io.stdout;
+    let _ = writeln!(out, "map: {}", options.file.display());
+    let _ = writeln!(out, "size: {} x {} ({} cells)", grid.width(), grid.height(), grid.len());
+    let _ = writeln!(out, "free cells: {}", grid.free_count());
+    let _ = writeln!(out, "obstacle cells: {}", grid.obstacle_count());
+    let _ = writeln!(
+        out,
+        "connected regions ({}-connected): {} (largest {} cells)",
+        moves.count(),
+        regions.len(),
+        largest
+    );
+    if let Some(cells) = &options.distance {
+        let mut points = Vec::new();
+        for c in cells {
+            match parse_cell(c) {
+                Ok(p) => points.push(p),
+                Err(e) => {
+                    let _ = writeln!(io.stderr, "error: --distance: {e}");
+                    return Exit::Invalid;
+                }
+            }
+        }
+        let mut indices = Vec::new();
+        for p in &points {
+            match grid.index(*p) {
+                Some(i) if grid.is_free(i) => indices.push(i),
+                Some(_) => {
+                    let _ = writeln!(io.stderr, "error: --distance: {p} is an obstacle");
+                    return Exit::Invalid;
+                }
+                None => {
+                    let _ = writeln!(
+                        io.stderr,
+                        "error: --distance: {p} is outside the {} x {} map",
+                        grid.width(),
+                        grid.height()
+                    );
+                    return Exit::Invalid;
+                }
+            }
+        }
+        let length = paths::distance(&grid, moves, indices[0], indices[1]);
+        let shown = length.map_or("none".to_string(), |d| format!("{d}"));
+        let _ = writeln!(io.stdout, "distance {} -> {}: {shown}", points[0], points[1]);
+    }
+    Exit::Ok
+}

@@ -6,7 +6,11 @@
 use std::io::Write;
 
 pub mod check;
+pub mod load;
 pub mod map;
+pub mod output;
+pub mod run;
+pub mod trace;
 
 /// Where a command writes.
 pub struct Io<'a> {
