@@ -145,6 +145,26 @@ impl Diagnostic {
         self
     }
 
+    /// Points the diagnostic at a location and keeps its label: for problems found where the
+    /// text was not known (model-level checks), located afterwards by the caller.
+    pub fn located(mut self, location: Location) -> Diagnostic {
+        self.location = Some(location);
+        self
+    }
+
+    /// Points the diagnostic at `location` unless it already has a location.
+    pub fn or_located(self, location: Option<Location>) -> Diagnostic {
+        match (&self.location, location) {
+            (None, Some(l)) => self.located(l),
+            _ => self,
+        }
+    }
+
+    pub fn with_label(mut self, label: impl Into<String>) -> Diagnostic {
+        self.label = label.into();
+        self
+    }
+
     pub fn with_help(mut self, help: impl Into<String>) -> Diagnostic {
         self.help = Some(help.into());
         self

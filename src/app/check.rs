@@ -1,16 +1,157 @@
-//! `hgsim check` (LANGUAGE L3.1). To be written by the language front end.
+//! `hgsim check FILE… [--explain]` (LANGUAGE L3.1): parses and validates scenario files.
+//!
+//! A valid file gets a one-line summary on standard output (and with `--explain` the scenario
+//! with every default filled in); an invalid one gets every diagnostic on standard error,
+//! then a count line. Warnings are shown for valid files too. All files are checked; the exit
+//! code is 1 if any is invalid.
 
 use std::path::PathBuf;
 
 use super::{Exit, Io};
+use crate::diagnostic::{render_all, RenderOptions};
+use crate::lang;
+use crate::model::{Role, Scenario};
 
 pub struct CheckOptions {
     pub files: Vec<PathBuf>,
     pub explain: bool,
 }
 
-pub fn execute(_options: &CheckOptions, io: &mut Io) -> Exit {
-    let _ = writeln!(io.stderr, "hgsim check: not built yet");
-    Exit::Failed
+pub fn execute(options: &CheckOptions, io: &mut Io) -> Exit {
+    let render = RenderOptions {
+        color: io.color,
+        ..RenderOptions::default()
+    };
+    let mut exit = Exit::Ok;
+    for path in &options.files {
+        let checked = lang::check_file(path);
+        let name = path.display();
+        if !checked.diagnostics.is_empty() {
+            let _ = write!(io.stderr, "{}", render_all(&checked.diagnostics, render));
+        }
+        match &checked.scenario {
+            Some(s) => {
+                let _ = writeln!(io.stdout, "{name}: ok: {}", summary(s));
+                if options.explain {
+                    let _ = write!(io.stdout, "{}", lang::explain(s));
+                }
+            }
+            None => {
+                exit = Exit::Invalid;
+                let _ = writeln!(
+                    io.stderr,
+                    "{name}: {}",
+                    counts(checked.error_count(), checked.warning_count())
+                );
+            }
+        }
+    }
+    exit
 }
-use std::io::Write;
+
+fn plural(n: u64, one: &str, many: &str) -> String {
+    format!("{n} {}", if n == 1 { one } else { many })
+}
+
+fn counts(errors: usize, warnings: usize) -> String {
+    let mut s = plural(errors as u64, "error", "errors");
+    if warnings > 0 {
+        s.push_str(&format!(
+            ", {}",
+            plural(warnings as u64, "warning", "warnings")
+        ));
+    }
+    s
+}
+
+/// One line: name, map, teams, tasks, runs, and the experiment's points or variants.
+pub fn summary(s: &Scenario) -> String {
+    let g = &s.grid;
+    let teams: Vec<String> = s
+        .teams()
+        .map(|t| match t.role {
+            Role::Hunters => plural(t.count as u64, "hunter", "hunters"),
+            Role::Gatherers => plural(t.count as u64, "gatherer", "gatherers"),
+            Role::Generalists => plural(t.count as u64, "generalist", "generalists"),
+        })
+        .collect();
+    let tasks = format!(
+        "{} ({})",
+        plural(s.tasks.count as u64, "task", "tasks"),
+        if s.tasks.respawn {
+            "respawn"
+        } else {
+            "no respawn"
+        }
+    );
+    let mut line = format!(
+        "scenario \"{}\", map {} × {} with {} free cells, {}, {}, {}",
+        s.name,
+        g.width(),
+        g.height(),
+        g.free_count(),
+        teams.join(" + "),
+        tasks,
+        plural(s.runs as u64, "run", "runs")
+    );
+    if let Some(e) = &s.experiment {
+        let runs = e.runs.map_or(String::new(), |r| {
+            format!(", {}", plural(r as u64, "run", "runs"))
+        });
+        if e.varies.is_empty() {
+            line.push_str(&format!(
+                "; experiment: {}, {}{runs}",
+                plural(e.variants.len() as u64, "variant", "variants"),
+                plural(e.tests.len() as u64, "test", "tests")
+            ));
+        } else {
+            let skipped = crate::model::sweep::skipped_points(s);
+            let skipped = if skipped > 0 {
+                format!(" ({skipped} skipped)")
+            } else {
+                String::new()
+            };
+            line.push_str(&format!(
+                "; experiment: {}{skipped}{runs}",
+                plural(e.point_count(), "point", "points")
+            ));
+        }
+    }
+    line
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(files: &[&str], explain: bool) -> (Exit, String, String) {
+        let mut out = Vec::new();
+        let mut err = Vec::new();
+        let exit = {
+            let mut io = Io {
+                stdout: &mut out,
+                stderr: &mut err,
+                color: false,
+            };
+            let options = CheckOptions {
+                files: files.iter().map(PathBuf::from).collect(),
+                explain,
+            };
+            execute(&options, &mut io)
+        };
+        (
+            exit,
+            String::from_utf8(out).unwrap(),
+            String::from_utf8(err).unwrap(),
+        )
+    }
+
+    #[test]
+    fn a_missing_file_is_invalid_with_a_message_naming_it() {
+        let (exit, out, err) = run(&["no/such/file.hgs"], false);
+        assert_eq!(exit, Exit::Invalid);
+        assert!(out.is_empty());
+        assert!(err.contains("cannot read `no/such/file.hgs`"), "{err}");
+        assert!(err.contains("no/such/file.hgs: 1 error"), "{err}");
+    }
+}

@@ -51,20 +51,32 @@ pub fn parse(source: &Arc<SourceFile>) -> Result<Grid, Vec<Diagnostic>> {
                 let vspan = Span::new(vstart, vstart + value.map_or(0, str::len));
                 match value.map(str::parse::<u64>) {
                     Some(Ok(n)) => {
-                        let slot = if key == "width" { &mut width } else { &mut height };
+                        let slot = if key == "width" {
+                            &mut width
+                        } else {
+                            &mut height
+                        };
                         *slot = Some((n, vspan));
                     }
                     _ => diags.push(
                         Diagnostic::error("map::header", format!("`{key}` needs a whole number"))
-                            .at(at(vspan.start, vspan.end.max(key_span.end)), "not a whole number")
+                            .at(
+                                at(vspan.start, vspan.end.max(key_span.end)),
+                                "not a whole number",
+                            )
                             .with_help(format!("write e.g. `{key} 32`")),
                     ),
                 }
             }
             _ => diags.push(
-                Diagnostic::error("map::header", format!("unknown MovingAI header line `{key}`"))
-                    .at(at(key_span.start, key_span.end), "not a header key")
-                    .with_help("a MovingAI map starts with `type octile`, `height H`, `width W` and `map`"),
+                Diagnostic::error(
+                    "map::header",
+                    format!("unknown MovingAI header line `{key}`"),
+                )
+                .at(at(key_span.start, key_span.end), "not a header key")
+                .with_help(
+                    "a MovingAI map starts with `type octile`, `height H`, `width W` and `map`",
+                ),
             ),
         }
     }
@@ -81,9 +93,12 @@ pub fn parse(source: &Arc<SourceFile>) -> Result<Grid, Vec<Diagnostic>> {
     let (Some((w, wspan)), Some((h, hspan))) = (width, height) else {
         let missing = if width.is_none() { "width" } else { "height" };
         diags.push(
-            Diagnostic::error("map::header", format!("the map header has no `{missing}` line"))
-                .at(at(map_span.start, map_span.end), "rows start here")
-                .with_help(format!("add `{missing} N` before `map`")),
+            Diagnostic::error(
+                "map::header",
+                format!("the map header has no `{missing}` line"),
+            )
+            .at(at(map_span.start, map_span.end), "rows start here")
+            .with_help(format!("add `{missing} N` before `map`")),
         );
         return Err(diags);
     };
@@ -122,7 +137,9 @@ pub fn parse(source: &Arc<SourceFile>) -> Result<Grid, Vec<Diagnostic>> {
                 diags.push(
                     Diagnostic::error("map::rows", format!("the map has more than its {h} rows"))
                         .at(at(span.start, span.start + row.len()), "an extra row")
-                        .with_help(format!("remove the extra rows or set `height` to the real number of rows")),
+                        .with_help(format!(
+                            "remove the extra rows or set `height` to the real number of rows"
+                        )),
                 );
                 break;
             }
@@ -133,7 +150,10 @@ pub fn parse(source: &Arc<SourceFile>) -> Result<Grid, Vec<Diagnostic>> {
             row_errors += 1;
             if row_errors <= 5 {
                 let (s, e) = if count > w as usize {
-                    let cut = row.char_indices().nth(w as usize).map_or(row.len(), |(i, _)| i);
+                    let cut = row
+                        .char_indices()
+                        .nth(w as usize)
+                        .map_or(row.len(), |(i, _)| i);
                     (span.start + cut, span.start + row.len())
                 } else {
                     (span.start + row.len(), span.start + row.len())
@@ -141,23 +161,41 @@ pub fn parse(source: &Arc<SourceFile>) -> Result<Grid, Vec<Diagnostic>> {
                 diags.push(
                     Diagnostic::error(
                         "map::rows",
-                        format!("row {} has {count} cells, but the map is {w} wide", rows + 1),
+                        format!(
+                            "row {} has {count} cells, but the map is {w} wide",
+                            rows + 1
+                        ),
                     )
-                    .at(at(s, e), if count > w as usize { "beyond the width" } else { "the row ends early" })
-                    .with_help(format!("every row must have exactly `width` = {w} characters")),
+                    .at(
+                        at(s, e),
+                        if count > w as usize {
+                            "beyond the width"
+                        } else {
+                            "the row ends early"
+                        },
+                    )
+                    .with_help(format!(
+                        "every row must have exactly `width` = {w} characters"
+                    )),
                 );
             }
         }
         free.extend(row.chars().take(w as usize).map(is_free_char));
-        free.extend(std::iter::repeat_n(false, (w as usize).saturating_sub(count)));
+        free.extend(std::iter::repeat_n(
+            false,
+            (w as usize).saturating_sub(count),
+        ));
         rows += 1;
         last_end = span.start + row.len();
     }
     if rows < h {
         diags.push(
-            Diagnostic::error("map::rows", format!("the map has {rows} rows, but its header says {h}"))
-                .at(at(last_end, last_end), "the rows end here")
-                .with_help("add the missing rows or set `height` to the real number of rows"),
+            Diagnostic::error(
+                "map::rows",
+                format!("the map has {rows} rows, but its header says {h}"),
+            )
+            .at(at(last_end, last_end), "the rows end here")
+            .with_help("add the missing rows or set `height` to the real number of rows"),
         );
     }
     if !diags.is_empty() {
@@ -225,7 +263,10 @@ mod tests {
 
     #[test]
     fn huge_header_is_a_diagnostic_not_an_allocation() {
-        let e = parse(&src("type octile\nheight 4000000000\nwidth 4000000000\nmap\n")).unwrap_err();
+        let e = parse(&src(
+            "type octile\nheight 4000000000\nwidth 4000000000\nmap\n",
+        ))
+        .unwrap_err();
         assert_eq!(e[0].code, "map::size");
     }
 

@@ -189,6 +189,9 @@ mod tests {
         assert_eq!(g.index(Point::new(2, 1)), Some(7));
         assert_eq!(g.point(7), Point::new(2, 1));
         assert_eq!(g.index(Point::new(5, 0)), None);
-        assert!(!g.is_free_at(Point::new(-1, 0)), "outside counts as obstacle (M1.2)");
+        assert!(
+            !g.is_free_at(Point::new(-1, 0)),
+            "outside counts as obstacle (M1.2)"
+        );
     }
 }

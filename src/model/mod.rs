@@ -4,8 +4,13 @@
 //! experiment layer read it. Nothing here parses text or does I/O, apart from the grids that
 //! map files were loaded into, which the scenario carries by value.
 
+pub mod build;
 pub mod grid;
+pub mod limits;
 pub mod param;
+pub mod set;
+pub mod sweep;
+pub mod validate;
 
 use std::collections::HashMap;
 use std::path::PathBuf;
@@ -84,6 +89,26 @@ pub struct Scenario {
     pub experiment: Option<Experiment>,
     /// Where each setting was written, for diagnostics. Defaults have no entry.
     pub origins: Origins,
+}
+
+/// Two scenarios are equal when they mean the same: every setting, the map description and
+/// the built grid. Where settings were written (`origins`) does not count, so that a scenario
+/// and the re-read output of `hgsim check --explain` compare equal.
+impl PartialEq for Scenario {
+    fn eq(&self, other: &Scenario) -> bool {
+        self.name == other.name
+            && self.seed == other.seed
+            && self.horizon == other.horizon
+            && self.runs == other.runs
+            && self.map == other.map
+            && self.grid == other.grid
+            && self.tasks == other.tasks
+            && self.knowledge == other.knowledge
+            && self.hunters == other.hunters
+            && self.gatherers == other.gatherers
+            && self.generalists == other.generalists
+            && self.experiment == other.experiment
+    }
 }
 
 impl Scenario {
@@ -448,6 +473,10 @@ pub enum Subject {
     Param(ParamPath),
     /// The n-th map primitive.
     MapOp(usize),
+    /// The k-th point of the n-th map primitive (`from`, `to`, then its doors).
+    MapOpPoint(usize, usize),
+    /// The k-th cell of a team's `start`.
+    StartCell(Role, usize),
     /// A team block as a whole.
     Team(Role),
     /// The map block as a whole.
@@ -457,6 +486,12 @@ pub enum Subject {
     Variant(usize),
     Test(usize),
     Plot(usize),
+    /// The k-th value of the n-th `vary`.
+    VaryValue(usize, usize),
+    /// The k-th assignment of the n-th variant.
+    VariantSet(usize, usize),
+    /// The experiment block as a whole.
+    Experiment,
     /// The scenario header.
     Scenario,
 }
@@ -474,5 +509,22 @@ impl Origins {
 
     pub fn set(&mut self, subject: Subject, location: Location) {
         self.spans.insert(subject, location);
+    }
+
+    /// The location of the first subject in the list that has one.
+    pub fn first(&self, subjects: &[Subject]) -> Option<&Location> {
+        subjects.iter().find_map(|s| self.spans.get(s))
+    }
+
+    /// Where a setting was written, else its team block, else the scenario header.
+    pub fn of_param(&self, path: &ParamPath) -> Option<&Location> {
+        let team = match path {
+            ParamPath::Team(role, _) => Some(Subject::Team(*role)),
+            _ => None,
+        };
+        self.spans
+            .get(&Subject::Param(path.clone()))
+            .or_else(|| team.and_then(|t| self.spans.get(&t)))
+            .or_else(|| self.spans.get(&Subject::Scenario))
     }
 }

@@ -101,7 +101,9 @@ impl fmt::Display for ParamPath {
                     TeamParam::Coordination => "coordination",
                     TeamParam::Plan => "plan",
                     TeamParam::Strategy => "strategy",
-                    TeamParam::StrategySetting(s) => return write!(f, "{}.strategy.{s}", role.name()),
+                    TeamParam::StrategySetting(s) => {
+                        return write!(f, "{}.strategy.{s}", role.name())
+                    }
                 };
                 write!(f, "{}.{tail}", role.name())
             }
@@ -183,24 +185,32 @@ pub fn closest(word: &str, candidates: impl IntoIterator<Item = String>) -> Opti
         .map(|(_, c)| c)
 }
 
-/// Levenshtein distance over characters.
+/// Edit distance over characters where swapping two neighbours counts as one edit (the
+/// optimal-string-alignment distance), so that `spede` is one edit from `speed`.
 pub fn edit_distance(a: &str, b: &str) -> usize {
+    let a: Vec<char> = a.chars().collect();
     let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut prev = row[0];
-        row[0] = i + 1;
-        for (j, &cb) in b.iter().enumerate() {
-            let cur = row[j + 1];
-            row[j + 1] = if ca == cb {
-                prev
-            } else {
-                1 + prev.min(row[j]).min(row[j + 1])
-            };
-            prev = cur;
+    let width = b.len() + 1;
+    let mut d = vec![0usize; (a.len() + 1) * width];
+    for i in 0..=a.len() {
+        d[i * width] = i;
+    }
+    for (j, cell) in d.iter_mut().enumerate().take(width) {
+        *cell = j;
+    }
+    for i in 1..=a.len() {
+        for j in 1..=b.len() {
+            let cost = usize::from(a[i - 1] != b[j - 1]);
+            let mut best = (d[(i - 1) * width + j] + 1)
+                .min(d[i * width + j - 1] + 1)
+                .min(d[(i - 1) * width + j - 1] + cost);
+            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
+                best = best.min(d[(i - 2) * width + j - 2] + 1);
+            }
+            d[i * width + j] = best;
         }
     }
-    row[b.len()]
+    d[a.len() * width + b.len()]
 }
 
 /// A value as written in a file or a flag, before it is checked against a setting.
@@ -242,7 +252,7 @@ impl fmt::Display for Value {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Value::Number(n) => write!(f, "{}", format_number(*n)),
-            Value::Percent(p) => write!(f, "{}%", format_number(p * 100.0)),
+            Value::Percent(p) => write!(f, "{}%", format_percent(*p)),
             Value::Str(s) => {
                 f.write_str("\"")?;
                 for c in s.chars() {
@@ -280,6 +290,35 @@ pub fn format_number(n: f64) -> String {
     }
 }
 
+/// Formats a fraction as a percentage that reads back (divided by 100) as the same fraction:
+/// `0.15` → `15`, `0.333` → `33.3`.
+pub fn format_percent(p: f64) -> String {
+    let x = p * 100.0;
+    if !x.is_finite() {
+        return format!("{x}");
+    }
+    for precision in 0..=17 {
+        let s = format!("{x:.precision$}");
+        if s.parse::<f64>().is_ok_and(|v| v / 100.0 == p) {
+            return s;
+        }
+    }
+    // Some fractions (1/3) have no decimal d with d / 100 == p at x itself: try the shortest
+    // forms of the neighbouring doubles.
+    for step in 1..=4u64 {
+        for candidate in [
+            f64::from_bits(x.to_bits() + step),
+            f64::from_bits(x.to_bits() - step),
+        ] {
+            let s = format!("{candidate}");
+            if s.parse::<f64>().is_ok_and(|v| v / 100.0 == p) {
+                return s;
+            }
+        }
+    }
+    format!("{x}")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -310,8 +349,23 @@ mod tests {
     }
 
     #[test]
+    fn a_swap_of_neighbours_is_one_edit() {
+        assert_eq!(edit_distance("spede", "speed"), 1);
+        assert_eq!(edit_distance("", "abc"), 3);
+        assert_eq!(edit_distance("kitten", "sitting"), 3);
+        assert_eq!(
+            closest("cuont", ["count".to_string(), "start".to_string()]).as_deref(),
+            Some("count")
+        );
+    }
+
+    #[test]
     fn values_print_in_file_syntax() {
         assert_eq!(Value::Percent(0.15).to_string(), "15%");
+        for p in [0.333, 0.07, 0.125, 0.15, 0.3, 0.12345678901234] {
+            let text = format_percent(p);
+            assert_eq!(text.parse::<f64>().unwrap() / 100.0, p, "{text}");
+        }
         assert_eq!(Value::Range(10.0, 110.0).to_string(), "10 .. 110");
         assert_eq!(Value::Str("a\"b".into()).to_string(), "\"a\\\"b\"");
     }

@@ -1,0 +1,33 @@
+//! The bounds every setting is checked against (LANGUAGE L3.3: no input may make hgsim
+//! allocate or work without bound). Documented in `docs/language.md`; the grid's own limits
+//! are [`super::grid::MAX_SIDE`] and [`super::grid::MAX_CELLS`].
+
+/// Seeds are kept exact in the f64 values of the language: at most 2^53.
+pub const MAX_SEED: u64 = 1 << 53;
+/// Largest horizon in time units (10^12 ticks).
+pub const MAX_HORIZON: f64 = 1e9;
+/// One tick, the smallest positive time (MODEL M1.4): decays and horizons are at least this.
+pub const MIN_TIME: f64 = 0.001;
+/// Largest number of agents in one team.
+pub const MAX_TEAM_COUNT: u32 = 10_000;
+/// Slowest and fastest speed in cells per time unit: a step takes at most 10^6 ticks and the
+/// rounding of M9.11 stays meaningful.
+pub const MIN_SPEED: f64 = 0.001;
+pub const MAX_SPEED: f64 = 1000.0;
+/// Largest sensor radius, margin and random-walk flight, in cells (beyond any map's diagonal).
+pub const MAX_RADIUS: f64 = 1e6;
+/// Largest income of the negotiation benchmark and largest weight or coordination factor.
+pub const MAX_AMOUNT: f64 = 1e12;
+/// Largest queue capacity of the negotiation benchmark.
+pub const MAX_QUEUE: u32 = 10_000;
+/// Most points of one experiment (the product of its `vary` lines) and most variants.
+pub const MAX_SWEEP_POINTS: u64 = 100_000;
+pub const MAX_VARIANTS: usize = 10_000;
+/// Most map primitives in one map.
+pub const MAX_MAP_OPS: usize = 100_000;
+/// Most blocks one `scatter` may draw (and never more than the map has cells).
+pub const MAX_SCATTER_BLOCKS: u64 = 1_000_000;
+/// How often `scatter` redraws a block that covers a fixed start cell before skipping it.
+pub const SCATTER_TRIES: u32 = 100;
+/// The work budget of building one map, in cell writes and start-cell tests: 2^28.
+pub const MAX_MAP_WORK: u64 = 1 << 28;

@@ -1,0 +1,607 @@
+//! Variants and sweep points (LANGUAGE L2.5): scenarios derived from a base scenario by a list
+//! of settings, and the checks of an experiment block.
+//!
+//! [`Scenario::with_sets`] is what the experiment layer calls for every variant and point: it
+//! applies the settings in order with the same per-setting checks as the file
+//! ([`super::set::apply`]), rebuilds the grid when the map depends on them (a `scatter` with a
+//! new seed or new fixed starts), and re-runs the cross-setting checks
+//! ([`super::validate::check`]). A sweep point that breaks a rule is skipped, with the reason:
+//! [`check_experiment`] reports such points as warnings.
+
+use std::sync::Arc;
+
+use crate::diagnostic::{Diagnostic, Location};
+
+use super::grid::Grid;
+use super::limits::{MAX_SWEEP_POINTS, MAX_VARIANTS};
+use super::param::TeamParam;
+use super::set::{self, SHARED_NEGOTIATION};
+use super::validate::{self, locate, GridFacts};
+use super::{Experiment, MapOp, ParamPath, Role, Scenario, StrategySpec, Subject, Value};
+
+/// Warnings for skipped sweep points are given one by one up to this many, then summed up.
+pub const MAX_POINT_WARNINGS: usize = 3;
+
+/// One setting to apply, with where it was written (if anywhere) for diagnostics.
+pub type SetAt = (ParamPath, Value, Option<Location>);
+
+/// The outcome of applying settings: which of them applied, and every problem.
+struct Applied {
+    scenario: Scenario,
+    set_ok: Vec<bool>,
+    diagnostics: Vec<Diagnostic>,
+}
+
+/// Remembers the facts of the last grid, so that many points on one map count its cells once.
+#[derive(Default)]
+struct FactsCache(Option<(Arc<Grid>, GridFacts)>);
+
+impl FactsCache {
+    fn get(&mut self, grid: &Arc<Grid>) -> GridFacts {
+        match &self.0 {
+            Some((g, f)) if Arc::ptr_eq(g, grid) => *f,
+            _ => {
+                let f = GridFacts::of(grid);
+                self.0 = Some((Arc::clone(grid), f));
+                f
+            }
+        }
+    }
+}
+
+impl Scenario {
+    /// This scenario with `sets` applied in order, checked as a whole: the variants and sweep
+    /// points of an experiment, and `hgsim run --set`. The grid is rebuilt when the map
+    /// depends on a changed setting. Errors carry no location unless the base scenario's
+    /// origins give one; use [`Scenario::with_sets_at`] to point them at the settings' text.
+    pub fn with_sets(&self, sets: &[(ParamPath, Value)]) -> Result<Scenario, Vec<Diagnostic>> {
+        let sets: Vec<SetAt> = sets
+            .iter()
+            .map(|(p, v)| (p.clone(), v.clone(), None))
+            .collect();
+        self.with_sets_at(&sets)
+    }
+
+    /// [`Scenario::with_sets`] with a location per setting: problems with a setting point at
+    /// it, and later checks that concern it (e.g. `R_c > R_u`) point there too.
+    pub fn with_sets_at(&self, sets: &[SetAt]) -> Result<Scenario, Vec<Diagnostic>> {
+        let applied = apply_sets(self, sets, &mut FactsCache::default());
+        if applied.diagnostics.iter().any(Diagnostic::is_error) {
+            Err(applied.diagnostics)
+        } else {
+            Ok(applied.scenario)
+        }
+    }
+}
+
+fn apply_sets(base: &Scenario, sets: &[SetAt], cache: &mut FactsCache) -> Applied {
+    let mut s = base.clone();
+    let mut diagnostics = Vec::new();
+    let mut set_ok = Vec::with_capacity(sets.len());
+    let mut rebuild = false;
+    let has_scatter = s
+        .map
+        .ops
+        .iter()
+        .any(|op| matches!(op, MapOp::Scatter { .. }));
+    for (path, value, location) in sets {
+        let before = s.team_strategy_names();
+        match set::apply(&mut s, path, value) {
+            Ok(()) => {
+                set_ok.push(true);
+                if let Some(l) = location {
+                    record_origin(&mut s, path, value, l);
+                }
+                if let ParamPath::Team(role, param) = path {
+                    share_after(&mut s, *role, param, &before);
+                }
+                rebuild |= has_scatter
+                    && matches!(path, ParamPath::Seed | ParamPath::Team(_, TeamParam::Start));
+            }
+            Err(d) => {
+                set_ok.push(false);
+                let at = location
+                    .clone()
+                    .or_else(|| s.origins.of_param(path).cloned());
+                diagnostics.push(d.or_located(at));
+            }
+        }
+    }
+    if diagnostics.is_empty() {
+        let mut map_ok = true;
+        if rebuild {
+            let built = validate::rebuild_grid(&mut s);
+            map_ok = !built.iter().any(Diagnostic::is_error);
+            diagnostics.extend(built.into_iter().filter(Diagnostic::is_error));
+        }
+        let facts = map_ok.then(|| cache.get(&s.grid));
+        diagnostics.extend(validate::check(&s, facts.as_ref()));
+    }
+    Applied {
+        scenario: s,
+        set_ok,
+        diagnostics,
+    }
+}
+
+impl Scenario {
+    fn team_strategy_names(&self) -> [Option<&'static str>; 3] {
+        Role::ALL.map(|r| self.team(r).map(|t| t.strategy.name()))
+    }
+}
+
+/// Keeps the shared negotiation settings equal after a change (MODEL M8.6): a shared setting
+/// set on one team applies to both; a team that starts to negotiate takes the other's.
+fn share_after(
+    s: &mut Scenario,
+    role: Role,
+    param: &TeamParam,
+    before: &[Option<&'static str>; 3],
+) {
+    match param {
+        TeamParam::StrategySetting(name) if SHARED_NEGOTIATION.contains(&name.as_str()) => {
+            set::share_negotiation(s, role, Some(name));
+        }
+        TeamParam::Strategy => {
+            let idx = Role::ALL.iter().position(|r| *r == role).expect("a role");
+            let now = s.team(role).map(|t| t.strategy.name());
+            if now == Some("negotiation") && before[idx] != Some("negotiation") {
+                let other = match role {
+                    Role::Hunters => Role::Gatherers,
+                    _ => Role::Hunters,
+                };
+                if matches!(
+                    s.team(other).map(|t| &t.strategy),
+                    Some(StrategySpec::Negotiation(_))
+                ) {
+                    set::share_negotiation(s, other, None);
+                }
+            }
+        }
+        _ => {}
+    }
+}
+
+/// Points the origins of a setting at where it was (re)written.
+fn record_origin(s: &mut Scenario, path: &ParamPath, value: &Value, location: &Location) {
+    s.origins
+        .set(Subject::Param(path.clone()), location.clone());
+    if let ParamPath::Team(role, TeamParam::Start) = path {
+        s.origins
+            .spans
+            .retain(|k, _| !matches!(k, Subject::StartCell(r, _) if r == role));
+        let n = match value {
+            Value::List(items) => items.len(),
+            _ => 1,
+        };
+        for k in 0..n {
+            s.origins
+                .set(Subject::StartCell(*role, k), location.clone());
+        }
+    }
+}
+
+impl Experiment {
+    /// The number of sweep points: the product of the `vary` lines' lengths (0 without any),
+    /// saturating.
+    pub fn point_count(&self) -> u64 {
+        if self.varies.is_empty() {
+            return 0;
+        }
+        self.varies
+            .iter()
+            .fold(1u64, |n, v| n.saturating_mul(v.values.len() as u64))
+    }
+
+    /// The settings of sweep point `k` (0-based, `k < point_count()`): one value per `vary`
+    /// line, the last line varying fastest.
+    pub fn point(&self, k: u64) -> Vec<(ParamPath, Value)> {
+        self.point_indices(k)
+            .into_iter()
+            .zip(&self.varies)
+            .map(|(i, v)| (v.path.clone(), v.values[i].clone()))
+            .collect()
+    }
+
+    fn point_indices(&self, mut k: u64) -> Vec<usize> {
+        let mut idx = vec![0; self.varies.len()];
+        for (slot, v) in idx.iter_mut().zip(&self.varies).rev() {
+            let n = v.values.len().max(1) as u64;
+            *slot = (k % n) as usize;
+            k /= n;
+        }
+        idx
+    }
+}
+
+/// How many sweep points of `s`'s experiment break a rule and will be skipped (0 without a
+/// sweep, or when the sweep is beyond [`MAX_SWEEP_POINTS`]).
+pub fn skipped_points(s: &Scenario) -> u64 {
+    let Some(exp) = &s.experiment else { return 0 };
+    let count = exp.point_count();
+    if count > MAX_SWEEP_POINTS {
+        return 0;
+    }
+    let mut cache = FactsCache::default();
+    (0..count)
+        .filter(|&k| {
+            let sets: Vec<SetAt> = exp
+                .point(k)
+                .into_iter()
+                .map(|(p, v)| (p, v, None))
+                .collect();
+            apply_sets(s, &sets, &mut cache)
+                .diagnostics
+                .iter()
+                .any(Diagnostic::is_error)
+        })
+        .count() as u64
+}
+
+/// Describes a point for messages: `a = 1, b = 2`.
+pub fn describe_point(sets: &[(ParamPath, Value)]) -> String {
+    sets.iter()
+        .map(|(p, v)| format!("{p} = {v}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// Checks the experiment block of `s` (LANGUAGE L2.5, L3.2): it varies parameters or names
+/// variants (not both, not neither), its tests name defined variants, each variant checks,
+/// each `vary` value is valid in some point, and each sweep point that breaks a rule gets a
+/// warning (the point is skipped when the experiment runs).
+pub fn check_experiment(s: &Scenario) -> Vec<Diagnostic> {
+    let Some(exp) = &s.experiment else {
+        return Vec::new();
+    };
+    let o = &s.origins;
+    let mut out = Vec::new();
+    if !exp.varies.is_empty() && !exp.variants.is_empty() {
+        let mut d = Diagnostic::error(
+            "hgs::experiment",
+            "an experiment either varies parameters or names variants, not both",
+        )
+        .or_located(locate(o, &[Subject::Vary(0)]))
+        .with_label("a sweep")
+        .with_help(
+            "split it: one file sweeps with `vary`, another compares `variant`s (LANGUAGE L2.5)",
+        );
+        if let Some(l) = o.get(&Subject::Variant(0)) {
+            d = d.with_related(l.clone(), "a variant");
+        }
+        out.push(d);
+    }
+    if exp.varies.is_empty() && exp.variants.is_empty() {
+        out.push(
+            Diagnostic::error("hgs::experiment", "this experiment has nothing to vary and no variants")
+                .or_located(locate(o, &[Subject::Experiment]))
+                .with_label("an empty experiment")
+                .with_help("add `vary PATH over [v, …]` lines, or `variant \"name\" { PATH = VALUE }` blocks to compare"),
+        );
+    }
+    // Variants: unique names, each checked as a whole.
+    if exp.variants.len() > MAX_VARIANTS {
+        out.push(
+            Diagnostic::error(
+                "hgs::experiment",
+                format!(
+                    "this experiment has {} variants, more than {MAX_VARIANTS}",
+                    exp.variants.len()
+                ),
+            )
+            .or_located(locate(o, &[Subject::Variant(0), Subject::Experiment]))
+            .with_label("too many variants")
+            .with_help("split the experiment"),
+        );
+        return out;
+    }
+    for (i, v) in exp.variants.iter().enumerate() {
+        if let Some(j) = exp.variants[..i].iter().position(|w| w.name == v.name) {
+            let mut d = Diagnostic::error(
+                "hgs::experiment",
+                format!("two variants are named \"{}\"", v.name),
+            )
+            .or_located(locate(o, &[Subject::Variant(i)]))
+            .with_label("named again here")
+            .with_help("give every variant its own name");
+            if let Some(l) = o.get(&Subject::Variant(j)) {
+                d = d.with_related(l.clone(), "first named here");
+            }
+            out.push(d);
+        }
+        let sets: Vec<SetAt> = v
+            .sets
+            .iter()
+            .enumerate()
+            .map(|(k, (p, val))| {
+                (
+                    p.clone(),
+                    val.clone(),
+                    o.get(&Subject::VariantSet(i, k)).cloned(),
+                )
+            })
+            .collect();
+        if let Err(diags) = s.with_sets_at(&sets) {
+            for d in diags {
+                let message = format!("in variant \"{}\": {}", v.name, d.message);
+                out.push(Diagnostic { message, ..d });
+            }
+        }
+    }
+    for (i, t) in exp.tests.iter().enumerate() {
+        for name in [&t.a, &t.b] {
+            if !exp.variants.iter().any(|v| &v.name == name) {
+                let known: Vec<String> = exp.variants.iter().map(|v| v.name.clone()).collect();
+                let help = match super::param::closest(name, known.iter().cloned()) {
+                    Some(c) => format!("did you mean \"{c}\"? A test compares two variants of this experiment"),
+                    None if known.is_empty() => "define it with `variant \"name\" { PATH = VALUE … }` (an empty `{ }` is the scenario as written)".to_string(),
+                    None => format!("the variants are {}", known.iter().map(|k| format!("\"{k}\"")).collect::<Vec<_>>().join(", ")),
+                };
+                out.push(
+                    Diagnostic::error("hgs::test", format!("the test names the variant \"{name}\", which this experiment does not define"))
+                        .or_located(locate(o, &[Subject::Test(i)]))
+                        .with_label("no such variant")
+                        .with_help(help),
+                );
+            }
+        }
+        if t.a == t.b {
+            out.push(
+                Diagnostic::error(
+                    "hgs::test",
+                    format!("the test compares the variant \"{}\" with itself", t.a),
+                )
+                .or_located(locate(o, &[Subject::Test(i)]))
+                .with_label("the same variant twice")
+                .with_help("a paired test compares two different variants"),
+            );
+        }
+    }
+    out.extend(check_sweep(s, exp));
+    out
+}
+
+fn check_sweep(s: &Scenario, exp: &Experiment) -> Vec<Diagnostic> {
+    let o = &s.origins;
+    let mut out = Vec::new();
+    if exp.varies.is_empty() || exp.varies.iter().any(|v| v.values.is_empty()) {
+        return out;
+    }
+    let count = exp.point_count();
+    if count > MAX_SWEEP_POINTS {
+        out.push(
+            Diagnostic::error(
+                "hgs::sweep",
+                format!("this sweep has {count} points, more than {MAX_SWEEP_POINTS}"),
+            )
+            .or_located(locate(o, &[Subject::Vary(0), Subject::Experiment]))
+            .with_label("the product of these `vary` lines")
+            .with_help("use fewer values or a larger step, or split the sweep into several files"),
+        );
+        return out;
+    }
+    let mut cache = FactsCache::default();
+    let mut value_ok: Vec<Vec<bool>> = exp
+        .varies
+        .iter()
+        .map(|v| vec![false; v.values.len()])
+        .collect();
+    let mut first_error: Vec<Vec<Option<Diagnostic>>> = exp
+        .varies
+        .iter()
+        .map(|v| vec![None; v.values.len()])
+        .collect();
+    let mut skipped: Vec<(u64, Diagnostic)> = Vec::new();
+    for k in 0..count {
+        let idx = exp.point_indices(k);
+        let sets: Vec<SetAt> = idx
+            .iter()
+            .zip(&exp.varies)
+            .enumerate()
+            .map(|(i, (&j, v))| {
+                (
+                    v.path.clone(),
+                    v.values[j].clone(),
+                    o.get(&Subject::VaryValue(i, j)).cloned(),
+                )
+            })
+            .collect();
+        let applied = apply_sets(s, &sets, &mut cache);
+        for (i, ok) in applied.set_ok.iter().enumerate() {
+            if *ok {
+                value_ok[i][idx[i]] = true;
+            }
+        }
+        if let Some(d) = applied.diagnostics.into_iter().find(Diagnostic::is_error) {
+            // Remember a per-setting failure for the value it belongs to.
+            if let Some(i) = applied.set_ok.iter().position(|ok| !ok) {
+                first_error[i][idx[i]].get_or_insert(d.clone());
+            }
+            skipped.push((k, d));
+        }
+    }
+    // A value that fails on its own in every point is a mistake in the file: an error.
+    let mut always_bad = Vec::new();
+    for (i, oks) in value_ok.iter().enumerate() {
+        for (j, ok) in oks.iter().enumerate() {
+            if !ok {
+                always_bad.push((i, j));
+                if let Some(d) = first_error[i][j].take() {
+                    out.push(d);
+                }
+            }
+        }
+    }
+    let skipped: Vec<(u64, Diagnostic)> = skipped
+        .into_iter()
+        .filter(|(k, _)| {
+            let idx = exp.point_indices(*k);
+            !always_bad.iter().any(|(i, j)| idx[*i] == *j)
+        })
+        .collect();
+    let total = skipped.len();
+    for (k, d) in skipped.iter().take(MAX_POINT_WARNINGS) {
+        let point = describe_point(&exp.point(*k));
+        out.push(Diagnostic {
+            severity: crate::diagnostic::Severity::Warning,
+            message: format!("sweep point `{point}` will be skipped: {}", d.message),
+            help: Some(format!(
+                "{}points that break a rule are not run; the results list them as skipped (LANGUAGE L2.5)",
+                d.help.as_ref().map_or(String::new(), |h| format!("{h}; "))
+            )),
+            ..d.clone()
+        });
+    }
+    if total > MAX_POINT_WARNINGS {
+        out.push(
+            Diagnostic::warning(
+                "hgs::sweep",
+                format!(
+                    "{} more of the {count} sweep points will be skipped",
+                    total - MAX_POINT_WARNINGS
+                ),
+            )
+            .or_located(locate(o, &[Subject::Vary(0), Subject::Experiment]))
+            .with_label("this sweep")
+            .with_help("`hgsim experiment` lists every skipped point with its reason"),
+        );
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{validate::blank_scenario, TeamSpec, Vary};
+
+    fn base() -> Scenario {
+        let mut s = blank_scenario("t");
+        s.map.size = Some((20, 20));
+        s.hunters = Some(TeamSpec::with_defaults(Role::Hunters));
+        s.gatherers = Some(TeamSpec::with_defaults(Role::Gatherers));
+        assert!(validate::finish(&mut s).is_empty());
+        s
+    }
+
+    fn path(p: &str) -> ParamPath {
+        p.parse().unwrap()
+    }
+
+    #[test]
+    fn with_sets_applies_in_order_and_checks_the_whole() {
+        let s = base();
+        let v = s
+            .with_sets(&[
+                (path("gatherers.μ"), Value::Number(0.6)),
+                (path("hunters.strategy"), Value::Word("nearest".into())),
+            ])
+            .unwrap();
+        assert_eq!(v.gatherers.as_ref().unwrap().coordination, 0.6);
+        assert_eq!(v.hunters.as_ref().unwrap().strategy, StrategySpec::Nearest);
+        let e = s
+            .with_sets(&[(path("hunters.margins.certain"), Value::Number(500.0))])
+            .unwrap_err();
+        assert_eq!(e[0].code, "hgs::margins");
+        // Negotiation on both teams is fine only as a whole.
+        let both = [
+            (path("hunters.strategy"), Value::Word("negotiation".into())),
+            (
+                path("gatherers.strategy"),
+                Value::Word("negotiation".into()),
+            ),
+        ];
+        assert!(s.with_sets(&both).is_ok());
+        assert!(s.with_sets(&both[..1]).is_err());
+    }
+
+    #[test]
+    fn a_new_seed_rebuilds_a_scattered_map() {
+        let mut s = base();
+        s.map.ops.push(MapOp::Scatter {
+            count: 10,
+            min: 1,
+            max: 3,
+        });
+        assert!(validate::finish(&mut s).is_empty());
+        let other = s
+            .with_sets(&[(ParamPath::Seed, Value::Number(99.0))])
+            .unwrap();
+        assert_ne!(other.grid, s.grid);
+        let same = s
+            .with_sets(&[(ParamPath::Seed, Value::Number(s.seed as f64))])
+            .unwrap();
+        assert_eq!(same.grid, s.grid);
+    }
+
+    #[test]
+    fn points_enumerate_the_cartesian_product_last_line_fastest() {
+        let exp = Experiment {
+            runs: None,
+            varies: vec![
+                Vary {
+                    path: ParamPath::Seed,
+                    values: vec![Value::Number(1.0), Value::Number(2.0)],
+                },
+                Vary {
+                    path: ParamPath::Horizon,
+                    values: vec![
+                        Value::Number(10.0),
+                        Value::Number(20.0),
+                        Value::Number(30.0),
+                    ],
+                },
+            ],
+            variants: vec![],
+            tests: vec![],
+            plots: vec![],
+            alpha: 0.05,
+        };
+        assert_eq!(exp.point_count(), 6);
+        assert_eq!(describe_point(&exp.point(4)), "seed = 2, horizon = 20");
+    }
+
+    #[test]
+    fn sweep_points_that_break_a_rule_are_warnings() {
+        let mut s = base();
+        s.experiment = Some(Experiment {
+            runs: None,
+            varies: vec![Vary {
+                path: path("hunters.margins.certain"),
+                values: vec![Value::Number(10.0), Value::Number(200.0)],
+            }],
+            variants: vec![],
+            tests: vec![],
+            plots: vec![],
+            alpha: 0.05,
+        });
+        let d = check_experiment(&s);
+        assert_eq!(d.len(), 1, "{d:#?}");
+        assert!(!d[0].is_error());
+        assert!(
+            d[0].message
+                .starts_with("sweep point `hunters.margins.certain = 200` will be skipped"),
+            "{}",
+            d[0].message
+        );
+    }
+
+    #[test]
+    fn a_value_bad_in_every_point_is_an_error() {
+        let mut s = base();
+        s.experiment = Some(Experiment {
+            runs: None,
+            varies: vec![Vary {
+                path: path("gatherers.μ"),
+                values: vec![Value::Number(-1.0), Value::Number(0.5)],
+            }],
+            variants: vec![],
+            tests: vec![],
+            plots: vec![],
+            alpha: 0.05,
+        });
+        let d = check_experiment(&s);
+        assert_eq!(d.len(), 1, "{d:#?}");
+        assert!(d[0].is_error());
+        assert_eq!(d[0].code, "hgs::negative");
+    }
+}
