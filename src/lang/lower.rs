@@ -81,21 +81,29 @@ pub(crate) fn lower(
         diags: Vec::new(),
         s: model::validate::blank_scenario(""),
         map_broken: false,
+        structure_ok: true,
+        experiment_broken: false,
         broken: &file.broken_settings,
     };
     let present = l.file(file);
     if !present {
         return (None, l.diags);
     }
-    if syntax_ok {
+    // Cross-setting checks only on a file whose structure was read as written: after a
+    // syntax error or a skipped block they would report what recovery left out.
+    if syntax_ok && l.structure_ok {
         l.reconcile_negotiation();
         let mut cross = if l.map_broken {
             model::validate::check(&l.s, None)
         } else {
             model::validate::finish(&mut l.s)
         };
-        if !l.map_broken && !cross.iter().any(Diagnostic::is_error) {
-            cross.extend(model::sweep::check_experiment(&l.s));
+        if !l.experiment_broken {
+            cross.extend(model::sweep::check_experiment_structure(&l.s));
+            // Variants and sweep points are judged against a valid base scenario only.
+            if !l.map_broken && !cross.iter().any(Diagnostic::is_error) {
+                cross.extend(model::sweep::check_experiment_points(&l.s));
+            }
         }
         l.diags.extend(cross);
     }
@@ -111,6 +119,11 @@ struct Lowerer<'a> {
     /// A map file or inline map could not be read, or the size is bad: the grid cannot be
     /// built, and the checks that need it are skipped rather than giving follow-on errors.
     map_broken: bool,
+    /// No block was skipped as misplaced or unknown, and there is one scenario.
+    structure_ok: bool,
+    /// A `vary`, variant, test or plot could not be read: the experiment-level checks
+    /// would report its absence.
+    experiment_broken: bool,
     /// Settings cut short by a syntax error (see [`File::broken_settings`]).
     broken: &'a std::collections::HashSet<usize>,
 }
@@ -153,6 +166,7 @@ impl<'a> Lowerer<'a> {
                 TopItem::Scenario(b) => match scenario {
                     None => scenario = Some(b),
                     Some(first) => {
+                        self.structure_ok = false;
                         let d = Diagnostic::error("hgs::structure", "this file has a second `scenario` block")
                             .at(self.loc(b.frame.keyword.span), "a second scenario")
                             .with_related(self.loc(first.frame.keyword.span), "the first scenario")
@@ -203,6 +217,7 @@ impl<'a> Lowerer<'a> {
     }
 
     fn misplaced(&mut self, m: &Misplaced, inside: &str) {
+        self.structure_ok = false;
         let name = m.name.node.as_str();
         let (message, help) = match (inside, name) {
             ("file", "map" | "tasks" | "knowledge" | "hunters" | "gatherers" | "generalists") => (
@@ -360,6 +375,7 @@ impl<'a> Lowerer<'a> {
         let canonical = unalias(raw).to_string();
         if !known.contains(&canonical.as_str()) {
             self.unknown_setting(&st.name, label, known);
+            self.split_off(&st.values, label, known);
             return None;
         }
         if let Some(first) = seen.get(&canonical) {
@@ -369,6 +385,15 @@ impl<'a> Lowerer<'a> {
         }
         seen.insert(canonical.clone(), st.name.span);
         let mut values: &[ValueLit] = &st.values;
+        // A word that begins a line starts a new statement: since every known setting name
+        // is a keyword, the parser took it for a value only because it is no known name.
+        if let Some(i) = values
+            .iter()
+            .position(|v| matches!(v.kind, ValueKind::Word(_)) && self.starts_line(v.span.start))
+        {
+            self.split_off(&values[i..], label, known);
+            values = &values[..i];
+        }
         // `count 4 spede 1` on one line: a misspelt setting reads as a value of the one
         // before it (the parser cannot tell it from a word value). A word beyond what the
         // setting takes starts another setting: report it as the unknown setting it is.
@@ -394,6 +419,25 @@ impl<'a> Lowerer<'a> {
         };
         let value = self.values(values)?;
         Some((canonical, value, span))
+    }
+
+    /// Whether only blanks stand between the start of the line and `offset`.
+    fn starts_line(&self, offset: usize) -> bool {
+        let before = &self.source.text[..offset];
+        let line = &before[before.rfind('\n').map_or(0, |i| i + 1)..];
+        line.trim().is_empty()
+    }
+
+    /// Reports the statements that the parser read as values of the setting before them:
+    /// each line-starting word is an unknown setting.
+    fn split_off(&mut self, rest: &[ValueLit], label: &str, known: &[&str]) {
+        for v in rest {
+            if let ValueKind::Word(w) = &v.kind {
+                if self.starts_line(v.span.start) {
+                    self.unknown_setting(&Spanned::new(w.clone(), v.span), label, known);
+                }
+            }
+        }
     }
 
     fn unknown_setting(&mut self, name: &Spanned<String>, block: &str, known: &[&str]) {
@@ -1114,29 +1158,39 @@ impl<'a> Lowerer<'a> {
                 }
                 ExperimentStmt::Vary(v) => {
                     let i = exp.varies.len();
-                    if let Some(vary) = self.vary(v, i) {
-                        self.origin(Subject::Vary(i), v.span);
-                        exp.varies.push(vary);
+                    match self.vary(v, i) {
+                        Some(vary) => {
+                            self.origin(Subject::Vary(i), v.span);
+                            exp.varies.push(vary);
+                        }
+                        None => self.experiment_broken = true,
                     }
                 }
                 ExperimentStmt::Variant(v) => {
                     let i = exp.variants.len();
-                    if let Some(variant) = self.variant(v, i) {
-                        exp.variants.push(variant);
+                    match self.variant(v, i) {
+                        Some(variant) => exp.variants.push(variant),
+                        None => self.experiment_broken = true,
                     }
                 }
                 ExperimentStmt::Test(t) => {
                     let i = exp.tests.len();
-                    if let Some(test) = self.test(t) {
-                        self.origin(Subject::Test(i), t.span);
-                        exp.tests.push(test);
+                    match self.test(t) {
+                        Some(test) => {
+                            self.origin(Subject::Test(i), t.span);
+                            exp.tests.push(test);
+                        }
+                        None => self.experiment_broken = true,
                     }
                 }
                 ExperimentStmt::Plot { measure, span } => {
                     let i = exp.plots.len();
-                    if let Some(m) = self.measure(measure) {
-                        self.origin(Subject::Plot(i), *span);
-                        exp.plots.push(PlotSpec { measure: m });
+                    match self.measure(measure) {
+                        Some(m) => {
+                            self.origin(Subject::Plot(i), *span);
+                            exp.plots.push(PlotSpec { measure: m });
+                        }
+                        None => self.experiment_broken = true,
                     }
                 }
                 ExperimentStmt::Misplaced(m) => self.misplaced(m, "experiment"),
@@ -1223,10 +1277,10 @@ impl<'a> Lowerer<'a> {
             let d = Diagnostic::error(
                 "hgs::sweep",
                 format!(
-                    "the step {} goes away from {} towards {}",
+                    "a step of {} never gets from {} to {}",
                     format_number(s),
-                    format_number(b),
-                    format_number(a)
+                    format_number(a),
+                    format_number(b)
                 ),
             )
             .at(self.loc(step.span), "wrong sign")
@@ -1427,6 +1481,8 @@ pub(crate) fn literal_values(
         diags: Vec::new(),
         s: model::validate::blank_scenario(""),
         map_broken: false,
+        structure_ok: true,
+        experiment_broken: false,
         broken: &Default::default(),
     };
     match l.values(lits) {

@@ -263,6 +263,11 @@ fn found_token(text: &str, pos: usize) -> (String, Span) {
         };
         return (format!("`{shown}{dots}`"), Span::new(pos, pos + len));
     }
+    for op in ["..", "!="] {
+        if rest.starts_with(op) {
+            return (format!("`{op}`"), Span::new(pos, pos + 2));
+        }
+    }
     let span = Span::new(pos, pos + c.len_utf8());
     let words = if c.is_control() || c == '\u{FFFD}' {
         format!("the character U+{:04X}", c as u32)

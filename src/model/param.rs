@@ -285,6 +285,9 @@ impl fmt::Display for Value {
 pub fn format_number(n: f64) -> String {
     if n == n.trunc() && n.abs() < 1e15 {
         format!("{}", n as i64)
+    } else if n.is_finite() && n.abs() >= 1e15 {
+        // `1e300`, not three hundred digits; Rust's `{:e}` is shortest and reads back.
+        format!("{n:e}")
     } else {
         format!("{n}")
     }
@@ -367,6 +370,9 @@ mod tests {
             assert_eq!(text.parse::<f64>().unwrap() / 100.0, p, "{text}");
         }
         assert_eq!(Value::Range(10.0, 110.0).to_string(), "10 .. 110");
+        assert_eq!(format_number(1e300), "1e300");
+        assert_eq!(format_number(-2.5), "-2.5");
+        assert_eq!(format_number(1e300).parse::<f64>().unwrap(), 1e300);
         assert_eq!(Value::Str("a\"b".into()).to_string(), "\"a\\\"b\"");
     }
 }

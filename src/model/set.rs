@@ -151,7 +151,7 @@ fn team_setting(
                 return Err(not_for_team(
                     name,
                     "gatherers do not sense: they detect no task and reveal no cell (MODEL M2.5)",
-                    "remove it; only hunters and generalists have a sensor",
+                    "Remove it: only hunters and generalists have a sensor",
                 ));
             }
             let r = number(value, name, "a radius in cells, e.g. `3`")?;
@@ -202,8 +202,8 @@ fn team_setting(
             if role == Role::Hunters {
                 return Err(not_for_team(
                     name,
-                    "μ is the gatherers' coordination factor; hunters have none (MODEL M4.6)",
-                    "remove it, or give it to `gatherers` or `generalists`",
+                    "μ is the gatherers' coordination factor, hunters have none (MODEL M4.6)",
+                    "Remove it, or give it to `gatherers` or `generalists`",
                 ));
             }
             let v = number(value, name, "a coordination factor μ ≥ 0, e.g. `0.4`")?;
@@ -218,7 +218,7 @@ fn team_setting(
         }
         TeamParam::Plan => {
             if role == Role::Generalists {
-                return Err(not_for_team(name, "generalists walk to frontiers on the board and to tasks on the true map (MODEL M8.6)", "remove it; `plan` is a setting of hunters and gatherers"));
+                return Err(not_for_team(name, "generalists walk to frontiers on the board and to tasks on the true map (MODEL M8.6)", "Remove it: `plan` is a setting of hunters and gatherers"));
             }
             team.plan = match word(value, name, &["board", "true"])? {
                 "board" => PlanOn::Board,
@@ -241,7 +241,7 @@ fn team_setting(
                 let mut d = Diagnostic::error("hgs::strategy", format!("unknown strategy `{w}`"))
                     .with_label("not a strategy");
                 d = match closest(w, STRATEGIES.iter().map(|s| s.to_string())) {
-                    Some(c) => d.with_help(format!("did you mean `{c}`? The strategies are `eg`, `nearest`, `random-walk`, `partition` and `negotiation`")),
+                    Some(c) => d.with_help(format!("did you mean `{c}`?")),
                     None => d.with_help("the strategies are `eg`, `nearest`, `random-walk`, `partition` and `negotiation` (MODEL M8)"),
                 };
                 return Err(d);
@@ -436,7 +436,7 @@ fn not_for_team(name: &str, why: &str, help: &str) -> Diagnostic {
         format!("`{name}` is not a setting of this team"),
     )
     .with_label("not for this team")
-    .with_help(format!("{why}; {help}"))
+    .with_help(format!("{why}. {help}"))
 }
 
 fn within(v: f64, name: &str, min: f64, max: f64, unit: &str) -> Result<f64, Diagnostic> {

@@ -246,11 +246,17 @@ pub fn describe_point(sets: &[(ParamPath, Value)]) -> String {
         .join(", ")
 }
 
-/// Checks the experiment block of `s` (LANGUAGE L2.5, L3.2): it varies parameters or names
-/// variants (not both, not neither), its tests name defined variants, each variant checks,
-/// each `vary` value is valid in some point, and each sweep point that breaks a rule gets a
-/// warning (the point is skipped when the experiment runs).
+/// Checks the experiment block of `s` (LANGUAGE L2.5, L3.2): both
+/// [`check_experiment_structure`] and [`check_experiment_points`].
 pub fn check_experiment(s: &Scenario) -> Vec<Diagnostic> {
+    let mut out = check_experiment_structure(s);
+    out.extend(check_experiment_points(s));
+    out
+}
+
+/// The experiment's shape: it varies parameters or names variants (not both, not neither),
+/// its variants have distinct names, and its tests name two different defined variants.
+pub fn check_experiment_structure(s: &Scenario) -> Vec<Diagnostic> {
     let Some(exp) = &s.experiment else {
         return Vec::new();
     };
@@ -273,13 +279,18 @@ pub fn check_experiment(s: &Scenario) -> Vec<Diagnostic> {
     }
     if exp.varies.is_empty() && exp.variants.is_empty() {
         out.push(
-            Diagnostic::error("hgs::experiment", "this experiment has nothing to vary and no variants")
-                .or_located(locate(o, &[Subject::Experiment]))
-                .with_label("an empty experiment")
-                .with_help("add `vary PATH over [v, …]` lines, or `variant \"name\" { PATH = VALUE }` blocks to compare"),
+            Diagnostic::error(
+                "hgs::experiment",
+                "this experiment has nothing to vary and no variants",
+            )
+            .or_located(locate(o, &[Subject::Experiment]))
+            .with_label("an empty experiment")
+            .with_help(
+                "add `vary PATH over …` lines, or `variant \"name\" { … }` blocks to compare",
+            ),
         );
     }
-    // Variants: unique names, each checked as a whole.
+    // Variants: not too many, with distinct names.
     if exp.variants.len() > MAX_VARIANTS {
         out.push(
             Diagnostic::error(
@@ -309,24 +320,6 @@ pub fn check_experiment(s: &Scenario) -> Vec<Diagnostic> {
             }
             out.push(d);
         }
-        let sets: Vec<SetAt> = v
-            .sets
-            .iter()
-            .enumerate()
-            .map(|(k, (p, val))| {
-                (
-                    p.clone(),
-                    val.clone(),
-                    o.get(&Subject::VariantSet(i, k)).cloned(),
-                )
-            })
-            .collect();
-        if let Err(diags) = s.with_sets_at(&sets) {
-            for d in diags {
-                let message = format!("in variant \"{}\": {}", v.name, d.message);
-                out.push(Diagnostic { message, ..d });
-            }
-        }
     }
     for (i, t) in exp.tests.iter().enumerate() {
         for name in [&t.a, &t.b] {
@@ -355,6 +348,40 @@ pub fn check_experiment(s: &Scenario) -> Vec<Diagnostic> {
                 .with_label("the same variant twice")
                 .with_help("a paired test compares two different variants"),
             );
+        }
+    }
+    out
+}
+
+/// Each variant checked as a whole (an error if it breaks a rule), each `vary` value valid in
+/// some point (an error if not), and a warning for each sweep point that breaks a rule (the
+/// point is skipped when the experiment runs). Meant for a base scenario that checks.
+pub fn check_experiment_points(s: &Scenario) -> Vec<Diagnostic> {
+    let Some(exp) = &s.experiment else {
+        return Vec::new();
+    };
+    let o = &s.origins;
+    let mut out = Vec::new();
+    if exp.variants.len() <= MAX_VARIANTS {
+        for (i, v) in exp.variants.iter().enumerate() {
+            let sets: Vec<SetAt> = v
+                .sets
+                .iter()
+                .enumerate()
+                .map(|(k, (p, val))| {
+                    (
+                        p.clone(),
+                        val.clone(),
+                        o.get(&Subject::VariantSet(i, k)).cloned(),
+                    )
+                })
+                .collect();
+            if let Err(diags) = s.with_sets_at(&sets) {
+                for d in diags {
+                    let message = format!("in variant \"{}\": {}", v.name, d.message);
+                    out.push(Diagnostic { message, ..d });
+                }
+            }
         }
     }
     out.extend(check_sweep(s, exp));
