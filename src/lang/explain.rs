@@ -35,13 +35,18 @@ impl Writer<'_> {
         let _ = writeln!(self.out, "{:indent$}{text}", "", indent = indent * 2);
     }
 
-    /// A setting line, marked `# default` when the file did not give it.
+    /// A setting line, marked `# default` (in one column) when the file did not give it.
     fn setting(&mut self, indent: usize, path: &ParamPath, text: String) {
         let given = self.s.origins.get(&Subject::Param(path.clone())).is_some();
-        if given {
-            self.line(indent, &text);
+        self.maybe_default(indent, text, !given);
+    }
+
+    fn maybe_default(&mut self, indent: usize, text: String, default: bool) {
+        if default {
+            let line = format!("{:indent$}{text}", "", indent = indent * 2);
+            let _ = writeln!(self.out, "{line:<36} # default");
         } else {
-            self.line(indent, &format!("{text:<32} # default"));
+            self.line(indent, &text);
         }
     }
 
@@ -300,11 +305,7 @@ impl Writer<'_> {
             None => self.line(1, &format!("# runs: the scenario's ({})", self.s.runs)),
         }
         let alpha = format!("alpha {}", format_number(e.alpha));
-        if e.alpha == defaults::ALPHA {
-            self.line(1, &format!("{alpha:<33} # default"));
-        } else {
-            self.line(1, &alpha);
-        }
+        self.maybe_default(1, alpha, e.alpha == defaults::ALPHA);
         for v in &e.varies {
             self.line(
                 1,
