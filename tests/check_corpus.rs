@@ -5,8 +5,6 @@
 //! `glob!` tests stay alone in this file: insta collects `glob!` failures per process, so in
 //! a file with other tests a failure could be blamed on the wrong test (STACK.md).
 
-use std::path::Path;
-
 use hgsim::diagnostic::{render_all, RenderOptions};
 use hgsim::lang::check_file;
 
@@ -26,7 +24,7 @@ fn printable(text: &str) -> String {
 #[test]
 fn every_invalid_file_fails_with_its_diagnostics() {
     insta::glob!("invalid/*.hgs", |path| {
-        let relative: &Path = path
+        let relative: &std::path::Path = path
             .strip_prefix(env!("CARGO_MANIFEST_DIR"))
             .unwrap_or(path);
         let checked = check_file(relative);

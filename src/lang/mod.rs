@@ -4,6 +4,11 @@
 //! the rest of hgsim calls: [`check_file`], [`check_source`], [`apply_set`], [`apply_sets`],
 //! [`parse_value`].
 
+// Problems travel by value as `Diagnostic` (with its label, help and related spans) on the
+// error path only, where their size costs nothing that matters; boxing them would only make
+// every caller unwrap a box.
+#![allow(clippy::result_large_err)]
+
 pub mod ast;
 mod explain;
 mod lower;

@@ -28,7 +28,7 @@ pub fn parse(source: &Arc<SourceFile>) -> Result<Grid, Vec<Diagnostic>> {
     let mut header_end: Option<Span> = None;
 
     // Header: `key value` lines in any order until `map`.
-    while let Some((span, line)) = lines.next() {
+    for (span, line) in lines.by_ref() {
         let trimmed = line.trim();
         if trimmed.is_empty() {
             continue;
@@ -137,9 +137,9 @@ pub fn parse(source: &Arc<SourceFile>) -> Result<Grid, Vec<Diagnostic>> {
                 diags.push(
                     Diagnostic::error("map::rows", format!("the map has more than its {h} rows"))
                         .at(at(span.start, span.start + row.len()), "an extra row")
-                        .with_help(format!(
-                            "remove the extra rows or set `height` to the real number of rows"
-                        )),
+                        .with_help(
+                            "remove the extra rows or set `height` to the real number of rows",
+                        ),
                 );
                 break;
             }

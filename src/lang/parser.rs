@@ -639,7 +639,7 @@ impl<'s> Builder<'s> {
                         )
                         .at(
                             self.loc(Span::new(pos, pos + word.len())),
-                            format!("not allowed in this block"),
+                            "not allowed in this block",
                         )
                         .with_help(format!("move it {place}")),
                     );

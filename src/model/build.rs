@@ -125,11 +125,7 @@ impl Painter {
 
     fn fill(&mut self, a: Point, b: Point, free: bool) {
         let (x0, y0, x1, y1) = rect(a, b);
-        for y in y0..=y1 {
-            for x in x0..=x1 {
-                self.grid.set_free_at(Point::new(x, y), free);
-            }
-        }
+        self.grid.fill_rect(x0, y0, x1, y1, free);
     }
 }
 
@@ -676,6 +672,18 @@ mod tests {
         }];
         let e = build_grid(&spec((100, 100), ops), 1, &[]).unwrap_err();
         assert_eq!(e[0].diagnostic.code, "hgs::scatter");
+    }
+
+    #[test]
+    fn the_work_of_building_is_bounded() {
+        // Each block paints 2^24 cells; the budget of 2^28 runs out at the 17th.
+        let full = MapOp::Block {
+            from: Point::new(0, 0),
+            to: Point::new(8191, 2047),
+        };
+        let e = build_grid(&spec((8192, 2048), vec![full; 40]), 1, &[]).unwrap_err();
+        assert_eq!(e[0].diagnostic.code, "hgs::map-work");
+        assert_eq!(e[0].subject, Subject::MapOp(16));
     }
 
     #[test]

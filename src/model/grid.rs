@@ -155,6 +155,22 @@ impl Grid {
         }
     }
 
+    /// Sets every cell of the rectangle with corners `(x0, y0)` and `(x1, y1)` (inclusive,
+    /// `x0 ≤ x1`, `y0 ≤ y1`), clipped to the grid. A row at a time, so that large map
+    /// primitives cost a memset per row.
+    pub fn fill_rect(&mut self, x0: i64, y0: i64, x1: i64, y1: i64, free: bool) {
+        let (w, h) = (self.width as i64, self.height as i64);
+        let (x0, x1) = (x0.max(0), x1.min(w - 1));
+        let (y0, y1) = (y0.max(0), y1.min(h - 1));
+        if x0 > x1 || y0 > y1 {
+            return;
+        }
+        for y in y0..=y1 {
+            let row = (y * w) as usize;
+            self.free[row + x0 as usize..=row + x1 as usize].fill(free);
+        }
+    }
+
     pub fn free_count(&self) -> usize {
         self.free.iter().filter(|&&f| f).count()
     }

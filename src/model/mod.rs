@@ -4,6 +4,11 @@
 //! experiment layer read it. Nothing here parses text or does I/O, apart from the grids that
 //! map files were loaded into, which the scenario carries by value.
 
+// Problems travel by value as `Diagnostic` (with its label, help and related spans) on the
+// error path only, where their size costs nothing that matters; boxing them would only make
+// every caller unwrap a box.
+#![allow(clippy::result_large_err)]
+
 pub mod build;
 pub mod grid;
 pub mod limits;

@@ -1,0 +1,130 @@
+//! `hgsim check` as a command (LANGUAGE L3.1, L4.7): summaries on standard output, every
+//! diagnostic and a count line on standard error, exit 0 when all files are valid and 1 when
+//! any is not.
+
+use assert_cmd::Command;
+
+fn hgsim() -> Command {
+    Command::cargo_bin("hgsim").unwrap()
+}
+
+#[test]
+fn a_valid_file_prints_a_one_line_summary_and_exits_0() {
+    let out = hgsim()
+        .args(["check", "tests/valid/smallest.hgs"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(
+        stdout,
+        "tests/valid/smallest.hgs: ok: scenario \"s\", map 20 × 20 with 400 free cells, \
+         1 hunter + 1 gatherer, 25 tasks (respawn), 100 runs\n"
+    );
+    assert!(out.stderr.is_empty());
+}
+
+#[test]
+fn an_experiment_summary_counts_points_and_skipped_points() {
+    let out = hgsim()
+        .args(["check", "tests/valid/sweep-with-skipped-points.hgs"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0), "warnings do not fail the check");
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        stdout.contains("experiment: 9 points (3 skipped), 10 runs"),
+        "{stdout}"
+    );
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        stderr.contains("⚠ sweep point `hunters.margins.certain = 60"),
+        "{stderr}"
+    );
+    assert!(
+        !stderr.contains('\u{1b}'),
+        "no colour when standard error is not a terminal"
+    );
+}
+
+#[test]
+fn an_invalid_file_prints_every_diagnostic_and_a_count_and_exits_1() {
+    let out = hgsim()
+        .args(["check", "tests/invalid/negative-values.hgs"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(out.stdout.is_empty());
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    for needle in [
+        "`hunters.weight` is negative",
+        "`hunters.speed` is negative",
+        "`hunters.sensor` is negative",
+    ] {
+        assert!(stderr.contains(needle), "{needle}: {stderr}");
+    }
+    assert!(
+        stderr.contains("tests/invalid/negative-values.hgs:6:12"),
+        "{stderr}"
+    );
+    assert!(
+        stderr.ends_with("tests/invalid/negative-values.hgs: 3 errors\n"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn several_files_are_all_checked_and_one_invalid_file_fails_the_run() {
+    let out = hgsim()
+        .args([
+            "check",
+            "tests/invalid/zero-speed.hgs",
+            "tests/valid/smallest.hgs",
+            "tests/invalid/no-team.hgs",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        stdout.starts_with("tests/valid/smallest.hgs: ok:"),
+        "{stdout}"
+    );
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        stderr.contains("tests/invalid/zero-speed.hgs: 1 error"),
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains("tests/invalid/no-team.hgs: 1 error"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn explain_prints_the_scenario_with_its_defaults() {
+    let out = hgsim()
+        .args(["check", "--explain", "tests/valid/smallest.hgs"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    assert!(stdout.contains("scenario \"s\" {"), "{stdout}");
+    assert!(stdout.contains("respawn on"), "{stdout}");
+    assert!(stdout.contains("strategy eg"), "{stdout}");
+    assert!(stdout.contains("# default"), "{stdout}");
+}
+
+#[test]
+fn an_unreadable_file_is_invalid_and_named() {
+    let out = hgsim()
+        .args(["check", "tests/no-such-file.hgs"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        stderr.contains("cannot read `tests/no-such-file.hgs`"),
+        "{stderr}"
+    );
+}
