@@ -1,7 +1,6 @@
 //! Loading a scenario for a command: check the file, apply `--seed`, `--runs` and `--set`,
 //! and print every diagnostic the way `hgsim check` does.
 
-use std::io::Write;
 use std::path::Path;
 
 use crate::diagnostic::{render_all, Diagnostic, RenderOptions};

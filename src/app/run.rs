@@ -1,6 +1,5 @@
 //! `hgsim run` (LANGUAGE L4.1–L4.3): a scenario's runs in parallel and their report.
 
-use std::io::Write;
 use std::path::PathBuf;
 
 use crate::experiment::runner;

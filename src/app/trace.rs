@@ -1,7 +1,6 @@
 //! `hgsim trace` (LANGUAGE L4.5): record a run's trace, compare it with a golden trace, or
 //! print its fingerprint.
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use crate::experiment::runner;

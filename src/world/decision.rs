@@ -304,7 +304,6 @@ impl<'a> DecisionCtx<'a> {
         frontier: bool,
     ) -> Neighbourhood {
         let maps = self.world.maps();
-        let (_, ru) = self.margins();
         let mut wz = std::mem::replace(&mut self.scratch, Window::empty());
         self.cache
             .window(&maps, kind, z, r)
