@@ -76,32 +76,40 @@ impl BitRows {
 
     #[inline]
     fn row_window(&self, y: i64, x0: i64, len: u32) -> u128 {
-        if y < 0 || y >= self.height as i64 {
+        if y < 0 || y >= self.height as i64 || len == 0 {
             return 0;
         }
-        let row = &self.bits[y as usize * self.words..(y as usize + 1) * self.words];
-        let mut out: u128 = 0;
-        // Gather the (up to three) words covering [x0, x0 + len).
-        let lo = x0.max(0);
-        let hi = (x0 + len as i64).min(self.width as i64);
-        if lo >= hi {
-            return 0;
+        let start = y as usize * self.words;
+        let mask = if len < 128 { (1u128 << len) - 1 } else { u128::MAX };
+        if self.words <= 2 {
+            // Grids up to 128 cells wide: the whole row is one u128.
+            let row = self.bits[start] as u128 | (self.bits.get(start + 1).filter(|_| self.words == 2).copied().unwrap_or(0) as u128) << 64;
+            let v = if x0 >= 128 || x0 <= -128 {
+                0
+            } else if x0 >= 0 {
+                row >> x0
+            } else {
+                row << (-x0)
+            };
+            return v & mask;
         }
-        let mut x = lo;
-        while x < hi {
-            let w = (x / 64) as usize;
-            let bit = (x % 64) as u32;
-            let take = (64 - bit).min((hi - x) as u32);
-            let chunk = (row[w] >> bit)
-                & if take == 64 {
-                    u64::MAX
-                } else {
-                    (1u64 << take) - 1
-                };
-            out |= (chunk as u128) << (x - x0);
-            x += take as i64;
+        let row = &self.bits[start..start + self.words];
+        let word = |i: i64| -> u128 {
+            if i >= 0 && (i as usize) < row.len() {
+                row[i as usize] as u128
+            } else {
+                0
+            }
+        };
+        // Bits [x0, x0 + 128) of the row from the (up to three) words covering them.
+        let w0 = x0.div_euclid(64);
+        let b = x0.rem_euclid(64) as u32;
+        let low = word(w0) | word(w0 + 1) << 64;
+        let mut v = low >> b;
+        if b > 0 {
+            v |= word(w0 + 2) << (128 - b);
         }
-        out
+        v & mask
     }
 }
 
@@ -213,6 +221,39 @@ pub fn reach4(passable: &BitRows, centre: CellIndex, r: u32, out: &mut Window) {
     );
 }
 
+/// [`reach4`] with a shortcut: when no obstacle lies inside the diamond |dx| + |dy| ≤ r,
+/// the reach is that diamond clipped to the grid (a monotone path to any of its cells stays
+/// inside it), and no search is needed.
+pub fn reach4_shortcut(passable: &BitRows, centre: CellIndex, r: u32, out: &mut Window, scratch: &mut Scratch) {
+    assert!(r <= MAX_WINDOW_RADIUS, "window radius");
+    let (cx, cy) = ((centre % passable.width) as i64, (centre / passable.width) as i64);
+    let side = 2 * r + 1;
+    let (x0, y0) = (cx - r as i64, cy - r as i64);
+    let lo = x0.max(0);
+    let hi = (x0 + side as i64).min(passable.width as i64);
+    let in_grid_cols: u128 = if lo < hi { ((1u128 << (hi - lo)) - 1) << (lo - x0) } else { 0 };
+    let mut clear = true;
+    out.rows.clear();
+    scratch.pass.clear();
+    for j in 0..side as i64 {
+        let dy = (j - r as i64).unsigned_abs() as u32;
+        let spread = r - dy;
+        let diamond: u128 = ((1u128 << (2 * spread + 1)) - 1) << (r - spread);
+        let y = y0 + j;
+        let in_grid = if y >= 0 && y < passable.height as i64 { in_grid_cols } else { 0 };
+        let pass = passable.row_window(y, x0, side);
+        scratch.pass.push(pass);
+        clear &= diamond & in_grid & !pass == 0;
+        out.rows.push(diamond & pass);
+    }
+    out.cx = cx;
+    out.cy = cy;
+    out.r = r;
+    if !clear {
+        search_window(centre, r, out, scratch, |_, _, _, _| {});
+    }
+}
+
 /// [`reach4`] that also reports each layer: `layer(k, y, x0, bits)` gets, for every row of the
 /// window, the cells first reached at distance `k` (bit `i` is column `x0 + i`).
 pub fn reach4_layers(
@@ -221,29 +262,32 @@ pub fn reach4_layers(
     r: u32,
     out: &mut Window,
     scratch: &mut Scratch,
-    mut layer: impl FnMut(u32, i64, i64, u128),
+    layer: impl FnMut(u32, i64, i64, u128),
 ) {
     assert!(r <= MAX_WINDOW_RADIUS, "window radius");
-    let (cx, cy) = (
-        (centre % passable.width) as i64,
-        (centre / passable.width) as i64,
-    );
-    let side = (2 * r + 1) as usize;
-    let x0 = cx - r as i64;
-    let y0 = cy - r as i64;
+    let (cx, cy) = ((centre % passable.width) as i64, (centre / passable.width) as i64);
+    let side = 2 * r + 1;
+    let (x0, y0) = (cx - r as i64, cy - r as i64);
     out.cx = cx;
     out.cy = cy;
     out.r = r;
+    scratch.pass.clear();
+    scratch
+        .pass
+        .extend((0..side as i64).map(|j| passable.row_window(y0 + j, x0, side)));
+    search_window(centre, r, out, scratch, layer);
+}
+
+/// The layered search of [`reach4_layers`] over the passability rows already in `scratch.pass`
+/// and the centre already in `out`.
+fn search_window(centre: CellIndex, r: u32, out: &mut Window, scratch: &mut Scratch, mut layer: impl FnMut(u32, i64, i64, u128)) {
+    let _ = centre;
+    let side = (2 * r + 1) as usize;
+    let (cy, x0) = (out.cy, out.cx - r as i64);
+    let y0 = cy - r as i64;
     out.rows.clear();
     out.rows.resize(side, 0);
-    let mask: u128 = (1u128 << side) - 1;
-    let Scratch {
-        pass,
-        frontier,
-        next,
-    } = scratch;
-    pass.clear();
-    pass.extend((0..side as i64).map(|j| passable.row_window(y0 + j, x0, side as u32) & mask));
+    let Scratch { pass, frontier, next } = scratch;
     frontier.clear();
     frontier.resize(side, 0);
     next.clear();
@@ -252,6 +296,7 @@ pub fn reach4_layers(
     frontier[centre_row] = 1u128 << r;
     out.rows[centre_row] = 1u128 << r;
     layer(0, cy, x0, 1u128 << r);
+    let mask: u128 = (1u128 << side) - 1;
     for k in 1..=r as usize {
         // Layer k lies in rows centre ± k.
         let lo = centre_row - k;
@@ -282,6 +327,204 @@ pub fn reach4_layers(
         }
         if !any {
             break;
+        }
+    }
+}
+
+/// Scratch rows for [`reach4_rows`].
+#[derive(Debug, Clone, Default)]
+pub struct RowScratch {
+    frontier: Vec<u64>,
+    next: Vec<u64>,
+}
+
+impl BitRows {
+    /// Makes this the empty set of a `width` × `height` grid, reusing its memory.
+    pub fn reset(&mut self, width: u32, height: u32) {
+        self.width = width;
+        self.height = height;
+        self.words = (width as usize).div_ceil(64);
+        self.bits.clear();
+        self.bits.resize(self.words * height as usize, 0);
+    }
+
+    /// |self ∩ other ∩ window| is computed by [`Window::count_with`]; this is |self ∩ other|.
+    pub fn count_and(&self, other: &BitRows) -> u32 {
+        self.bits.iter().zip(&other.bits).map(|(a, b)| (a & b).count_ones()).sum()
+    }
+}
+
+/// [`reach4_layers`] for any radius, over whole rows of the grid: fills `out` with the cells
+/// within 4-connected path distance `r` of `centre` through `passable`, and reports each new
+/// layer `k` word by word as `layer(k, y, x0, bits)` (bit `i` is column `x0 + i`).
+pub fn reach4_rows(
+    passable: &BitRows,
+    centre: CellIndex,
+    r: u32,
+    out: &mut BitRows,
+    scratch: &mut RowScratch,
+    mut layer: impl FnMut(u32, i64, i64, u64),
+) {
+    let (w, h, words) = (passable.width, passable.height, passable.words);
+    out.reset(w, h);
+    let RowScratch { frontier, next } = scratch;
+    frontier.clear();
+    frontier.resize(words * h as usize, 0);
+    next.clear();
+    next.resize(words * h as usize, 0);
+    let (cx, cy) = ((centre % w) as usize, (centre / w) as usize);
+    let ci = cy * words + cx / 64;
+    frontier[ci] = 1u64 << (cx % 64);
+    out.bits[ci] = frontier[ci];
+    layer(0, cy as i64, (cx / 64 * 64) as i64, frontier[ci]);
+    let last_mask = if w % 64 == 0 { u64::MAX } else { (1u64 << (w % 64)) - 1 };
+    let (mut lo, mut hi) = (cy, cy);
+    for k in 1..=r {
+        // Layer k lies in rows cy ± k.
+        let (nlo, nhi) = (lo.saturating_sub(1), (hi + 1).min(h as usize - 1));
+        let mut any = false;
+        for y in nlo..=nhi {
+            let row = y * words;
+            for q in 0..words {
+                let f = frontier[row + q];
+                let left_in = if q > 0 { frontier[row + q - 1] >> 63 } else { 0 };
+                let right_in = if q + 1 < words { frontier[row + q + 1] << 63 } else { 0 };
+                let mut grow = f << 1 | left_in | f >> 1 | right_in;
+                if y > 0 {
+                    grow |= frontier[row - words + q];
+                }
+                if y + 1 < h as usize {
+                    grow |= frontier[row + words + q];
+                }
+                let mut new = grow & passable.bits[row + q] & !out.bits[row + q];
+                if q + 1 == words {
+                    new &= last_mask;
+                }
+                next[row + q] = new;
+                any |= new != 0;
+            }
+        }
+        for y in lo..=hi {
+            for q in 0..words {
+                frontier[y * words + q] = 0;
+            }
+        }
+        for y in nlo..=nhi {
+            for q in 0..words {
+                let i = y * words + q;
+                let new = next[i];
+                if new != 0 {
+                    out.bits[i] |= new;
+                    layer(k, y as i64, (q * 64) as i64, new);
+                }
+                frontier[i] = new;
+                next[i] = 0;
+            }
+        }
+        lo = nlo;
+        hi = nhi;
+        if !any {
+            break;
+        }
+    }
+}
+
+/// A reach set of any radius: a [`Window`] when it fits one, else whole rows.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Reach {
+    Window(Window),
+    Rows(BitRows),
+}
+
+impl Reach {
+    /// The cells within 4-connected path distance `r` of `centre` through `passable`.
+    pub fn compute(passable: &BitRows, centre: CellIndex, r: u32, scratch: &mut Scratch, rows: &mut RowScratch) -> Reach {
+        Reach::compute_layers(passable, centre, r, scratch, rows, |_, _, _, _| {})
+    }
+
+    /// [`Reach::compute`], reporting each layer as `layer(k, y, x0, bits)` (bit `i` of `bits`
+    /// is column `x0 + i`; up to 128 bits).
+    pub fn compute_layers(
+        passable: &BitRows,
+        centre: CellIndex,
+        r: u32,
+        scratch: &mut Scratch,
+        rows: &mut RowScratch,
+        mut layer: impl FnMut(u32, i64, i64, u128),
+    ) -> Reach {
+        if r <= MAX_WINDOW_RADIUS {
+            let mut w = Window::empty();
+            reach4_layers(passable, centre, r, &mut w, scratch, layer);
+            Reach::Window(w)
+        } else {
+            let mut out = BitRows::new(1, 1, false);
+            reach4_rows(passable, centre, r, &mut out, rows, |k, y, x0, bits| layer(k, y, x0, bits as u128));
+            Reach::Rows(out)
+        }
+    }
+
+    /// [`Reach::compute`] without layers, taking [`reach4_shortcut`] when it can.
+    pub fn compute_set(passable: &BitRows, centre: CellIndex, r: u32, scratch: &mut Scratch, rows: &mut RowScratch) -> Reach {
+        if r <= MAX_WINDOW_RADIUS {
+            let mut w = Window::empty();
+            reach4_shortcut(passable, centre, r, &mut w, scratch);
+            Reach::Window(w)
+        } else {
+            Reach::compute(passable, centre, r, scratch, rows)
+        }
+    }
+
+    /// self ∩ set.
+    pub fn masked(&self, set: &BitRows) -> Reach {
+        match self {
+            Reach::Window(w) => Reach::Window(w.intersect(set)),
+            Reach::Rows(r) => {
+                let mut out = r.clone();
+                for (a, b) in out.bits.iter_mut().zip(&set.bits) {
+                    *a &= b;
+                }
+                Reach::Rows(out)
+            }
+        }
+    }
+
+    /// Number of cells.
+    pub fn len(&self) -> u32 {
+        match self {
+            Reach::Window(w) => w.len(),
+            Reach::Rows(r) => r.bits.iter().map(|b| b.count_ones()).sum(),
+        }
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// |self ∩ other|.
+    pub fn count_and(&self, other: &Reach) -> u32 {
+        match (self, other) {
+            (Reach::Window(a), Reach::Window(b)) => a.count_and(b),
+            (Reach::Window(a), Reach::Rows(b)) | (Reach::Rows(b), Reach::Window(a)) => a.count_with(b),
+            (Reach::Rows(a), Reach::Rows(b)) => a.count_and(b),
+        }
+    }
+
+    /// Calls `f(cell)` for every cell, `width` being the grid's.
+    pub fn for_each_cell(&self, width: u32, mut f: impl FnMut(CellIndex)) {
+        match self {
+            Reach::Window(w) => w.for_each(|x, y| f((y * width as i64 + x) as CellIndex)),
+            Reach::Rows(r) => {
+                for y in 0..r.height as usize {
+                    for q in 0..r.words {
+                        let mut b = r.bits[y * r.words + q];
+                        while b != 0 {
+                            let x = q * 64 + b.trailing_zeros() as usize;
+                            f((y * width as usize + x) as CellIndex);
+                            b &= b - 1;
+                        }
+                    }
+                }
+            }
         }
     }
 }
@@ -400,6 +643,38 @@ mod tests {
     }
 
     #[test]
+    fn whole_row_reach_matches_a_plain_bfs_on_wide_maps() {
+        // 150 columns: three words a row, with walls across word boundaries.
+        let mut rows = vec![String::from(".").repeat(150); 7];
+        rows[3] = format!("{}{}", "@".repeat(140), "..........");
+        rows[1].replace_range(63..66, "@@@");
+        let refs: Vec<&str> = rows.iter().map(|r| r.as_str()).collect();
+        let g = grid(&refs);
+        let pass = BitRows::from_fn(g.width(), g.height(), |c| g.is_free(c));
+        let topo = Arc::new(Topology::of(&g, Moves::Four));
+        let mut s = Search::new(&topo);
+        let (mut out, mut scratch) = (BitRows::new(1, 1, false), RowScratch::default());
+        for centre in [0, 64, 149, 5 * 150 + 70] {
+            for r in [0, 2, 40, 70, 300] {
+                let mut layers = std::collections::HashMap::new();
+                reach4_rows(&pass, centre, r, &mut out, &mut scratch, |k, y, x0, bits| {
+                    let mut b = bits;
+                    while b != 0 {
+                        let x = x0 + b.trailing_zeros() as i64;
+                        layers.insert((y * 150 + x) as u32, k);
+                        b &= b - 1;
+                    }
+                });
+                s.run(&g, centre, r as f64, None);
+                for c in 0..g.len() as u32 {
+                    assert_eq!(out.get(c), s.distance(c).is_some(), "centre {centre} r {r} cell {c}");
+                    assert_eq!(layers.get(&c).map(|&k| k as f64), s.distance(c), "layer of {c}");
+                }
+            }
+        }
+    }
+
+    #[test]
     fn row_windows_cross_word_boundaries() {
         let mut b = BitRows::new(200, 1, false);
         for x in [0u32, 63, 64, 127, 128, 199] {
@@ -434,6 +709,20 @@ mod tests {
             prop_assert_eq!(wa.count_with_and(&set, &wb), n2);
             prop_assert_eq!(wa.intersect(&set).count_and(&wb), n2);
             prop_assert_eq!(wa.intersect(&set).len(), n1);
+            // Whole-row reach sets agree with windows in every combination.
+            let (mut rows, mut scr) = (RowScratch::default(), Scratch::default());
+            let ra_rows = {
+                let mut o = BitRows::new(1, 1, false);
+                reach4_rows(&pass, g.index(Point::new(a.0, a.1)).unwrap(), ra, &mut o, &mut rows, |_, _, _, _| {});
+                Reach::Rows(o)
+            };
+            let rb_win = Reach::compute(&pass, g.index(Point::new(b.0, b.1)).unwrap(), rb, &mut scr, &mut rows);
+            prop_assert_eq!(ra_rows.masked(&set).count_and(&rb_win), n2);
+            prop_assert_eq!(rb_win.count_and(&ra_rows.masked(&set)), n2);
+            prop_assert_eq!(ra_rows.masked(&set).len(), n1);
+            let mut cells = 0;
+            ra_rows.for_each_cell(30, |c| { assert!(wa.contains_xy(c as i64 % 30, c as i64 / 30)); cells += 1; });
+            prop_assert_eq!(cells, wa.len());
             let mut listed = 0;
             wa.for_each(|x, y| { assert!(wa.contains_xy(x, y)); listed += 1; });
             prop_assert_eq!(listed, wa.len());

@@ -36,7 +36,7 @@ pub struct Hold {
 }
 
 /// Side of the square blocks of cells over which passability changes are tracked.
-pub const BLOCK: u32 = 8;
+pub const BLOCK: u32 = 4;
 
 /// What a change of one cell did to the frontier set and to passability.
 #[derive(Debug, Default, Clone, Copy, PartialEq, Eq)]

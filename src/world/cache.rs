@@ -17,7 +17,7 @@ use std::rc::Rc;
 
 use crate::model::{CellIndex, DistanceKind, Grid, Moves};
 
-use super::bits::{self, BitRows, Window};
+use super::bits::{self, BitRows, Reach};
 use super::board::Board;
 use crate::kernel::hash::FxBuildHasher;
 use std::sync::Arc;
@@ -223,9 +223,10 @@ pub struct PathCache {
     scratch: Search,
     components: [Components; 2],
     /// Bit-parallel reach sets (4-connected path metric only), by map, centre and radius.
-    windows: HashMap<(MapKind, CellIndex, u32), (Rc<Window>, u64), FxBuildHasher>,
+    windows: HashMap<(MapKind, CellIndex, u32), (Rc<Reach>, u64), FxBuildHasher>,
     true_pass: BitRows,
     scratch_bits: bits::Scratch,
+    scratch_rows: bits::RowScratch,
     /// Whether the bit-parallel fast path may be used (tests compare it with the plain one).
     pub(crate) bit_parallel: bool,
     /// Counters of the current decision, by (cell, kind of counter); see [`CounterMemo`].
@@ -295,6 +296,7 @@ impl PathCache {
             windows: HashMap::default(),
             bit_parallel: true,
             scratch_bits: bits::Scratch::default(),
+            scratch_rows: bits::RowScratch::default(),
             true_pass: BitRows::from_fn(grid.width(), grid.height(), |c| grid.is_free(c)),
             components: [Components::default(), Components::default()],
             topology,
@@ -474,76 +476,48 @@ impl PathCache {
     }
 
     /// The whole-cell radius of the bit-parallel fast path for a distance limit, if it applies:
-    /// 4-connected path lengths are whole numbers, so `d ≤ radius` is "within ⌊radius⌋ steps".
-    pub fn window_radius(&self, radius: f64) -> Option<u32> {
-        let r = (radius * (1.0 + paths::LENGTH_TOLERANCE)).floor();
-        (self.bit_parallel
-            && self.metric == DistanceKind::Path
-            && self.moves == Moves::Four
-            && r >= 0.0
-            && r <= bits::MAX_WINDOW_RADIUS as f64)
+    /// 4-connected path lengths are whole numbers, so `d ≤ radius` is "within ⌊radius⌋ steps"
+    /// (and no path is longer than the number of cells).
+    pub fn fast_radius(&self, radius: f64) -> Option<u32> {
+        let r = (radius * (1.0 + paths::LENGTH_TOLERANCE)).floor().min(self.topology.cells() as f64);
+        (self.bit_parallel && self.metric == DistanceKind::Path && self.moves == Moves::Four && r >= 0.0)
             .then_some(r as u32)
     }
 
     /// The cells within `r` steps of `centre` on `kind` (cached until a passability change
-    /// inside the window).
-    pub fn window(&mut self, maps: &Maps, kind: MapKind, centre: CellIndex, r: u32) -> Rc<Window> {
+    /// within its reach).
+    pub fn reach(&mut self, maps: &Maps, kind: MapKind, centre: CellIndex, r: u32) -> Rc<Reach> {
         let key = (kind, centre, r);
         if let Some((w, version)) = self.windows.get(&key) {
             if !maps.changed_near(kind, centre, r as f64 + 1.0, *version) {
                 return Rc::clone(w);
             }
         }
-        let mut w = Window::empty();
         let pass = match kind {
             MapKind::Board => maps.board.pass_bits(),
             MapKind::True => &self.true_pass,
         };
-        bits::reach4_layers(
-            pass,
-            centre,
-            r,
-            &mut w,
-            &mut self.scratch_bits,
-            |_, _, _, _| {},
-        );
+        let reach = Rc::new(Reach::compute_set(pass, centre, r, &mut self.scratch_bits, &mut self.scratch_rows));
         if self.windows.len() >= 4 * MAX_BALLS {
             self.windows.clear();
         }
-        let w = Rc::new(w);
-        self.windows
-            .insert(key, (Rc::clone(&w), maps.version(kind)));
-        w
+        self.windows.insert(key, (Rc::clone(&reach), maps.version(kind)));
+        reach
     }
 
     /// The cells of `set` within `r` steps of `centre` on `kind`, with their distances, in
     /// increasing cell index (one layered bit-parallel search; not cached).
-    pub fn window_members(
-        &mut self,
-        maps: &Maps,
-        kind: MapKind,
-        centre: CellIndex,
-        r: u32,
-        set: &BitRows,
-    ) -> Vec<(CellIndex, f64)> {
+    pub fn members(&mut self, maps: &Maps, kind: MapKind, centre: CellIndex, r: u32, set: &BitRows) -> Vec<(CellIndex, f64)> {
+        let w = self.width as i64;
+        let mut out = Vec::new();
         let pass = match kind {
             MapKind::Board => maps.board.pass_bits(),
             MapKind::True => &self.true_pass,
         };
-        let w = self.width as i64;
-        let mut out = Vec::new();
-        let mut window = Window::empty();
-        bits::reach4_layers(
-            pass,
-            centre,
-            r,
-            &mut window,
-            &mut self.scratch_bits,
-            |k, y, x0, layer| {
-                let row = set_row(set, y, x0, 2 * r + 1) & layer;
-                bits::for_each_bit(row, x0, |x| out.push(((y * w + x) as CellIndex, k as f64)));
-            },
-        );
+        Reach::compute_layers(pass, centre, r, &mut self.scratch_bits, &mut self.scratch_rows, |k, y, x0, layer| {
+            let row = set.window_row(y, x0, 128) & layer;
+            bits::for_each_bit(row, x0, |x| out.push(((y * w + x) as CellIndex, k as f64)));
+        });
         out.sort_unstable_by_key(|&(c, _)| c);
         out
     }
@@ -552,10 +526,6 @@ impl PathCache {
     pub fn topology(&self) -> &Arc<Topology> {
         &self.topology
     }
-}
-
-fn set_row(set: &BitRows, y: i64, x0: i64, len: u32) -> u128 {
-    set.window_row(y, x0, len)
 }
 
 #[cfg(test)]

@@ -11,7 +11,6 @@ use crate::model::CellIndex;
 use crate::rng::StreamRng;
 
 use super::agents::{Agent, AgentId, JobTarget, Team};
-use super::bits::Window;
 use super::board::HoldStatus;
 use super::cache::{MapKind, PathCache};
 use super::paths::length_le;
@@ -61,7 +60,6 @@ pub struct DecisionCtx<'a> {
     agent: AgentId,
     rng: &'a mut StreamRng,
     candidates: Option<Vec<Candidate>>,
-    scratch: Window,
 }
 
 impl<'a> DecisionCtx<'a> {
@@ -80,7 +78,6 @@ impl<'a> DecisionCtx<'a> {
             agent,
             rng,
             candidates: detail.then(Vec::new),
-            scratch: Window::empty(),
         }
     }
 
@@ -161,10 +158,8 @@ impl<'a> DecisionCtx<'a> {
         let me = self.agent();
         let (id, pos) = (me.id, me.pos);
         let board = &self.world.board;
-        if let Some(r) = self.cache.window_radius(radius) {
-            return self
-                .cache
-                .window_members(&maps, MapKind::Board, pos, r, board.frontier_bits());
+        if let Some(r) = self.cache.fast_radius(radius).filter(|&r| r <= super::bits::MAX_WINDOW_RADIUS) {
+            return self.cache.members(&maps, MapKind::Board, pos, r, board.frontier_bits());
         }
         if board.frontiers().len() * 4 < (radius * radius).min(1e12) as usize {
             // Few frontiers: look each up rather than list the whole disc.
@@ -263,17 +258,9 @@ impl<'a> DecisionCtx<'a> {
     /// The neighbourhood of frontier `z` (MODEL M4.5): frontiers within R_c of it on the board,
     /// and the sums of their counters; `both` also sums CF + UF (for UPM candidates).
     pub fn frontier_neighbourhood(&mut self, z: CellIndex, both: bool) -> Neighbourhood {
-        let (rc, ru) = self.margins();
-        let _ = ru;
-        if let Some(r) = self.cache.window_radius(rc) {
-            return self.window_neighbourhood(
-                MapKind::Board,
-                z,
-                r,
-                both,
-                self.world.board.frontier_bits(),
-                true,
-            );
+        let (rc, _) = self.margins();
+        if let Some(r) = self.cache.fast_radius(rc) {
+            return self.fast_neighbourhood(MapKind::Board, z, r, both, self.world.board.frontier_bits());
         }
         let maps = self.world.maps();
         let ball = self.cache.ball(&maps, MapKind::Board, z, rc);
@@ -289,74 +276,44 @@ impl<'a> DecisionCtx<'a> {
         n
     }
 
-    /// Neighbourhood sums with bit-parallel reach sets (4-connected path lengths): jobs are the
-    /// cells of `jobs` within `r` steps of `z` on `kind`; Σ CF(p) = Σ over team agents of
-    /// |N(z) ∩ B_a(r)|, and Σ (CF + UF) likewise with B_a(r_u) when `both` (per job with the
-    /// plain searches when R_u is beyond a window); agents too far to reach any job of N(z)
-    /// are skipped (Chebyshev distance bounds path length from below).
-    fn window_neighbourhood(
-        &mut self,
-        kind: MapKind,
-        z: CellIndex,
-        r: u32,
-        both: bool,
-        jobs: &super::bits::BitRows,
-        frontier: bool,
-    ) -> Neighbourhood {
-        let maps = self.world.maps();
-        let mut wz = std::mem::replace(&mut self.scratch, Window::empty());
-        self.cache
-            .window(&maps, kind, z, r)
-            .intersect_into(jobs, &mut wz);
-        let n = self.sum_counters(&wz, kind, z, r, both, frontier);
-        self.scratch = wz;
-        n
-    }
-
-    fn sum_counters(
-        &mut self,
-        wz: &Window,
-        kind: MapKind,
-        z: CellIndex,
-        r: u32,
-        both: bool,
-        frontier: bool,
-    ) -> Neighbourhood {
+    /// Neighbourhood sums with bit-parallel reach sets (4-connected path lengths): the jobs are
+    /// the cells of `jobs` within `r` steps of `z` on `kind`; Σ CF(p) = Σ over the team's
+    /// agents a of |N(z) ∩ B_a(R_c)|, and Σ (CF + UF) likewise with B_a(R_u) when `both`.
+    /// Agents too far to reach any job of N(z) are skipped (Chebyshev distance bounds path
+    /// length from below).
+    fn fast_neighbourhood(&mut self, kind: MapKind, z: CellIndex, r: u32, both: bool, jobs: &super::bits::BitRows) -> Neighbourhood {
         let maps = self.world.maps();
         let (_, ru) = self.margins();
+        let nz = self.cache.reach(&maps, kind, z, r).masked(jobs);
         let mut n = Neighbourhood {
-            jobs: wz.len(),
+            jobs: nz.len(),
             ..Neighbourhood::default()
         };
         if n.jobs == 0 {
             return n;
         }
+        // Wide R_u (the paper's 110) reach sets cost a whole-map search per agent; the agents'
+        // cached plain searches answer those counters as cheaply, and are shared with the
+        // deciding agent's own UPM candidates.
+        let r_both = if both { self.cache.fast_radius(ru).filter(|&r| r <= super::bits::MAX_WINDOW_RADIUS) } else { None };
         let w = self.world.grid.width() as i64;
         let (zx, zy) = (z as i64 % w, z as i64 / w);
-        let r_both = if both {
-            self.cache.window_radius(ru)
-        } else {
-            None
-        };
         for a in self.team().members() {
             let pos = self.world.agents[a as usize].pos;
-            let cheb = ((pos as i64 % w) - zx)
-                .abs()
-                .max(((pos as i64 / w) - zy).abs());
+            let cheb = ((pos as i64 % w) - zx).abs().max(((pos as i64 / w) - zy).abs());
             if cheb <= 2 * r as i64 {
-                let wa = self.cache.window(&maps, kind, pos, r);
-                n.certain += wz.count_and(&wa);
+                n.certain += nz.count_and(&self.cache.reach(&maps, kind, pos, r));
             }
             if let Some(rb) = r_both {
                 if cheb <= (r + rb) as i64 {
-                    let wa = self.cache.window(&maps, kind, pos, rb);
-                    n.both += wz.count_and(&wa);
+                    n.both += nz.count_and(&self.cache.reach(&maps, kind, pos, rb));
                 }
             }
         }
         if both && r_both.is_none() {
             let mut cells = Vec::new();
-            wz.for_each(|x, y| cells.push((y * w + x) as CellIndex));
+            nz.for_each_cell(self.world.grid.width(), |c| cells.push(c));
+            let frontier = kind == MapKind::Board && std::ptr::eq(jobs, self.world.board.frontier_bits());
             for p in cells {
                 n.both += self.counters(p, frontier, true).1;
             }
@@ -367,24 +324,17 @@ impl<'a> DecisionCtx<'a> {
     /// The neighbourhood of task `z` (MODEL M4.5): detected tasks within R_c of it on the team's
     /// planning map with their counter sums, and the frontiers within R_c on the board (λ_z).
     pub fn task_neighbourhood(&mut self, z: TaskId, both: bool) -> Neighbourhood {
-        let (rc, ru) = self.margins();
+        let (rc, _) = self.margins();
         let kind = self.world.plan_map(self.agent);
         let cell = self.world.tasks.get(z).cell;
-        let _ = ru;
-        if let Some(r) = self.cache.window_radius(rc) {
-            let mut n = self.window_neighbourhood(
-                kind,
-                cell,
-                r,
-                both,
-                self.world.tasks.detected_bits(),
-                false,
-            );
+        if let Some(r) = self.cache.fast_radius(rc) {
+            let mut n = self.fast_neighbourhood(kind, cell, r, both, self.world.tasks.detected_bits());
             let maps = self.world.maps();
             n.frontiers = self
                 .cache
-                .window(&maps, MapKind::Board, cell, r)
-                .count_with(self.world.board.frontier_bits());
+                .reach(&maps, MapKind::Board, cell, r)
+                .masked(self.world.board.frontier_bits())
+                .len();
             return n;
         }
         let maps = self.world.maps();

@@ -8,7 +8,7 @@
 //! `a + b·√2`, so equal paths have bit-identical lengths whatever order they were found in.
 
 use std::cmp::Reverse;
-use std::collections::{BinaryHeap, VecDeque};
+use std::collections::BinaryHeap;
 use std::sync::Arc;
 
 use crate::model::{CellIndex, Grid, Moves};
@@ -133,6 +133,12 @@ impl Topology {
         self.moves
     }
 
+    /// The on-grid neighbours of a cell (`NONE` off the grid), ignoring passability.
+    #[inline]
+    pub fn neighbours_of(&self, cell: CellIndex) -> &[CellIndex] {
+        &self.neighbours[cell as usize * self.k..(cell as usize + 1) * self.k]
+    }
+
     pub fn cells(&self) -> usize {
         self.width as usize * self.height as usize
     }
@@ -205,7 +211,6 @@ pub struct Search {
     settled_stamp: Vec<u32>,
     epoch: u32,
     reached: Vec<(CellIndex, f64)>,
-    fifo: VecDeque<CellIndex>,
     heap: BinaryHeap<Reverse<(OrdLen, CellIndex)>>,
     source: Option<CellIndex>,
     limit: f64,
@@ -236,7 +241,6 @@ impl Search {
             settled_stamp: vec![0; cells],
             epoch: 0,
             reached: Vec::new(),
-            fifo: VecDeque::new(),
             heap: BinaryHeap::new(),
             source: None,
             limit: 0.0,
@@ -285,25 +289,26 @@ impl Search {
         let topology = Arc::clone(&self.topology);
         match topology.moves() {
             Moves::Four => {
-                self.fifo.clear();
-                self.fifo.push_back(source);
-                while let Some(c) = self.fifo.pop_front() {
-                    let d = self.counts[c as usize].0;
-                    self.settled_stamp[c as usize] = e;
-                    self.reached.push((c, d as f64));
+                // Breadth-first: a cell's distance is final when it is discovered, so the list
+                // of reached cells doubles as the queue.
+                self.settled_stamp[source as usize] = e;
+                self.reached.push((source, 0.0));
+                let mut head = 0;
+                while head < self.reached.len() {
+                    let (c, d) = self.reached[head];
+                    head += 1;
                     if stop_at == Some(c) {
                         break;
                     }
-                    if !length_le(d as f64 + 1.0, limit) {
+                    if !length_le(d + 1.0, limit) {
                         continue;
                     }
-                    let n = topology.steps(map, c, &mut buf);
-                    for s in &buf[..n] {
-                        let t = s.to as usize;
-                        if self.stamp[t] != e {
-                            self.stamp[t] = e;
-                            self.counts[t] = (d + 1, 0);
-                            self.fifo.push_back(s.to);
+                    let next = (d + 1.0) as u32;
+                    for &t in topology.neighbours_of(c) {
+                        if t != NONE && self.settled_stamp[t as usize] != e && map.passable(t) {
+                            self.settled_stamp[t as usize] = e;
+                            self.counts[t as usize] = (next, 0);
+                            self.reached.push((t, d + 1.0));
                         }
                     }
                 }
