@@ -200,6 +200,10 @@ impl std::error::Error for Diagnostic {}
 #[derive(Debug)]
 struct MietteSource(Arc<SourceFile>);
 
+/// Characters of a long line shown on each side of a span; the rest of the line is left out,
+/// so that a diagnostic in a 200 KB line prints a snippet, not the line.
+const SNIPPET_MARGIN: usize = 60;
+
 impl miette::SourceCode for MietteSource {
     fn read_span<'a>(
         &'a self,
@@ -207,7 +211,29 @@ impl miette::SourceCode for MietteSource {
         before: usize,
         after: usize,
     ) -> Result<Box<dyn miette::SpanContents<'a> + 'a>, miette::MietteError> {
-        let inner = self.0.text.read_span(span, before, after)?;
+        let text: &str = &self.0.text;
+        let inner = text.read_span(span, before, after)?;
+        let (start, len) = (inner.span().offset(), inner.span().len());
+        if let Some((w0, w1)) = clip_window(
+            text,
+            span.offset(),
+            span.offset() + span.len(),
+            start,
+            start + len,
+        ) {
+            // One line, much longer than the span: show a window of it. Its line is the span's
+            // line; its column is where the window starts.
+            let (line, col) = self.0.line_col(w0);
+            let column = if w0 == start { inner.column() } else { col - 1 };
+            return Ok(Box::new(miette::MietteSpanContents::new_named(
+                self.0.name.clone(),
+                &text.as_bytes()[w0..w1],
+                miette::SourceSpan::new(w0.into(), w1 - w0),
+                line - 1,
+                column,
+                1,
+            )));
+        }
         Ok(Box::new(miette::MietteSpanContents::new_named(
             self.0.name.clone(),
             inner.data(),
@@ -217,6 +243,36 @@ impl miette::SourceCode for MietteSource {
             inner.line_count(),
         )))
     }
+}
+
+/// The window `[w0, w1)` of `data_start .. data_end` to show for a span that lies on one long
+/// line, or `None` when the snippet is short enough (or spans lines) to show as it is.
+fn clip_window(
+    text: &str,
+    s0: usize,
+    s1: usize,
+    data_start: usize,
+    data_end: usize,
+) -> Option<(usize, usize)> {
+    if data_end - data_start <= 4 * SNIPPET_MARGIN + (s1 - s0) {
+        return None;
+    }
+    let line_start = text[..s0].rfind('\n').map_or(0, |i| i + 1);
+    let line_end = text[s0..].find('\n').map_or(text.len(), |i| s0 + i);
+    if s1 > line_end {
+        return None;
+    }
+    let w0 = floor_char_boundary(
+        text,
+        s0.saturating_sub(SNIPPET_MARGIN)
+            .max(line_start)
+            .max(data_start),
+    );
+    let mut w1 = (s1 + SNIPPET_MARGIN).min(line_end).min(data_end);
+    while w1 < text.len() && !text.is_char_boundary(w1) {
+        w1 += 1;
+    }
+    Some((w0, w1))
 }
 
 /// The miette view of a diagnostic. Kept separate so that [`Diagnostic`] stays plain data.
@@ -301,6 +357,11 @@ fn visible_span(text: &str, span: Span) -> miette::SourceSpan {
                 }
             }
         }
+    }
+    // A label over a long stretch of one line (e.g. a hundred thousand values) is drawn
+    // under its first part only, so that the snippet around it stays short.
+    if end - start > 4 * SNIPPET_MARGIN && !text[start..end].contains('\n') {
+        end = floor_char_boundary(text, start + 2 * SNIPPET_MARGIN);
     }
     miette::SourceSpan::new(start.into(), end - start)
 }
@@ -388,6 +449,21 @@ mod tests {
     fn empty_span_at_end_of_input_moves_onto_last_character() {
         let s = visible_span("abc  \n", Span::new(6, 6));
         assert_eq!((s.offset(), s.len()), (2, 1));
+    }
+
+    #[test]
+    fn long_lines_are_shown_as_a_window_around_the_span() {
+        let line = format!("seed {} $ }}", "1 ".repeat(50_000));
+        let src = SourceFile::new("long.hgs", line.clone());
+        let at = line.find('$').unwrap();
+        let d = Diagnostic::error("hgs::syntax", "unexpected `$`")
+            .at(Location::new(&src, Span::new(at, at + 1)), "here");
+        let text = render(&d, RenderOptions::default());
+        assert!(text.len() < 2_000, "{} bytes", text.len());
+        assert!(text.contains(&format!("long.hgs:1:{}", at + 1)), "{text}");
+        let wide = Diagnostic::error("hgs::kind", "too many values")
+            .at(Location::new(&src, Span::new(5, at)), "values");
+        assert!(render(&wide, RenderOptions::default()).len() < 2_000);
     }
 
     #[test]

@@ -83,6 +83,7 @@ pub(crate) fn lower(
         map_broken: false,
         structure_ok: true,
         experiment_broken: false,
+        syntax_ok,
         broken: &file.broken_settings,
     };
     let present = l.file(file);
@@ -124,6 +125,9 @@ struct Lowerer<'a> {
     /// A `vary`, variant, test or plot could not be read: the experiment-level checks
     /// would report its absence.
     experiment_broken: bool,
+    /// The file had no syntax error: a missing block is then really missing, not a casualty
+    /// of recovery.
+    syntax_ok: bool,
     /// Settings cut short by a syntax error (see [`File::broken_settings`]).
     broken: &'a std::collections::HashSet<usize>,
 }
@@ -574,7 +578,7 @@ impl<'a> Lowerer<'a> {
                 ScenarioStmt::Junk(_) => {}
             }
         }
-        if !map_seen {
+        if !map_seen && self.syntax_ok {
             self.map_broken = true;
             let d = Diagnostic::error("hgs::map-size", "this scenario has no map")
                 .at(self.loc(header), "no `map { … }` block")
@@ -1483,6 +1487,7 @@ pub(crate) fn literal_values(
         map_broken: false,
         structure_ok: true,
         experiment_broken: false,
+        syntax_ok: true,
         broken: &Default::default(),
     };
     match l.values(lits) {

@@ -26,8 +26,13 @@ use crate::diagnostic::{Diagnostic, Location, SourceFile, Span};
 use crate::model::sweep::SetAt;
 use crate::model::{ParamPath, Scenario, Value};
 
-/// Largest `.hgs` source accepted, in bytes (4 MiB). Larger maps belong in a `file`.
-pub const MAX_SOURCE_BYTES: usize = 4 << 20;
+/// Largest `.hgs` source accepted, in bytes (1 MiB): bounds the parse tree of any input to a
+/// few hundred MB at most. Larger maps belong in a MovingAI `file`.
+pub const MAX_SOURCE_BYTES: usize = 1 << 20;
+
+/// At most this many diagnostics are reported for one file; the rest are counted in one
+/// last diagnostic.
+pub const MAX_DIAGNOSTICS: usize = 100;
 
 /// The outcome of checking a scenario file.
 #[derive(Debug, Clone)]
@@ -82,6 +87,22 @@ pub fn check_source(source: Arc<SourceFile>, base_dir: &Path) -> Checked {
     let (scenario, more) = lower::lower(&file, &source, base_dir, syntax_ok);
     diagnostics.extend(more);
     let ok = !diagnostics.iter().any(Diagnostic::is_error);
+    if diagnostics.len() > MAX_DIAGNOSTICS {
+        let rest = diagnostics.split_off(MAX_DIAGNOSTICS);
+        let errors = rest.iter().filter(|d| d.is_error()).count();
+        let message = format!(
+            "{} more problems ({errors} errors) are not shown",
+            rest.len()
+        );
+        diagnostics.push(
+            if errors > 0 {
+                Diagnostic::error("hgs::more", message)
+            } else {
+                Diagnostic::warning("hgs::more", message)
+            }
+            .with_help("fix the problems above and check again"),
+        );
+    }
     Checked {
         scenario: if ok { scenario } else { None },
         diagnostics,

@@ -528,9 +528,6 @@ impl<'s> Builder<'s> {
             Ok(_) => (junk.start, Vec::new()),
         };
         let pos = pos.clamp(junk.start, junk.end);
-        if std::env::var_os("HGS_DEBUG_PEST").is_some() {
-            eprintln!("pest positives at {pos}: {positives:?}");
-        }
         if let Some(d) = self.special_syntax_error(ctx, pos, junk) {
             self.syntax_error(d);
             return;
