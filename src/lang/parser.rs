@@ -207,6 +207,9 @@ fn token_help(rules: &[Rule]) -> Option<&'static str> {
     if has(Rule::triple) {
         return Some("an inline map is written `ascii \"\"\"` then its rows, then `\"\"\"`");
     }
+    if has(Rule::lbrace) {
+        return Some("a block's statements go between `{` and `}`, e.g. `scenario \"s\" { … }`");
+    }
     if has(Rule::block_name) {
         return Some("give the name as a string, e.g. `scenario \"confined\" {`");
     }
