@@ -254,9 +254,11 @@ fn clip_window(
     data_start: usize,
     data_end: usize,
 ) -> Option<(usize, usize)> {
-    if data_end - data_start <= 4 * SNIPPET_MARGIN + (s1 - s0) {
+    if data_end.saturating_sub(data_start) <= 4 * SNIPPET_MARGIN + s1.saturating_sub(s0) {
         return None;
     }
+    let s0 = floor_char_boundary(text, s0.min(text.len()));
+    let s1 = floor_char_boundary(text, s1.min(text.len())).max(s0);
     let line_start = text[..s0].rfind('\n').map_or(0, |i| i + 1);
     let line_end = text[s0..].find('\n').map_or(text.len(), |i| s0 + i);
     if s1 > line_end {
