@@ -207,6 +207,9 @@ fn token_help(rules: &[Rule]) -> Option<&'static str> {
     if has(Rule::triple) {
         return Some("an inline map is written `ascii \"\"\"` then its rows, then `\"\"\"`");
     }
+    if has(Rule::lbrace) {
+        return Some("a block's statements go between `{` and `}`, e.g. `scenario \"s\" { … }`");
+    }
     if has(Rule::block_name) {
         return Some("give the name as a string, e.g. `scenario \"confined\" {`");
     }
@@ -528,9 +531,6 @@ impl<'s> Builder<'s> {
             Ok(_) => (junk.start, Vec::new()),
         };
         let pos = pos.clamp(junk.start, junk.end);
-        if std::env::var_os("HGS_DEBUG_PEST").is_some() {
-            eprintln!("pest positives at {pos}: {positives:?}");
-        }
         if let Some(d) = self.special_syntax_error(ctx, pos, junk) {
             self.syntax_error(d);
             return;
