@@ -8,7 +8,11 @@ use clap::{Args, Parser, Subcommand};
 use hgsim::app::{self, Exit, Io};
 
 #[derive(Parser)]
-#[command(name = "hgsim", version, about = "Simulate hunter-and-gatherer multirobot missions")]
+#[command(
+    name = "hgsim",
+    version,
+    about = "Simulate hunter-and-gatherer multirobot missions"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

@@ -34,10 +34,20 @@ pub struct Overrides {
 /// the exit code (1: invalid input, LANGUAGE L4.7). Warnings are printed too.
 pub fn scenario(path: &Path, overrides: &Overrides, io: &mut Io) -> Result<Scenario, Exit> {
     let checked = lang::check_file(path);
-    let warnings: Vec<Diagnostic> = checked.diagnostics.iter().filter(|d| !d.is_error()).cloned().collect();
+    let warnings: Vec<Diagnostic> = checked
+        .diagnostics
+        .iter()
+        .filter(|d| !d.is_error())
+        .cloned()
+        .collect();
     let Some(mut scenario) = checked.scenario else {
         print_diagnostics(io, &checked.diagnostics);
-        let _ = writeln!(io.stderr, "{}: {} error(s)", path.display(), checked.error_count());
+        let _ = writeln!(
+            io.stderr,
+            "{}: {} error(s)",
+            path.display(),
+            checked.error_count()
+        );
         return Err(Exit::Invalid);
     };
     // Sweep warnings belong to `check` and `experiment`; a run does not use the experiment.
@@ -53,7 +63,12 @@ pub fn scenario(path: &Path, overrides: &Overrides, io: &mut Io) -> Result<Scena
     if !flags.is_empty() {
         if let Err(diags) = lang::apply_sets(&mut scenario, &flags) {
             print_diagnostics(io, &diags);
-            let _ = writeln!(io.stderr, "{}: {} error(s) in the command-line settings", path.display(), diags.len());
+            let _ = writeln!(
+                io.stderr,
+                "{}: {} error(s) in the command-line settings",
+                path.display(),
+                diags.len()
+            );
             return Err(Exit::Invalid);
         }
     }

@@ -21,7 +21,12 @@ pub struct MapOptions {
 }
 
 fn parse_cell(text: &str) -> Result<Point, String> {
-    let parts: Vec<&str> = text.trim().trim_start_matches('(').trim_end_matches(')').split(',').collect();
+    let parts: Vec<&str> = text
+        .trim()
+        .trim_start_matches('(')
+        .trim_end_matches(')')
+        .split(',')
+        .collect();
     if let [x, y] = parts.as_slice() {
         if let (Ok(x), Ok(y)) = (x.trim().parse::<i64>(), y.trim().parse::<i64>()) {
             return Ok(Point::new(x, y));
@@ -36,11 +41,18 @@ pub fn execute(options: &MapOptions, io: &mut Io) -> Exit {
         let bytes = match std::fs::read(&options.file) {
             Ok(b) => b,
             Err(e) => {
-                let _ = writeln!(io.stderr, "error: cannot read {}: {e}", options.file.display());
+                let _ = writeln!(
+                    io.stderr,
+                    "error: cannot read {}: {e}",
+                    options.file.display()
+                );
                 return Exit::Failed;
             }
         };
-        let source = SourceFile::new(options.file.display().to_string(), String::from_utf8_lossy(&bytes).into_owned());
+        let source = SourceFile::new(
+            options.file.display().to_string(),
+            String::from_utf8_lossy(&bytes).into_owned(),
+        );
         match movingai::parse(&source) {
             Ok(g) => (g, Moves::Eight),
             Err(diags) => {
@@ -67,7 +79,13 @@ pub fn execute(options: &MapOptions, io: &mut Io) -> Exit {
     let largest = regions.iter().copied().max().unwrap_or(0);
     let out = &mut io.stdout;
     let _ = writeln!(out, "map: {}", options.file.display());
-    let _ = writeln!(out, "size: {} x {} ({} cells)", grid.width(), grid.height(), grid.len());
+    let _ = writeln!(
+        out,
+        "size: {} x {} ({} cells)",
+        grid.width(),
+        grid.height(),
+        grid.len()
+    );
     let _ = writeln!(out, "free cells: {}", grid.free_count());
     let _ = writeln!(out, "obstacle cells: {}", grid.obstacle_count());
     let _ = writeln!(
@@ -109,7 +127,11 @@ pub fn execute(options: &MapOptions, io: &mut Io) -> Exit {
         }
         let length = paths::distance(&grid, moves, indices[0], indices[1]);
         let shown = length.map_or("none".to_string(), |d| format!("{d}"));
-        let _ = writeln!(io.stdout, "distance {} -> {}: {shown}", points[0], points[1]);
+        let _ = writeln!(
+            io.stdout,
+            "distance {} -> {}: {shown}",
+            points[0], points[1]
+        );
     }
     Exit::Ok
 }

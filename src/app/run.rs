@@ -53,16 +53,29 @@ pub fn execute(options: &RunOptions, io: &mut Io) -> Exit {
             let _ = writeln!(io.stderr, "error: {e}");
             return Exit::Failed;
         }
-        let header = super::trace::header(&scenario, &options.file, options.trace_run, &options.overrides);
+        let header = super::trace::header(
+            &scenario,
+            &options.file,
+            options.trace_run,
+            &options.overrides,
+        );
         if let Err(e) = write_whole(path, trace::file(&header, &recorder.lines).as_bytes()) {
-            let _ = writeln!(io.stderr, "error: cannot write the trace to {}: {e}", path.display());
+            let _ = writeln!(
+                io.stderr,
+                "error: cannot write the trace to {}: {e}",
+                path.display()
+            );
             return Exit::Failed;
         }
     }
     match &options.out {
         Some(path) => {
             if let Err(e) = write_whole(path, text.as_bytes()) {
-                let _ = writeln!(io.stderr, "error: cannot write the report to {}: {e}", path.display());
+                let _ = writeln!(
+                    io.stderr,
+                    "error: cannot write the report to {}: {e}",
+                    path.display()
+                );
                 return Exit::Failed;
             }
         }

@@ -67,27 +67,52 @@ pub fn execute(options: &TraceOptions, io: &mut Io) -> Exit {
     for action in &options.actions {
         match action {
             TraceAction::Record(path) => {
-                let text = trace::file(&header(&scenario, &options.file, options.run, &options.overrides), &recorder.lines);
+                let text = trace::file(
+                    &header(&scenario, &options.file, options.run, &options.overrides),
+                    &recorder.lines,
+                );
                 if let Err(e) = write_whole(path, text.as_bytes()) {
-                    let _ = writeln!(io.stderr, "error: cannot write the trace to {}: {e}", path.display());
+                    let _ = writeln!(
+                        io.stderr,
+                        "error: cannot write the trace to {}: {e}",
+                        path.display()
+                    );
                     return Exit::Failed;
                 }
-                let _ = writeln!(io.stdout, "wrote {} events to {}", recorder.lines.len(), path.display());
+                let _ = writeln!(
+                    io.stdout,
+                    "wrote {} events to {}",
+                    recorder.lines.len(),
+                    path.display()
+                );
             }
             TraceAction::Fingerprint => {
-                let _ = writeln!(io.stdout, "{}", trace::fingerprint(recorder.lines.iter().map(String::as_str)));
+                let _ = writeln!(
+                    io.stdout,
+                    "{}",
+                    trace::fingerprint(recorder.lines.iter().map(String::as_str))
+                );
             }
             TraceAction::Check(path) => {
                 let golden = match std::fs::read_to_string(path) {
                     Ok(g) => g,
                     Err(e) => {
-                        let _ = writeln!(io.stderr, "error: cannot read the golden trace {}: {e}", path.display());
+                        let _ = writeln!(
+                            io.stderr,
+                            "error: cannot read the golden trace {}: {e}",
+                            path.display()
+                        );
                         return Exit::Failed;
                     }
                 };
                 match trace::compare(&golden, &recorder.lines) {
                     None => {
-                        let _ = writeln!(io.stdout, "trace matches {} ({} events)", path.display(), recorder.lines.len());
+                        let _ = writeln!(
+                            io.stdout,
+                            "trace matches {} ({} events)",
+                            path.display(),
+                            recorder.lines.len()
+                        );
                     }
                     Some(d) => {
                         let tick = d.tick().map_or("?".to_string(), |t| t.to_string());
@@ -101,8 +126,16 @@ pub fn execute(options: &TraceOptions, io: &mut Io) -> Exit {
                         for c in &d.context {
                             let _ = writeln!(io.stderr, "    {c}");
                         }
-                        let _ = writeln!(io.stderr, "  expected: {}", d.expected.as_deref().unwrap_or("(end of trace)"));
-                        let _ = writeln!(io.stderr, "  actual:   {}", d.actual.as_deref().unwrap_or("(end of trace)"));
+                        let _ = writeln!(
+                            io.stderr,
+                            "  expected: {}",
+                            d.expected.as_deref().unwrap_or("(end of trace)")
+                        );
+                        let _ = writeln!(
+                            io.stderr,
+                            "  actual:   {}",
+                            d.actual.as_deref().unwrap_or("(end of trace)")
+                        );
                         exit = Exit::Invalid;
                     }
                 }

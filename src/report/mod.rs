@@ -314,8 +314,8 @@ impl Report {
         let _ = writeln!(s);
         let _ = writeln!(
             s,
-            "{:<28}{:>12}{:>12}   {}",
-            "mission", "mean", "sd", "95% interval"
+            "{:<28}{:>12}{:>12}   95% interval",
+            "mission", "mean", "sd"
         );
         let rows: [(&str, &Summary); 8] = [
             ("η_t   effectiveness", &self.eta_total),
@@ -370,7 +370,12 @@ impl Report {
             let _ = writeln!(s);
             let _ = writeln!(s, "fairness (MODEL M7.3)");
             for f in &self.fairness {
-                let _ = writeln!(s, "  {}: {}", f.team, f.verdict);
+                let test = match f.test.as_str() {
+                    "anova" => "one-way ANOVA",
+                    "paired_t" => "paired t-test",
+                    _ => "no test",
+                };
+                let _ = writeln!(s, "  {} ({test}): {}", f.team, f.verdict);
             }
         }
         s
@@ -422,7 +427,7 @@ fn fairness_reports(role: Role, etas: &[Vec<Option<f64>>]) -> Vec<FairnessReport
 fn num(v: Option<f64>) -> String {
     match v {
         None => "—".into(),
-        Some(x) if x == 0.0 => "0".into(),
+        Some(0.0) => "0".into(),
         Some(x) if x.abs() >= 1e4 || x == x.trunc() && x.abs() < 1e4 => format!("{:.1}", x),
         Some(x) => {
             let digits = (3 - x.abs().log10().floor() as i32).clamp(0, 8) as usize;

@@ -80,10 +80,21 @@ impl BitRows {
             return 0;
         }
         let start = y as usize * self.words;
-        let mask = if len < 128 { (1u128 << len) - 1 } else { u128::MAX };
+        let mask = if len < 128 {
+            (1u128 << len) - 1
+        } else {
+            u128::MAX
+        };
         if self.words <= 2 {
             // Grids up to 128 cells wide: the whole row is one u128.
-            let row = self.bits[start] as u128 | (self.bits.get(start + 1).filter(|_| self.words == 2).copied().unwrap_or(0) as u128) << 64;
+            let row = self.bits[start] as u128
+                | (self
+                    .bits
+                    .get(start + 1)
+                    .filter(|_| self.words == 2)
+                    .copied()
+                    .unwrap_or(0) as u128)
+                    << 64;
             let v = if x0 >= 128 || x0 <= -128 {
                 0
             } else if x0 >= 0 {
@@ -224,14 +235,27 @@ pub fn reach4(passable: &BitRows, centre: CellIndex, r: u32, out: &mut Window) {
 /// [`reach4`] with a shortcut: when no obstacle lies inside the diamond |dx| + |dy| ≤ r,
 /// the reach is that diamond clipped to the grid (a monotone path to any of its cells stays
 /// inside it), and no search is needed.
-pub fn reach4_shortcut(passable: &BitRows, centre: CellIndex, r: u32, out: &mut Window, scratch: &mut Scratch) {
+pub fn reach4_shortcut(
+    passable: &BitRows,
+    centre: CellIndex,
+    r: u32,
+    out: &mut Window,
+    scratch: &mut Scratch,
+) {
     assert!(r <= MAX_WINDOW_RADIUS, "window radius");
-    let (cx, cy) = ((centre % passable.width) as i64, (centre / passable.width) as i64);
+    let (cx, cy) = (
+        (centre % passable.width) as i64,
+        (centre / passable.width) as i64,
+    );
     let side = 2 * r + 1;
     let (x0, y0) = (cx - r as i64, cy - r as i64);
     let lo = x0.max(0);
     let hi = (x0 + side as i64).min(passable.width as i64);
-    let in_grid_cols: u128 = if lo < hi { ((1u128 << (hi - lo)) - 1) << (lo - x0) } else { 0 };
+    let in_grid_cols: u128 = if lo < hi {
+        ((1u128 << (hi - lo)) - 1) << (lo - x0)
+    } else {
+        0
+    };
     let mut clear = true;
     out.rows.clear();
     scratch.pass.clear();
@@ -240,7 +264,11 @@ pub fn reach4_shortcut(passable: &BitRows, centre: CellIndex, r: u32, out: &mut 
         let spread = r - dy;
         let diamond: u128 = ((1u128 << (2 * spread + 1)) - 1) << (r - spread);
         let y = y0 + j;
-        let in_grid = if y >= 0 && y < passable.height as i64 { in_grid_cols } else { 0 };
+        let in_grid = if y >= 0 && y < passable.height as i64 {
+            in_grid_cols
+        } else {
+            0
+        };
         let pass = passable.row_window(y, x0, side);
         scratch.pass.push(pass);
         clear &= diamond & in_grid & !pass == 0;
@@ -265,7 +293,10 @@ pub fn reach4_layers(
     layer: impl FnMut(u32, i64, i64, u128),
 ) {
     assert!(r <= MAX_WINDOW_RADIUS, "window radius");
-    let (cx, cy) = ((centre % passable.width) as i64, (centre / passable.width) as i64);
+    let (cx, cy) = (
+        (centre % passable.width) as i64,
+        (centre / passable.width) as i64,
+    );
     let side = 2 * r + 1;
     let (x0, y0) = (cx - r as i64, cy - r as i64);
     out.cx = cx;
@@ -280,14 +311,24 @@ pub fn reach4_layers(
 
 /// The layered search of [`reach4_layers`] over the passability rows already in `scratch.pass`
 /// and the centre already in `out`.
-fn search_window(centre: CellIndex, r: u32, out: &mut Window, scratch: &mut Scratch, mut layer: impl FnMut(u32, i64, i64, u128)) {
+fn search_window(
+    centre: CellIndex,
+    r: u32,
+    out: &mut Window,
+    scratch: &mut Scratch,
+    mut layer: impl FnMut(u32, i64, i64, u128),
+) {
     let _ = centre;
     let side = (2 * r + 1) as usize;
     let (cy, x0) = (out.cy, out.cx - r as i64);
     let y0 = cy - r as i64;
     out.rows.clear();
     out.rows.resize(side, 0);
-    let Scratch { pass, frontier, next } = scratch;
+    let Scratch {
+        pass,
+        frontier,
+        next,
+    } = scratch;
     frontier.clear();
     frontier.resize(side, 0);
     next.clear();
@@ -315,10 +356,10 @@ fn search_window(centre: CellIndex, r: u32, out: &mut Window, scratch: &mut Scra
             next[j] = new;
             any |= new != 0;
         }
-        for j in lo..=hi {
-            out.rows[j] |= next[j];
-            if next[j] != 0 {
-                layer(k as u32, y0 + j as i64, x0, next[j]);
+        for (j, (row, &new)) in out.rows[lo..=hi].iter_mut().zip(&next[lo..=hi]).enumerate() {
+            *row |= new;
+            if new != 0 {
+                layer(k as u32, y0 + (lo + j) as i64, x0, new);
             }
         }
         std::mem::swap(frontier, next);
@@ -350,7 +391,11 @@ impl BitRows {
 
     /// |self ∩ other ∩ window| is computed by [`Window::count_with`]; this is |self ∩ other|.
     pub fn count_and(&self, other: &BitRows) -> u32 {
-        self.bits.iter().zip(&other.bits).map(|(a, b)| (a & b).count_ones()).sum()
+        self.bits
+            .iter()
+            .zip(&other.bits)
+            .map(|(a, b)| (a & b).count_ones())
+            .sum()
     }
 }
 
@@ -377,7 +422,11 @@ pub fn reach4_rows(
     frontier[ci] = 1u64 << (cx % 64);
     out.bits[ci] = frontier[ci];
     layer(0, cy as i64, (cx / 64 * 64) as i64, frontier[ci]);
-    let last_mask = if w % 64 == 0 { u64::MAX } else { (1u64 << (w % 64)) - 1 };
+    let last_mask = if w % 64 == 0 {
+        u64::MAX
+    } else {
+        (1u64 << (w % 64)) - 1
+    };
     let (mut lo, mut hi) = (cy, cy);
     for k in 1..=r {
         // Layer k lies in rows cy ± k.
@@ -387,8 +436,16 @@ pub fn reach4_rows(
             let row = y * words;
             for q in 0..words {
                 let f = frontier[row + q];
-                let left_in = if q > 0 { frontier[row + q - 1] >> 63 } else { 0 };
-                let right_in = if q + 1 < words { frontier[row + q + 1] << 63 } else { 0 };
+                let left_in = if q > 0 {
+                    frontier[row + q - 1] >> 63
+                } else {
+                    0
+                };
+                let right_in = if q + 1 < words {
+                    frontier[row + q + 1] << 63
+                } else {
+                    0
+                };
                 let mut grow = f << 1 | left_in | f >> 1 | right_in;
                 if y > 0 {
                     grow |= frontier[row - words + q];
@@ -438,7 +495,13 @@ pub enum Reach {
 
 impl Reach {
     /// The cells within 4-connected path distance `r` of `centre` through `passable`.
-    pub fn compute(passable: &BitRows, centre: CellIndex, r: u32, scratch: &mut Scratch, rows: &mut RowScratch) -> Reach {
+    pub fn compute(
+        passable: &BitRows,
+        centre: CellIndex,
+        r: u32,
+        scratch: &mut Scratch,
+        rows: &mut RowScratch,
+    ) -> Reach {
         Reach::compute_layers(passable, centre, r, scratch, rows, |_, _, _, _| {})
     }
 
@@ -458,13 +521,21 @@ impl Reach {
             Reach::Window(w)
         } else {
             let mut out = BitRows::new(1, 1, false);
-            reach4_rows(passable, centre, r, &mut out, rows, |k, y, x0, bits| layer(k, y, x0, bits as u128));
+            reach4_rows(passable, centre, r, &mut out, rows, |k, y, x0, bits| {
+                layer(k, y, x0, bits as u128)
+            });
             Reach::Rows(out)
         }
     }
 
     /// [`Reach::compute`] without layers, taking [`reach4_shortcut`] when it can.
-    pub fn compute_set(passable: &BitRows, centre: CellIndex, r: u32, scratch: &mut Scratch, rows: &mut RowScratch) -> Reach {
+    pub fn compute_set(
+        passable: &BitRows,
+        centre: CellIndex,
+        r: u32,
+        scratch: &mut Scratch,
+        rows: &mut RowScratch,
+    ) -> Reach {
         if r <= MAX_WINDOW_RADIUS {
             let mut w = Window::empty();
             reach4_shortcut(passable, centre, r, &mut w, scratch);
@@ -504,7 +575,9 @@ impl Reach {
     pub fn count_and(&self, other: &Reach) -> u32 {
         match (self, other) {
             (Reach::Window(a), Reach::Window(b)) => a.count_and(b),
-            (Reach::Window(a), Reach::Rows(b)) | (Reach::Rows(b), Reach::Window(a)) => a.count_with(b),
+            (Reach::Window(a), Reach::Rows(b)) | (Reach::Rows(b), Reach::Window(a)) => {
+                a.count_with(b)
+            }
             (Reach::Rows(a), Reach::Rows(b)) => a.count_and(b),
         }
     }
@@ -657,18 +730,33 @@ mod tests {
         for centre in [0, 64, 149, 5 * 150 + 70] {
             for r in [0, 2, 40, 70, 300] {
                 let mut layers = std::collections::HashMap::new();
-                reach4_rows(&pass, centre, r, &mut out, &mut scratch, |k, y, x0, bits| {
-                    let mut b = bits;
-                    while b != 0 {
-                        let x = x0 + b.trailing_zeros() as i64;
-                        layers.insert((y * 150 + x) as u32, k);
-                        b &= b - 1;
-                    }
-                });
+                reach4_rows(
+                    &pass,
+                    centre,
+                    r,
+                    &mut out,
+                    &mut scratch,
+                    |k, y, x0, bits| {
+                        let mut b = bits;
+                        while b != 0 {
+                            let x = x0 + b.trailing_zeros() as i64;
+                            layers.insert((y * 150 + x) as u32, k);
+                            b &= b - 1;
+                        }
+                    },
+                );
                 s.run(&g, centre, r as f64, None);
                 for c in 0..g.len() as u32 {
-                    assert_eq!(out.get(c), s.distance(c).is_some(), "centre {centre} r {r} cell {c}");
-                    assert_eq!(layers.get(&c).map(|&k| k as f64), s.distance(c), "layer of {c}");
+                    assert_eq!(
+                        out.get(c),
+                        s.distance(c).is_some(),
+                        "centre {centre} r {r} cell {c}"
+                    );
+                    assert_eq!(
+                        layers.get(&c).map(|&k| k as f64),
+                        s.distance(c),
+                        "layer of {c}"
+                    );
                 }
             }
         }

@@ -334,7 +334,14 @@ mod tests {
             "free cells do not change board passability"
         );
         b.set_known(39 * 40 + 39, Known::Obstacle);
-        assert!(b.changed_near(39 * 40 + 30, 2.0, v));
+        assert!(
+            b.changed_near(36 * 40 + 39, 3.0, v),
+            "a change within the radius"
+        );
+        assert!(
+            !b.changed_near(39 * 40 + 20, 3.0, v),
+            "a change in another block"
+        );
         assert!(
             !b.changed_near(0, 10.0, v),
             "a far change does not touch a near search"

@@ -199,6 +199,9 @@ struct BallKey {
 /// Most balls kept at once; beyond it the ball cache is emptied (a crude but bounded policy).
 const MAX_BALLS: usize = 8192;
 
+/// A cached reach set: its map, centre and radius.
+type ReachKey = (MapKind, CellIndex, u32);
+
 /// Connected regions of a map, for the Euclidean metric's "is there a path" question.
 #[derive(Debug, Clone, Default)]
 struct Components {
@@ -223,7 +226,7 @@ pub struct PathCache {
     scratch: Search,
     components: [Components; 2],
     /// Bit-parallel reach sets (4-connected path metric only), by map, centre and radius.
-    windows: HashMap<(MapKind, CellIndex, u32), (Rc<Reach>, u64), FxBuildHasher>,
+    windows: HashMap<ReachKey, (Rc<Reach>, u64), FxBuildHasher>,
     true_pass: BitRows,
     scratch_bits: bits::Scratch,
     scratch_rows: bits::RowScratch,
@@ -479,8 +482,13 @@ impl PathCache {
     /// 4-connected path lengths are whole numbers, so `d ≤ radius` is "within ⌊radius⌋ steps"
     /// (and no path is longer than the number of cells).
     pub fn fast_radius(&self, radius: f64) -> Option<u32> {
-        let r = (radius * (1.0 + paths::LENGTH_TOLERANCE)).floor().min(self.topology.cells() as f64);
-        (self.bit_parallel && self.metric == DistanceKind::Path && self.moves == Moves::Four && r >= 0.0)
+        let r = (radius * (1.0 + paths::LENGTH_TOLERANCE))
+            .floor()
+            .min(self.topology.cells() as f64);
+        (self.bit_parallel
+            && self.metric == DistanceKind::Path
+            && self.moves == Moves::Four
+            && r >= 0.0)
             .then_some(r as u32)
     }
 
@@ -497,27 +505,48 @@ impl PathCache {
             MapKind::Board => maps.board.pass_bits(),
             MapKind::True => &self.true_pass,
         };
-        let reach = Rc::new(Reach::compute_set(pass, centre, r, &mut self.scratch_bits, &mut self.scratch_rows));
+        let reach = Rc::new(Reach::compute_set(
+            pass,
+            centre,
+            r,
+            &mut self.scratch_bits,
+            &mut self.scratch_rows,
+        ));
         if self.windows.len() >= 4 * MAX_BALLS {
             self.windows.clear();
         }
-        self.windows.insert(key, (Rc::clone(&reach), maps.version(kind)));
+        self.windows
+            .insert(key, (Rc::clone(&reach), maps.version(kind)));
         reach
     }
 
     /// The cells of `set` within `r` steps of `centre` on `kind`, with their distances, in
     /// increasing cell index (one layered bit-parallel search; not cached).
-    pub fn members(&mut self, maps: &Maps, kind: MapKind, centre: CellIndex, r: u32, set: &BitRows) -> Vec<(CellIndex, f64)> {
+    pub fn members(
+        &mut self,
+        maps: &Maps,
+        kind: MapKind,
+        centre: CellIndex,
+        r: u32,
+        set: &BitRows,
+    ) -> Vec<(CellIndex, f64)> {
         let w = self.width as i64;
         let mut out = Vec::new();
         let pass = match kind {
             MapKind::Board => maps.board.pass_bits(),
             MapKind::True => &self.true_pass,
         };
-        Reach::compute_layers(pass, centre, r, &mut self.scratch_bits, &mut self.scratch_rows, |k, y, x0, layer| {
-            let row = set.window_row(y, x0, 128) & layer;
-            bits::for_each_bit(row, x0, |x| out.push(((y * w + x) as CellIndex, k as f64)));
-        });
+        Reach::compute_layers(
+            pass,
+            centre,
+            r,
+            &mut self.scratch_bits,
+            &mut self.scratch_rows,
+            |k, y, x0, layer| {
+                let row = set.window_row(y, x0, 128) & layer;
+                bits::for_each_bit(row, x0, |x| out.push(((y * w + x) as CellIndex, k as f64)));
+            },
+        );
         out.sort_unstable_by_key(|&(c, _)| c);
         out
     }

@@ -158,8 +158,14 @@ impl<'a> DecisionCtx<'a> {
         let me = self.agent();
         let (id, pos) = (me.id, me.pos);
         let board = &self.world.board;
-        if let Some(r) = self.cache.fast_radius(radius).filter(|&r| r <= super::bits::MAX_WINDOW_RADIUS) {
-            return self.cache.members(&maps, MapKind::Board, pos, r, board.frontier_bits());
+        if let Some(r) = self
+            .cache
+            .fast_radius(radius)
+            .filter(|&r| r <= super::bits::MAX_WINDOW_RADIUS)
+        {
+            return self
+                .cache
+                .members(&maps, MapKind::Board, pos, r, board.frontier_bits());
         }
         if board.frontiers().len() * 4 < (radius * radius).min(1e12) as usize {
             // Few frontiers: look each up rather than list the whole disc.
@@ -260,7 +266,13 @@ impl<'a> DecisionCtx<'a> {
     pub fn frontier_neighbourhood(&mut self, z: CellIndex, both: bool) -> Neighbourhood {
         let (rc, _) = self.margins();
         if let Some(r) = self.cache.fast_radius(rc) {
-            return self.fast_neighbourhood(MapKind::Board, z, r, both, self.world.board.frontier_bits());
+            return self.fast_neighbourhood(
+                MapKind::Board,
+                z,
+                r,
+                both,
+                self.world.board.frontier_bits(),
+            );
         }
         let maps = self.world.maps();
         let ball = self.cache.ball(&maps, MapKind::Board, z, rc);
@@ -281,7 +293,14 @@ impl<'a> DecisionCtx<'a> {
     /// agents a of |N(z) ∩ B_a(R_c)|, and Σ (CF + UF) likewise with B_a(R_u) when `both`.
     /// Agents too far to reach any job of N(z) are skipped (Chebyshev distance bounds path
     /// length from below).
-    fn fast_neighbourhood(&mut self, kind: MapKind, z: CellIndex, r: u32, both: bool, jobs: &super::bits::BitRows) -> Neighbourhood {
+    fn fast_neighbourhood(
+        &mut self,
+        kind: MapKind,
+        z: CellIndex,
+        r: u32,
+        both: bool,
+        jobs: &super::bits::BitRows,
+    ) -> Neighbourhood {
         let maps = self.world.maps();
         let (_, ru) = self.margins();
         let nz = self.cache.reach(&maps, kind, z, r).masked(jobs);
@@ -295,12 +314,20 @@ impl<'a> DecisionCtx<'a> {
         // Wide R_u (the paper's 110) reach sets cost a whole-map search per agent; the agents'
         // cached plain searches answer those counters as cheaply, and are shared with the
         // deciding agent's own UPM candidates.
-        let r_both = if both { self.cache.fast_radius(ru).filter(|&r| r <= super::bits::MAX_WINDOW_RADIUS) } else { None };
+        let r_both = if both {
+            self.cache
+                .fast_radius(ru)
+                .filter(|&r| r <= super::bits::MAX_WINDOW_RADIUS)
+        } else {
+            None
+        };
         let w = self.world.grid.width() as i64;
         let (zx, zy) = (z as i64 % w, z as i64 / w);
         for a in self.team().members() {
             let pos = self.world.agents[a as usize].pos;
-            let cheb = ((pos as i64 % w) - zx).abs().max(((pos as i64 / w) - zy).abs());
+            let cheb = ((pos as i64 % w) - zx)
+                .abs()
+                .max(((pos as i64 / w) - zy).abs());
             if cheb <= 2 * r as i64 {
                 n.certain += nz.count_and(&self.cache.reach(&maps, kind, pos, r));
             }
@@ -313,7 +340,8 @@ impl<'a> DecisionCtx<'a> {
         if both && r_both.is_none() {
             let mut cells = Vec::new();
             nz.for_each_cell(self.world.grid.width(), |c| cells.push(c));
-            let frontier = kind == MapKind::Board && std::ptr::eq(jobs, self.world.board.frontier_bits());
+            let frontier =
+                kind == MapKind::Board && std::ptr::eq(jobs, self.world.board.frontier_bits());
             for p in cells {
                 n.both += self.counters(p, frontier, true).1;
             }
@@ -328,7 +356,8 @@ impl<'a> DecisionCtx<'a> {
         let kind = self.world.plan_map(self.agent);
         let cell = self.world.tasks.get(z).cell;
         if let Some(r) = self.cache.fast_radius(rc) {
-            let mut n = self.fast_neighbourhood(kind, cell, r, both, self.world.tasks.detected_bits());
+            let mut n =
+                self.fast_neighbourhood(kind, cell, r, both, self.world.tasks.detected_bits());
             let maps = self.world.maps();
             n.frontiers = self
                 .cache

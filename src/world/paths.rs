@@ -216,9 +216,15 @@ pub struct Search {
     limit: f64,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, PartialOrd)]
+/// A length ordered totally, for the heap.
+#[derive(Debug, Clone, Copy, PartialEq)]
 struct OrdLen(f64);
 impl Eq for OrdLen {}
+impl PartialOrd for OrdLen {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
 impl Ord for OrdLen {
     fn cmp(&self, other: &Self) -> std::cmp::Ordering {
         self.0.total_cmp(&other.0)
