@@ -217,6 +217,7 @@ pub struct Scratch {
     pass: Vec<u128>,
     frontier: Vec<u128>,
     next: Vec<u128>,
+    narrow: [Vec<u64>; 3],
 }
 
 /// Fills `out` with the cells within 4-connected path distance `r` of `centre` through cells
@@ -258,6 +259,7 @@ pub fn reach4_shortcut(
     };
     let mut clear = true;
     out.rows.clear();
+    out.rows.reserve_exact(side as usize);
     scratch.pass.clear();
     for j in 0..side as i64 {
         let dy = (j - r as i64).unsigned_abs() as u32;
@@ -320,6 +322,9 @@ fn search_window(
 ) {
     let _ = centre;
     let side = (2 * r + 1) as usize;
+    if side <= 64 {
+        return search_window_narrow(r, out, scratch, layer);
+    }
     let (cy, x0) = (out.cy, out.cx - r as i64);
     let y0 = cy - r as i64;
     out.rows.clear();
@@ -328,6 +333,7 @@ fn search_window(
         pass,
         frontier,
         next,
+        ..
     } = scratch;
     frontier.clear();
     frontier.resize(side, 0);
@@ -370,6 +376,75 @@ fn search_window(
             break;
         }
     }
+}
+
+/// [`search_window`] for windows of at most 64 columns, on `u64` rows: the same layered
+/// search at half the word width.
+fn search_window_narrow(
+    r: u32,
+    out: &mut Window,
+    scratch: &mut Scratch,
+    mut layer: impl FnMut(u32, i64, i64, u128),
+) {
+    let side = (2 * r + 1) as usize;
+    let (cy, x0) = (out.cy, out.cx - r as i64);
+    let y0 = cy - r as i64;
+    let [pass, frontier, seen] = &mut scratch.narrow;
+    pass.clear();
+    pass.extend(scratch.pass.iter().map(|&p| p as u64));
+    frontier.clear();
+    frontier.resize(side, 0);
+    seen.clear();
+    seen.resize(side, 0);
+    let centre_row = r as usize;
+    frontier[centre_row] = 1u64 << r;
+    seen[centre_row] = 1u64 << r;
+    layer(0, cy, x0, 1u128 << r);
+    let mask: u64 = if side == 64 {
+        u64::MAX
+    } else {
+        (1u64 << side) - 1
+    };
+    let mut new_rows = [0u64; 64];
+    let (mut lo, mut hi) = (centre_row, centre_row);
+    for k in 1..=r as usize {
+        // Only rows next to the last layer can grow.
+        let (nlo, nhi) = (lo.saturating_sub(1), (hi + 1).min(side - 1));
+        let mut any = false;
+        let (mut first, mut last) = (usize::MAX, 0);
+        for j in nlo..=nhi {
+            let f = frontier[j];
+            let mut grow = f << 1 | f >> 1;
+            if j > 0 {
+                grow |= frontier[j - 1];
+            }
+            if j + 1 < side {
+                grow |= frontier[j + 1];
+            }
+            let new = grow & pass[j] & !seen[j] & mask;
+            new_rows[j] = new;
+            if new != 0 {
+                any = true;
+                first = first.min(j);
+                last = last.max(j);
+            }
+        }
+        for j in nlo..=nhi {
+            let new = new_rows[j];
+            frontier[j] = new;
+            if new != 0 {
+                seen[j] |= new;
+                layer(k as u32, y0 + j as i64, x0, new as u128);
+            }
+        }
+        if !any {
+            break;
+        }
+        lo = first;
+        hi = last;
+    }
+    out.rows.clear();
+    out.rows.extend(seen.iter().map(|&v| v as u128));
 }
 
 /// Scratch rows for [`reach4_rows`].
@@ -569,6 +644,28 @@ impl Reach {
 
     pub fn is_empty(&self) -> bool {
         self.len() == 0
+    }
+
+    /// Whether the set holds cell `c` of a grid `width` wide.
+    pub fn contains(&self, c: CellIndex, width: u32) -> bool {
+        match self {
+            Reach::Window(w) => w.contains_xy((c % width) as i64, (c / width) as i64),
+            Reach::Rows(r) => r.get(c),
+        }
+    }
+
+    /// Whether a passability change of cell `c` (to an obstacle if `blocked`) can change this
+    /// reach set of a 4-connected search: a new obstacle matters only on a reached cell, a
+    /// new passable cell only next to one.
+    pub fn affected_by(&self, c: CellIndex, blocked: bool, width: u32, height: u32) -> bool {
+        if blocked {
+            return self.contains(c, width);
+        }
+        let (x, y) = (c % width, c / width);
+        (y > 0 && self.contains(c - width, width))
+            || (x > 0 && self.contains(c - 1, width))
+            || (x + 1 < width && self.contains(c + 1, width))
+            || (y + 1 < height && self.contains(c + width, width))
     }
 
     /// |self ∩ other|.

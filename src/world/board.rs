@@ -68,6 +68,9 @@ pub struct Board {
     /// Bit sets mirroring `known != Obstacle` and the frontier set, for bit-parallel searches.
     pass_bits: BitRows,
     frontier_bits: BitRows,
+    /// Every passability change in order: the cell and whether it became an obstacle. Change
+    /// number `v` (1-based, as `pass_version` counts) is `pass_log[v - 1]`.
+    pass_log: Vec<(CellIndex, bool)>,
 }
 
 impl Board {
@@ -91,6 +94,7 @@ impl Board {
             blocks_wide,
             pass_bits: BitRows::new(width, height, true),
             frontier_bits: BitRows::new(width, height, false),
+            pass_log: Vec::new(),
         }
     }
 
@@ -186,6 +190,7 @@ impl Board {
             change.passability = true;
             self.pass_bits.set(c, state != Known::Obstacle);
             self.pass_changes += 1;
+            self.pass_log.push((c, state == Known::Obstacle));
             let b = self.block_of(c);
             self.block_changed[b] = self.pass_changes;
         }
@@ -212,6 +217,11 @@ impl Board {
         }
         self.refresh_frontier(c, &mut change);
         change
+    }
+
+    /// The passability changes after `version`: each cell with whether it became an obstacle.
+    pub fn changes_since(&self, version: u64) -> &[(CellIndex, bool)] {
+        &self.pass_log[version as usize..]
     }
 
     /// The board's planning map as bits: set where not known to be an obstacle.

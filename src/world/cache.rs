@@ -125,7 +125,10 @@ impl CachedSearch {
         source: CellIndex,
         limit: f64,
     ) -> &Search {
-        if !self.is_valid_for(maps, kind, source, limit) {
+        if self.is_valid_for(maps, kind, source, limit) {
+            // Later checks need only look at changes after this one.
+            self.version = maps.version(kind);
+        } else {
             let search = self.search.get_or_insert_with(|| Search::new(topology));
             maps.run(kind, search, source, limit, None);
             self.valid = true;
@@ -158,7 +161,9 @@ impl CachedSearch {
                         || self.stop.is_none() && self.limit.is_infinite())
             })
             && !maps.changed_near(kind, source, self.reach, self.version);
-        if !reusable {
+        if reusable {
+            self.version = maps.version(kind);
+        } else {
             let search = self.search.get_or_insert_with(|| Search::new(topology));
             maps.run(kind, search, source, f64::INFINITY, Some(target));
             self.valid = true;
@@ -230,6 +235,7 @@ pub struct PathCache {
     true_pass: BitRows,
     scratch_bits: bits::Scratch,
     scratch_rows: bits::RowScratch,
+    spare: Reach,
     /// Whether the bit-parallel fast path may be used (tests compare it with the plain one).
     pub(crate) bit_parallel: bool,
     /// Counters of the current decision, by (cell, kind of counter); see [`CounterMemo`].
@@ -300,6 +306,7 @@ impl PathCache {
             bit_parallel: true,
             scratch_bits: bits::Scratch::default(),
             scratch_rows: bits::RowScratch::default(),
+            spare: Reach::Window(bits::Window::empty()),
             true_pass: BitRows::from_fn(grid.width(), grid.height(), |c| grid.is_free(c)),
             components: [Components::default(), Components::default()],
             topology,
@@ -412,8 +419,9 @@ impl PathCache {
             centre,
             radius_bits: radius.to_bits(),
         };
-        if let Some(b) = self.balls.get(&key) {
+        if let Some(b) = self.balls.get_mut(&key) {
             if !maps.changed_near(kind, centre, b.reach, b.version) {
+                b.version = maps.version(kind);
                 return Rc::clone(&b.cells);
             }
         }
@@ -496,8 +504,28 @@ impl PathCache {
     /// within its reach).
     pub fn reach(&mut self, maps: &Maps, kind: MapKind, centre: CellIndex, r: u32) -> Rc<Reach> {
         let key = (kind, centre, r);
-        if let Some((w, version)) = self.windows.get(&key) {
-            if !maps.changed_near(kind, centre, r as f64 + 1.0, *version) {
+        let (width, height) = (maps.grid.width(), maps.grid.height());
+        if let Some((w, version)) = self.windows.get_mut(&key) {
+            let current = maps.version(kind);
+            if *version == current {
+                return Rc::clone(w);
+            }
+            // A change can only matter within the window (blocks first: cheap), and then only
+            // if it touches the reached cells (exact).
+            let still = !maps.changed_near(kind, centre, r as f64 + 1.0, *version)
+                || maps
+                    .board
+                    .changes_since(*version)
+                    .iter()
+                    .all(|&(c, blocked)| {
+                        let (dx, dy) = (
+                            (c % width).abs_diff(centre % width),
+                            (c / width).abs_diff(centre / width),
+                        );
+                        dx.max(dy) > r + 1 || !w.affected_by(c, blocked, width, height)
+                    });
+            if still {
+                *version = current;
                 return Rc::clone(w);
             }
         }
@@ -518,6 +546,36 @@ impl PathCache {
         self.windows
             .insert(key, (Rc::clone(&reach), maps.version(kind)));
         reach
+    }
+
+    /// [`PathCache::reach`] ∩ `set`, in a set whose memory is reused (give it back with
+    /// [`PathCache::recycle`]).
+    pub fn masked_reach(
+        &mut self,
+        maps: &Maps,
+        kind: MapKind,
+        centre: CellIndex,
+        r: u32,
+        set: &BitRows,
+    ) -> Reach {
+        let reach = self.reach(maps, kind, centre, r);
+        match (
+            &*reach,
+            std::mem::replace(&mut self.spare, Reach::Window(bits::Window::empty())),
+        ) {
+            (Reach::Window(w), Reach::Window(mut out)) => {
+                w.intersect_into(set, &mut out);
+                Reach::Window(out)
+            }
+            (other, _) => other.masked(set),
+        }
+    }
+
+    /// Returns a set from [`PathCache::masked_reach`] for reuse.
+    pub fn recycle(&mut self, set: Reach) {
+        if matches!(set, Reach::Window(_)) {
+            self.spare = set;
+        }
     }
 
     /// The cells of `set` within `r` steps of `centre` on `kind`, with their distances, in

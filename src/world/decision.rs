@@ -266,13 +266,7 @@ impl<'a> DecisionCtx<'a> {
     pub fn frontier_neighbourhood(&mut self, z: CellIndex, both: bool) -> Neighbourhood {
         let (rc, _) = self.margins();
         if let Some(r) = self.cache.fast_radius(rc) {
-            return self.fast_neighbourhood(
-                MapKind::Board,
-                z,
-                r,
-                both,
-                self.world.board.frontier_bits(),
-            );
+            return self.fast_neighbourhood(MapKind::Board, z, r, both, true);
         }
         let maps = self.world.maps();
         let ball = self.cache.ball(&maps, MapKind::Board, z, rc);
@@ -299,11 +293,32 @@ impl<'a> DecisionCtx<'a> {
         z: CellIndex,
         r: u32,
         both: bool,
-        jobs: &super::bits::BitRows,
+        frontiers: bool,
+    ) -> Neighbourhood {
+        let maps = self.world.maps();
+        let jobs = if frontiers {
+            self.world.board.frontier_bits()
+        } else {
+            self.world.tasks.detected_bits()
+        };
+        let nz = self.cache.masked_reach(&maps, kind, z, r, jobs);
+        let n = self.sum_over(&nz, kind, z, r, both, frontiers);
+        self.cache.recycle(nz);
+        n
+    }
+
+    /// The sums of [`Self::fast_neighbourhood`] over the jobs `nz` of a neighbourhood.
+    fn sum_over(
+        &mut self,
+        nz: &super::bits::Reach,
+        kind: MapKind,
+        z: CellIndex,
+        r: u32,
+        both: bool,
+        frontiers: bool,
     ) -> Neighbourhood {
         let maps = self.world.maps();
         let (_, ru) = self.margins();
-        let nz = self.cache.reach(&maps, kind, z, r).masked(jobs);
         let mut n = Neighbourhood {
             jobs: nz.len(),
             ..Neighbourhood::default()
@@ -340,10 +355,8 @@ impl<'a> DecisionCtx<'a> {
         if both && r_both.is_none() {
             let mut cells = Vec::new();
             nz.for_each_cell(self.world.grid.width(), |c| cells.push(c));
-            let frontier =
-                kind == MapKind::Board && std::ptr::eq(jobs, self.world.board.frontier_bits());
             for p in cells {
-                n.both += self.counters(p, frontier, true).1;
+                n.both += self.counters(p, frontiers, true).1;
             }
         }
         n
@@ -356,8 +369,7 @@ impl<'a> DecisionCtx<'a> {
         let kind = self.world.plan_map(self.agent);
         let cell = self.world.tasks.get(z).cell;
         if let Some(r) = self.cache.fast_radius(rc) {
-            let mut n =
-                self.fast_neighbourhood(kind, cell, r, both, self.world.tasks.detected_bits());
+            let mut n = self.fast_neighbourhood(kind, cell, r, both, false);
             let maps = self.world.maps();
             n.frontiers = self
                 .cache

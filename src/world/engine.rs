@@ -9,7 +9,9 @@ use std::collections::BTreeSet;
 use std::sync::Arc;
 
 use crate::kernel::{Fired, LaneId, Scheduler, Sink, Tick};
-use crate::model::{time_to_ticks, CellIndex, Grid, Point, Role, Scenario, Start, TICKS_PER_UNIT};
+use crate::model::{
+    time_to_ticks, CellIndex, DistanceKind, Grid, Point, Role, Scenario, Start, TICKS_PER_UNIT,
+};
 use crate::rng::{self, RngExt, Stream, StreamRng};
 
 use super::agents::{step_ticks, Agent, AgentId, Job, JobTarget, Team};
@@ -486,6 +488,14 @@ impl Mission {
             JobTarget::Frontier(_) => MapKind::Board,
             JobTarget::Task(_) => self.world.plan_map(a),
         };
+        if self.world.metric == DistanceKind::Path && kind == self.world.plan_map(a) {
+            // The path field the agent steps by is a search from its job on the same map: it
+            // holds this distance already (and is needed for the next step anyway).
+            return self
+                .cache
+                .plan_field(&maps, kind, a, job.cell, pos)
+                .distance_or_inf(pos);
+        }
         self.cache
             .agent_distance(&maps, kind, a, pos, job.cell, limit)
     }
