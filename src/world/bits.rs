@@ -12,6 +12,12 @@ use crate::model::CellIndex;
 /// Largest radius a [`Window`] can hold.
 pub const MAX_WINDOW_RADIUS: u32 = 63;
 
+/// Words per row: two for every grid up to 128 cells wide, so that such a row always reads
+/// as one `u128`.
+fn words_per_row(width: u32) -> usize {
+    (width as usize).div_ceil(64).max(2)
+}
+
 /// A set of cells as one bit per cell, row by row.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct BitRows {
@@ -24,7 +30,7 @@ pub struct BitRows {
 impl BitRows {
     /// An empty set (or a full one with `full`).
     pub fn new(width: u32, height: u32, full: bool) -> BitRows {
-        let words = (width as usize).div_ceil(64);
+        let words = words_per_row(width);
         let mut b = BitRows {
             width,
             height,
@@ -85,16 +91,9 @@ impl BitRows {
         } else {
             u128::MAX
         };
-        if self.words <= 2 {
+        if self.words == 2 {
             // Grids up to 128 cells wide: the whole row is one u128.
-            let row = self.bits[start] as u128
-                | (self
-                    .bits
-                    .get(start + 1)
-                    .filter(|_| self.words == 2)
-                    .copied()
-                    .unwrap_or(0) as u128)
-                    << 64;
+            let row = self.bits[start] as u128 | (self.bits[start + 1] as u128) << 64;
             let v = if x0 >= 128 || x0 <= -128 {
                 0
             } else if x0 >= 0 {
@@ -452,6 +451,8 @@ fn search_window_narrow(
 pub struct RowScratch {
     frontier: Vec<u64>,
     next: Vec<u64>,
+    wide: [Vec<u128>; 3],
+    frontier_wide: Vec<u128>,
 }
 
 impl BitRows {
@@ -459,7 +460,7 @@ impl BitRows {
     pub fn reset(&mut self, width: u32, height: u32) {
         self.width = width;
         self.height = height;
-        self.words = (width as usize).div_ceil(64);
+        self.words = words_per_row(width);
         self.bits.clear();
         self.bits.resize(self.words * height as usize, 0);
     }
@@ -487,7 +488,10 @@ pub fn reach4_rows(
 ) {
     let (w, h, words) = (passable.width, passable.height, passable.words);
     out.reset(w, h);
-    let RowScratch { frontier, next } = scratch;
+    if words <= 2 {
+        return reach4_rows_narrow(passable, centre, r, out, scratch, layer);
+    }
+    let RowScratch { frontier, next, .. } = scratch;
     frontier.clear();
     frontier.resize(words * h as usize, 0);
     next.clear();
@@ -557,6 +561,101 @@ pub fn reach4_rows(
         hi = nhi;
         if !any {
             break;
+        }
+    }
+}
+
+/// [`reach4_rows`] for grids of at most 128 columns: every row is one `u128`, and only the
+/// rows next to the last layer are visited.
+fn reach4_rows_narrow(
+    passable: &BitRows,
+    centre: CellIndex,
+    r: u32,
+    out: &mut BitRows,
+    scratch: &mut RowScratch,
+    mut layer: impl FnMut(u32, i64, i64, u64),
+) {
+    let (w, h, words) = (
+        passable.width as usize,
+        passable.height as usize,
+        passable.words,
+    );
+    let row = |bits: &[u64], y: usize| -> u128 {
+        let lo = bits[y * words] as u128;
+        if words == 2 {
+            lo | (bits[y * words + 1] as u128) << 64
+        } else {
+            lo
+        }
+    };
+    let [pass, frontier, seen] = &mut scratch.wide;
+    pass.clear();
+    pass.extend((0..h).map(|y| row(&passable.bits, y)));
+    frontier.clear();
+    frontier.resize(h, 0);
+    seen.clear();
+    seen.resize(h, 0);
+    let mask: u128 = if w == 128 {
+        u128::MAX
+    } else {
+        (1u128 << w) - 1
+    };
+    let (cx, cy) = (centre as usize % w, centre as usize / w);
+    frontier[cy] = 1u128 << cx;
+    seen[cy] = frontier[cy];
+    macro_rules! report {
+        ($k:expr, $y:expr, $bits:expr) => {{
+            let bits: u128 = $bits;
+            if bits as u64 != 0 {
+                layer($k, $y as i64, 0, bits as u64);
+            }
+            if (bits >> 64) as u64 != 0 {
+                layer($k, $y as i64, 64, (bits >> 64) as u64);
+            }
+        }};
+    }
+    report!(0, cy, frontier[cy]);
+    let (mut lo, mut hi) = (cy, cy);
+    let new_rows = &mut scratch.frontier_wide;
+    new_rows.clear();
+    new_rows.resize(h, 0);
+    for k in 1..=r {
+        let (nlo, nhi) = (lo.saturating_sub(1), (hi + 1).min(h - 1));
+        let (mut first, mut last) = (usize::MAX, 0);
+        for y in nlo..=nhi {
+            let f = frontier[y];
+            let mut grow = f << 1 | f >> 1;
+            if y > 0 {
+                grow |= frontier[y - 1];
+            }
+            if y + 1 < h {
+                grow |= frontier[y + 1];
+            }
+            let new = grow & pass[y] & !seen[y] & mask;
+            new_rows[y] = new;
+            if new != 0 {
+                first = first.min(y);
+                last = last.max(y);
+            }
+        }
+        for y in nlo..=nhi {
+            let new = new_rows[y];
+            frontier[y] = new;
+            if new != 0 {
+                seen[y] |= new;
+                report!(k, y, new);
+            }
+        }
+        if first == usize::MAX {
+            break;
+        }
+        lo = first;
+        hi = last;
+    }
+    for (y, &v) in seen.iter().enumerate() {
+        out.bits[y * words] = v as u64;
+        if words == 2 {
+            out.bits[y * words + 1] = (v >> 64) as u64;
         }
     }
 }
