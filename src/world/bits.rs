@@ -130,6 +130,9 @@ pub struct Window {
     cy: i64,
     r: u32,
     rows: Vec<u128>,
+    /// Set when the window is a whole obstacle-free diamond (see [`reach4_shortcut`]): then
+    /// every cell's path distance from the centre is its Manhattan distance.
+    diamond: bool,
 }
 
 impl Window {
@@ -139,11 +142,28 @@ impl Window {
             cy: 0,
             r: 0,
             rows: Vec::new(),
+            diamond: false,
         }
+    }
+
+    /// Whether the set is an obstacle-free diamond, so that path distances from the centre
+    /// are Manhattan distances.
+    pub fn is_diamond(&self) -> bool {
+        self.diamond
+    }
+
+    /// The centre `(x, y)`.
+    pub fn centre(&self) -> (i64, i64) {
+        (self.cx, self.cy)
     }
 
     pub fn radius(&self) -> u32 {
         self.r
+    }
+
+    /// The rows of the window, top to bottom; bit `i` of a row is column `cx − r + i`.
+    pub fn rows(&self) -> &[u128] {
+        &self.rows
     }
 
     /// Whether the window holds `(x, y)`.
@@ -278,6 +298,7 @@ pub fn reach4_shortcut(
     out.cx = cx;
     out.cy = cy;
     out.r = r;
+    out.diamond = clear;
     if !clear {
         search_window(centre, r, out, scratch, |_, _, _, _| {});
     }
@@ -303,6 +324,7 @@ pub fn reach4_layers(
     out.cx = cx;
     out.cy = cy;
     out.r = r;
+    out.diamond = false;
     scratch.pass.clear();
     scratch
         .pass
@@ -824,6 +846,7 @@ impl Window {
         out.cx = self.cx;
         out.cy = self.cy;
         out.r = self.r;
+        out.diamond = self.diamond;
         out.rows.clear();
         out.rows
             .extend(self.rows.iter().enumerate().map(|(j, &row)| {
@@ -907,6 +930,34 @@ mod tests {
                         "centre {centre} r {r} cell {p}"
                     );
                 }
+            }
+        }
+    }
+
+    proptest! {
+        /// The diamond shortcut gives the same set as the search, and when it applies the
+        /// path lengths are the Manhattan distances.
+        #[test]
+        fn the_shortcut_equals_the_search(
+            obstacles in proptest::collection::vec((0i64..40, 0i64..30), 0..30),
+            centre in (0i64..40, 0i64..30), r in 0u32..14,
+        ) {
+            let mut g = crate::model::Grid::new(40, 30).unwrap();
+            for (x, y) in obstacles { g.set_free_at(Point::new(x, y), false); }
+            let pass = BitRows::from_fn(40, 30, |c| g.is_free(c));
+            let c = g.index(Point::new(centre.0, centre.1)).unwrap();
+            let (mut short, mut plain) = (Window::empty(), Window::empty());
+            reach4_shortcut(&pass, c, r, &mut short, &mut Scratch::default());
+            reach4(&pass, c, r, &mut plain);
+            prop_assert_eq!(short.rows(), plain.rows());
+            if short.is_diamond() {
+                let topo = Arc::new(Topology::of(&g, Moves::Four));
+                let mut s = Search::new(&topo);
+                s.run(&g, c, r as f64, None);
+                short.for_each(|x, y| {
+                    let d = s.distance(g.index(Point::new(x, y)).unwrap()).unwrap();
+                    assert_eq!(d, ((x - centre.0).abs() + (y - centre.1).abs()) as f64);
+                });
             }
         }
     }

@@ -590,10 +590,38 @@ impl PathCache {
     ) -> Vec<(CellIndex, f64)> {
         let w = self.width as i64;
         let mut out = Vec::new();
+        // The members are usually few: find them with the (cached) reach set first, then
+        // label only them with the layers of a search.
+        let found = self.masked_reach(maps, kind, centre, r, set);
+        if let Reach::Window(win) = &found {
+            if win.is_diamond() {
+                // No obstacle within reach: lengths are Manhattan distances.
+                let (cx, cy) = win.centre();
+                win.for_each(|x, y| {
+                    out.push((
+                        (y * w + x) as CellIndex,
+                        ((x - cx).abs() + (y - cy).abs()) as f64,
+                    ));
+                });
+                self.recycle(found);
+                out.sort_unstable_by_key(|&(c, _)| c);
+                return out;
+            }
+        }
+        let rows: Option<Vec<u128>> = match &found {
+            Reach::Window(win) if !win.is_empty() => Some(win.rows().to_vec()),
+            Reach::Window(_) => {
+                self.recycle(found);
+                return out;
+            }
+            Reach::Rows(_) => None,
+        };
+        self.recycle(found);
         let pass = match kind {
             MapKind::Board => maps.board.pass_bits(),
             MapKind::True => &self.true_pass,
         };
+        let y0 = (centre / self.width) as i64 - r as i64;
         Reach::compute_layers(
             pass,
             centre,
@@ -601,7 +629,10 @@ impl PathCache {
             &mut self.scratch_bits,
             &mut self.scratch_rows,
             |k, y, x0, layer| {
-                let row = set.window_row(y, x0, 128) & layer;
+                let row = match &rows {
+                    Some(rows) => rows[(y - y0) as usize] & layer,
+                    None => set.window_row(y, x0, 128) & layer,
+                };
                 bits::for_each_bit(row, x0, |x| out.push(((y * w + x) as CellIndex, k as f64)));
             },
         );

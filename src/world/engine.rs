@@ -644,12 +644,16 @@ impl Mission {
     /// and no agent; any free cell without task or agent if none is unknown; none if neither.
     fn respawn(&mut self, sink: &mut dyn Sink<Event>) {
         let grid = &self.world.grid;
-        let occupied: BTreeSet<CellIndex> = self.world.agents.iter().map(|a| a.pos).collect();
+        let mut occupied: Vec<CellIndex> = self.world.agents.iter().map(|a| a.pos).collect();
+        occupied.sort_unstable();
+        // Agents are few: test them last, on the cells that pass the cheap tests.
         let allowed = |c: CellIndex| {
-            grid.is_free(c) && self.world.tasks.at(c).is_none() && !occupied.contains(&c)
+            grid.is_free(c)
+                && self.world.tasks.at(c).is_none()
+                && occupied.binary_search(&c).is_err()
         };
         let unknown: Vec<CellIndex> = (0..grid.len() as CellIndex)
-            .filter(|&c| allowed(c) && self.world.board.known(c) == Known::Unknown)
+            .filter(|&c| self.world.board.known(c) == Known::Unknown && allowed(c))
             .collect();
         let pool = if unknown.is_empty() {
             (0..grid.len() as CellIndex)

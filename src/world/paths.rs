@@ -296,25 +296,38 @@ impl Search {
         match topology.moves() {
             Moves::Four => {
                 // Breadth-first: a cell's distance is final when it is discovered, so the list
-                // of reached cells doubles as the queue.
+                // of reached cells doubles as the queue. Lengths are whole numbers here.
+                let max_steps = if limit.is_finite() {
+                    (limit * (1.0 + LENGTH_TOLERANCE))
+                        .floor()
+                        .clamp(0.0, u32::MAX as f64) as u32
+                } else {
+                    u32::MAX
+                };
                 self.settled_stamp[source as usize] = e;
                 self.reached.push((source, 0.0));
                 let mut head = 0;
+                let neighbours = &topology.neighbours;
                 while head < self.reached.len() {
                     let (c, d) = self.reached[head];
                     head += 1;
                     if stop_at == Some(c) {
                         break;
                     }
-                    if !length_le(d + 1.0, limit) {
+                    let steps = d as u32;
+                    if steps >= max_steps {
                         continue;
                     }
-                    let next = (d + 1.0) as u32;
-                    for &t in topology.neighbours_of(c) {
+                    let next = steps + 1;
+                    let nd = next as f64;
+                    let row: &[CellIndex; 4] = neighbours[c as usize * 4..c as usize * 4 + 4]
+                        .try_into()
+                        .expect("four neighbours");
+                    for &t in row {
                         if t != NONE && self.settled_stamp[t as usize] != e && map.passable(t) {
                             self.settled_stamp[t as usize] = e;
                             self.counts[t as usize] = (next, 0);
-                            self.reached.push((t, d + 1.0));
+                            self.reached.push((t, nd));
                         }
                     }
                 }
