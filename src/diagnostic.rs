@@ -99,6 +99,17 @@ pub enum Severity {
 }
 
 /// One problem with its location, a label for the span, and a help line.
+///
+/// ```
+/// use hgsim::diagnostic::{render, Diagnostic, Location, RenderOptions, SourceFile, Span};
+///
+/// let src = SourceFile::new("s.hgs", "hunters { speed -1 }");
+/// let d = Diagnostic::error("hgs::speed", "a speed must be positive")
+///     .at(Location::new(&src, Span::new(16, 18)), "negative")
+///     .with_help("write e.g. `speed 1`");
+/// assert_eq!(d.position(), Some(("s.hgs".to_string(), 1, 17)));
+/// assert!(render(&d, RenderOptions::default()).contains("help: write e.g. `speed 1`"));
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct Diagnostic {
     pub severity: Severity,

@@ -23,6 +23,17 @@ pub fn run_one(
 }
 
 /// Runs runs `0 .. runs` on `jobs` threads (0: one per core) and returns them in run order.
+///
+/// ```
+/// let scenario = hgsim::lang::check_source(
+///     hgsim::diagnostic::SourceFile::new("s.hgs",
+///         r#"scenario "s" { horizon 30 map { size 10 x 10 } hunters { count 1 } gatherers { count 1 } }"#),
+///     std::path::Path::new("."),
+/// ).scenario.unwrap();
+/// let one = hgsim::experiment::runner::run_all(&scenario, 4, 1).unwrap();
+/// let two = hgsim::experiment::runner::run_all(&scenario, 4, 2).unwrap();
+/// assert_eq!(one, two, "the same whatever the thread count (MODEL M7.2)");
+/// ```
 pub fn run_all(scenario: &Scenario, runs: u32, jobs: usize) -> Result<Vec<RunOutcome>, String> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs)

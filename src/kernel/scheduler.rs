@@ -69,6 +69,19 @@ impl Lane {
 }
 
 /// The event order of one simulation: `(tick, sequence number)`, FIFO among equal ticks.
+///
+/// ```
+/// use hgsim::kernel::{Fired, Scheduler};
+///
+/// let mut s = Scheduler::new();
+/// s.schedule("b", 10).unwrap();
+/// s.schedule("a", 10).unwrap(); // same tick: runs after "b", which was scheduled first
+/// s.schedule("c", 5).unwrap();
+/// s.cancel(&"c");               // gone: never fires, never moves the clock
+/// assert_eq!(s.pop(), Some((10, Fired::Keyed("b"))));
+/// assert_eq!(s.pop(), Some((10, Fired::Keyed("a"))));
+/// assert!(s.schedule("late", 3).is_err(), "the past is refused");
+/// ```
 #[derive(Debug, Clone)]
 pub struct Scheduler<K: Hash + Eq> {
     now: Tick,

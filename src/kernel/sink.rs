@@ -23,6 +23,14 @@ impl<E> Sink<E> for NullSink {
 }
 
 /// Keeps every event in memory, in order.
+///
+/// ```
+/// use hgsim::kernel::{Sink, VecSink};
+///
+/// let mut sink = VecSink::default();
+/// sink.record(1000, &"arrived");
+/// assert_eq!(sink.events, vec![(1000, "arrived")]);
+/// ```
 #[derive(Debug, Clone)]
 pub struct VecSink<E> {
     pub events: Vec<(Tick, E)>,

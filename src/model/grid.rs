@@ -74,6 +74,17 @@ pub fn check_size(width: u64, height: u64) -> Result<(u32, u32), SizeError> {
 }
 
 /// The true map: which cells are free. Outside the grid counts as obstacle (M1.2).
+///
+/// ```
+/// use hgsim::model::{Grid, Point};
+///
+/// let mut g = Grid::new(4, 3).unwrap();
+/// g.set_free_at(Point::new(1, 1), false);
+/// assert_eq!(g.index(Point::new(1, 1)), Some(5)); // y * W + x (MODEL M1.1)
+/// assert_eq!(g.free_count(), 11);
+/// assert!(!g.is_free_at(Point::new(-1, 0)), "outside is an obstacle");
+/// assert!(Grid::new(4_000_000_000, 4_000_000_000).is_err(), "checked before allocating");
+/// ```
 #[derive(Debug, Clone, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub struct Grid {
     width: u32,

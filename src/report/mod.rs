@@ -104,6 +104,21 @@ pub struct RunRow {
 }
 
 /// The report of a scenario's runs.
+///
+/// ```
+/// use hgsim::report::{Format, Report};
+///
+/// let scenario = hgsim::lang::check_source(
+///     hgsim::diagnostic::SourceFile::new("s.hgs",
+///         r#"scenario "s" { horizon 40 runs 3 map { size 10 x 10 } hunters { count 2 } gatherers { count 1 } }"#),
+///     std::path::Path::new("."),
+/// ).scenario.unwrap();
+/// let outcomes = hgsim::experiment::runner::run_all(&scenario, scenario.runs, 1).unwrap();
+/// let report = Report::new(&scenario, &outcomes);
+/// assert_eq!(report.per_run.len(), 3);
+/// let json: serde_json::Value = serde_json::from_str(&report.render(Format::Json)).unwrap();
+/// assert!(json["eta_total"]["ci95"].is_array() || json["eta_total"]["ci95"].is_null());
+/// ```
 #[derive(Debug, Clone, Serialize)]
 pub struct Report {
     pub scenario: String,

@@ -8,6 +8,17 @@ use crate::kernel::{Sink, Tick};
 use crate::world::trace::Event;
 
 /// A sink that keeps each event as its trace line.
+///
+/// ```
+/// use hgsim::kernel::Sink;
+/// use hgsim::report::trace::{compare, file, TraceRecorder};
+/// use hgsim::world::trace::{Event, Xy};
+///
+/// let mut t = TraceRecorder::default();
+/// t.record(1000, &Event::Arrive { agent: 0, cell: Xy(1, 2) });
+/// let golden = file("a golden trace", &t.lines);
+/// assert!(compare(&golden, &t.lines).is_none());
+/// ```
 #[derive(Debug, Default, Clone)]
 pub struct TraceRecorder {
     pub lines: Vec<String>,

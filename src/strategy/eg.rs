@@ -7,6 +7,14 @@ use crate::world::paths::length_le;
 use crate::world::trace::Margin;
 
 /// The expected-gain rule.
+///
+/// ```
+/// use hgsim::strategy::{build, ExpectedGain};
+/// use hgsim::world::decision::Strategy;
+///
+/// assert_eq!(ExpectedGain.name(), "eg");
+/// assert_eq!(build(&hgsim::model::StrategySpec::Eg).unwrap().name(), "eg");
+/// ```
 #[derive(Debug, Default, Clone, Copy)]
 pub struct ExpectedGain;
 

@@ -48,6 +48,15 @@ pub struct Change {
 }
 
 /// The shared board.
+///
+/// ```
+/// use hgsim::world::board::{Board, Known};
+///
+/// let mut b = Board::new(3, 3);
+/// let change = b.set_known(4, Known::Free); // the centre
+/// assert_eq!(change.new_frontiers, 4, "its orthogonal neighbours (MODEL M2.3)");
+/// assert!(b.is_frontier(1) && !b.is_frontier(0));
+/// ```
 #[derive(Debug, Clone)]
 pub struct Board {
     width: u32,

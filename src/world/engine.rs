@@ -35,6 +35,24 @@ enum Key {
 }
 
 /// One mission, ready to run or running.
+///
+/// ```
+/// use hgsim::kernel::VecSink;
+/// use hgsim::world::Mission;
+///
+/// let checked = hgsim::lang::check_source(
+///     hgsim::diagnostic::SourceFile::new("s.hgs",
+///         r#"scenario "s" { horizon 50 map { size 12 x 12 } hunters { count 2 } gatherers { count 1 } }"#),
+///     std::path::Path::new("."),
+/// );
+/// let scenario = checked.scenario.expect("valid");
+/// let strategies = hgsim::strategy::for_agents(&scenario).unwrap();
+/// let mut mission = Mission::new(&scenario, 0, strategies);
+/// let mut trace = VecSink::default();
+/// let outcome = mission.run(&mut trace);
+/// assert_eq!(outcome.agents.len(), 3);
+/// assert!(outcome.events > 0 && !trace.events.is_empty());
+/// ```
 pub struct Mission {
     world: World,
     sched: Scheduler<Key>,

@@ -199,6 +199,19 @@ impl Topology {
 
 /// Reusable state of one bounded shortest-path search over a grid of a fixed size.
 ///
+/// ```
+/// use std::sync::Arc;
+/// use hgsim::model::{Grid, Moves, Point};
+/// use hgsim::world::paths::{next_step, Search, Topology};
+///
+/// let mut g = Grid::new(3, 3).unwrap();
+/// g.set_free_at(Point::new(1, 1), false);
+/// let mut field = Search::new(&Arc::new(Topology::of(&g, Moves::Eight)));
+/// field.run(&g, 8, f64::INFINITY, None); // from the goal (2, 2)
+/// assert_eq!(field.distance(0), Some(4.0), "around the middle: no corner cutting");
+/// assert_eq!(next_step(&g, &field, 0).unwrap().to, 1, "smallest index first (M9.5)");
+/// ```
+///
 /// After [`Search::run`], [`Search::distance`] answers for every cell in O(1) and
 /// [`Search::reached`] lists the cells within the limit in the order they were settled
 /// (non-decreasing length).

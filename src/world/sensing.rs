@@ -16,6 +16,17 @@ struct Ray {
 }
 
 /// The precomputed sensor disc of one radius.
+///
+/// ```
+/// use hgsim::model::{Grid, Point};
+/// use hgsim::world::sensing::Sensor;
+///
+/// let mut g = Grid::new(7, 1).unwrap();
+/// g.set_free_at(Point::new(2, 0), false);
+/// let mut seen = Vec::new();
+/// Sensor::new(3.0).observe(&g, 0, &mut seen);
+/// assert_eq!(seen, vec![0, 1, 2], "the obstacle is seen, what is behind it is not");
+/// ```
 #[derive(Debug, Clone)]
 pub struct Sensor {
     rays: Vec<Ray>,
