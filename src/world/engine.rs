@@ -794,10 +794,16 @@ impl Mission {
             let kind = self.world.plan_map(a);
             let pos = self.world.agents[a as usize].pos;
             let maps = self.world.maps();
-            let field = self.cache.plan_field(&maps, kind, a, job.cell, pos);
-            let step = match kind {
-                MapKind::Board => paths::next_step(&self.world.board, field, pos),
-                MapKind::True => paths::next_step(self.world.grid.as_ref(), field, pos),
+            // A job on a cell that cannot be entered (M5.4) has no path, wherever the agent is:
+            // e.g. a frontier the agent's own bump has just marked as an obstacle.
+            let step = if maps.passable(kind, job.cell) {
+                let field = self.cache.plan_field(&maps, kind, a, job.cell, pos);
+                match kind {
+                    MapKind::Board => paths::next_step(&self.world.board, field, pos),
+                    MapKind::True => paths::next_step(self.world.grid.as_ref(), field, pos),
+                }
+            } else {
+                None
             };
             let Some(step) = step else {
                 // M5.5: no path (or, impossibly, already there): release and decide anew.
