@@ -1,7 +1,6 @@
 //! `hgsim map` (LANGUAGE L4.6): facts about a map — size, free cells, connected regions —
 //! and the shortest path length between two cells, printed last on its line.
 
-use std::io::Write;
 use std::path::PathBuf;
 
 use crate::diagnostic::SourceFile;
@@ -75,63 +74,61 @@ pub fn execute(options: &MapOptions, io: &mut Io) -> Exit {
             return Exit::Invalid;
         }
     };
+    // Judge the cells before printing anything: output is whole or not at all.
+    let mut cells = Vec::new();
+    for c in options.distance.iter().flatten() {
+        let p = match parse_cell(c) {
+            Ok(p) => p,
+            Err(e) => {
+                let _ = writeln!(io.stderr, "error: --distance: {e}");
+                return Exit::Invalid;
+            }
+        };
+        match grid.index(p) {
+            Some(i) if grid.is_free(i) => cells.push((p, i)),
+            Some(_) => {
+                let _ = writeln!(io.stderr, "error: --distance: {p} is an obstacle");
+                return Exit::Invalid;
+            }
+            None => {
+                let _ = writeln!(
+                    io.stderr,
+                    "error: --distance: {p} is outside the {} x {} map",
+                    grid.width(),
+                    grid.height()
+                );
+                return Exit::Invalid;
+            }
+        }
+    }
     let (_, regions) = paths::regions(&grid, moves);
     let largest = regions.iter().copied().max().unwrap_or(0);
-    let out = &mut io.stdout;
-    let _ = writeln!(out, "map: {}", options.file.display());
+    let mut text = String::new();
+    use std::fmt::Write as _;
+    let _ = writeln!(text, "map: {}", options.file.display());
     let _ = writeln!(
-        out,
+        text,
         "size: {} x {} ({} cells)",
         grid.width(),
         grid.height(),
         grid.len()
     );
-    let _ = writeln!(out, "free cells: {}", grid.free_count());
-    let _ = writeln!(out, "obstacle cells: {}", grid.obstacle_count());
+    let _ = writeln!(text, "free cells: {}", grid.free_count());
+    let _ = writeln!(text, "obstacle cells: {}", grid.obstacle_count());
     let _ = writeln!(
-        out,
+        text,
         "connected regions ({}-connected): {} (largest {} cells)",
         moves.count(),
         regions.len(),
         largest
     );
-    if let Some(cells) = &options.distance {
-        let mut points = Vec::new();
-        for c in cells {
-            match parse_cell(c) {
-                Ok(p) => points.push(p),
-                Err(e) => {
-                    let _ = writeln!(io.stderr, "error: --distance: {e}");
-                    return Exit::Invalid;
-                }
-            }
-        }
-        let mut indices = Vec::new();
-        for p in &points {
-            match grid.index(*p) {
-                Some(i) if grid.is_free(i) => indices.push(i),
-                Some(_) => {
-                    let _ = writeln!(io.stderr, "error: --distance: {p} is an obstacle");
-                    return Exit::Invalid;
-                }
-                None => {
-                    let _ = writeln!(
-                        io.stderr,
-                        "error: --distance: {p} is outside the {} x {} map",
-                        grid.width(),
-                        grid.height()
-                    );
-                    return Exit::Invalid;
-                }
-            }
-        }
-        let length = paths::distance(&grid, moves, indices[0], indices[1]);
+    if let [(p, a), (q, b)] = cells.as_slice() {
+        let length = paths::distance(&grid, moves, *a, *b);
         let shown = length.map_or("none".to_string(), |d| format!("{d}"));
-        let _ = writeln!(
-            io.stdout,
-            "distance {} -> {}: {shown}",
-            points[0], points[1]
-        );
+        let _ = writeln!(text, "distance {p} -> {q}: {shown}");
+    }
+    if io.stdout.write_all(text.as_bytes()).is_err() {
+        return Exit::Failed;
     }
     Exit::Ok
 }

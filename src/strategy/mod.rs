@@ -4,27 +4,45 @@
 //! from a scenario's team settings.
 
 pub mod eg;
+pub mod nearest;
+pub mod partition;
+pub mod random_walk;
 
 use crate::model::{Scenario, StrategySpec};
 use crate::world::decision::Strategy;
 
 pub use eg::ExpectedGain;
+pub use nearest::Nearest;
+pub use partition::Partition;
+pub use random_walk::RandomWalk;
 
 /// One strategy per agent of the scenario, in agent order.
 pub fn for_agents(scenario: &Scenario) -> Result<Vec<Box<dyn Strategy>>, String> {
+    let larger_side = scenario.grid.width().max(scenario.grid.height()) as f64;
     let mut out: Vec<Box<dyn Strategy>> = Vec::new();
     for team in scenario.teams() {
         for _ in 0..team.count {
-            out.push(build(&team.strategy)?);
+            out.push(build_on(&team.strategy, larger_side)?);
         }
     }
     Ok(out)
 }
 
-/// The rule for one agent.
+/// The rule for one agent, on a map whose larger side is 100 (see [`build_on`]).
 pub fn build(spec: &StrategySpec) -> Result<Box<dyn Strategy>, String> {
+    build_on(spec, 100.0)
+}
+
+/// The rule for one agent on a map whose larger side is `larger_side` cells (the random
+/// walk's default L_max is a quarter of it, MODEL M8.2).
+pub fn build_on(spec: &StrategySpec, larger_side: f64) -> Result<Box<dyn Strategy>, String> {
     match spec {
         StrategySpec::Eg => Ok(Box::new(ExpectedGain)),
+        StrategySpec::Nearest => Ok(Box::new(Nearest)),
+        StrategySpec::Partition => Ok(Box::new(Partition)),
+        StrategySpec::RandomWalk { flight } => Ok(Box::new(RandomWalk {
+            max_flight: flight.unwrap_or(larger_side / 4.0).max(1.0),
+        })),
         other => Err(format!("strategy `{}` is not available yet", other.name())),
     }
 }

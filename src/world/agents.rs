@@ -43,6 +43,8 @@ pub struct Agent {
     pub job: Option<Job>,
     /// The step being taken; its arrival is scheduled.
     pub in_flight: Option<Step>,
+    /// A random walker's current flight: direction and steps left (MODEL M8.2).
+    pub flight: Option<(i32, i32, u32)>,
     /// Since when it has been idle (MODEL M5.7), if it is.
     pub idle_since: Option<Tick>,
     pub idle_ticks: Tick,

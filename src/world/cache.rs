@@ -640,6 +640,22 @@ impl PathCache {
         out
     }
 
+    /// A search from `sources` on `kind` that stops after the first length at which `visit`
+    /// finds something (see [`Search::run_sources`]); not cached.
+    pub fn search_sources(
+        &mut self,
+        maps: &Maps,
+        kind: MapKind,
+        sources: &[CellIndex],
+        limit: f64,
+        visit: impl FnMut(CellIndex, f64, u32) -> bool,
+    ) -> Vec<(CellIndex, f64)> {
+        match kind {
+            MapKind::Board => self.scratch.run_sources(maps.board, sources, limit, visit),
+            MapKind::True => self.scratch.run_sources(maps.grid, sources, limit, visit),
+        }
+    }
+
     /// The grid's neighbourhood structure.
     pub fn topology(&self) -> &Arc<Topology> {
         &self.topology

@@ -7,7 +7,7 @@
 //! choose, which is what makes comparisons between them fair (MODEL M8).
 
 use crate::kernel::Tick;
-use crate::model::CellIndex;
+use crate::model::{CellIndex, DistanceKind};
 use crate::rng::StreamRng;
 
 use super::agents::{Agent, AgentId, JobTarget, Team};
@@ -26,6 +26,27 @@ pub trait Strategy: Send {
 
     /// Chooses a job for the agent of `ctx`, which holds none, or `None` to stay idle.
     fn choose(&mut self, ctx: &mut DecisionCtx<'_>) -> Option<Choice>;
+
+    /// Whether the rule walks flights instead of holding jobs (MODEL M8.2). Such a rule is
+    /// asked for a [`Flight`] whenever its agent needs one, and `choose` is not used.
+    fn walks(&self) -> bool {
+        false
+    }
+
+    /// The next flight of a walking rule, or `None` to stay idle.
+    fn flight(&mut self, ctx: &mut DecisionCtx<'_>) -> Option<Flight> {
+        let _ = ctx;
+        None
+    }
+}
+
+/// A straight walk of a random walker (MODEL M8.2, M8.6): `steps` steps of `(dx, dy)`, each
+/// component −1, 0 or 1.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Flight {
+    pub dx: i32,
+    pub dy: i32,
+    pub steps: u32,
 }
 
 /// A chosen job.
@@ -141,7 +162,7 @@ impl<'a> DecisionCtx<'a> {
     pub fn frontiers_within(&mut self, radius: f64) -> Vec<(CellIndex, f64)> {
         let mut out = self.frontiers_on_board(radius);
         // M9.10: a frontier with no path on the agent's planning map is not selectable by it.
-        if self.world.plan_map(self.agent) == MapKind::True {
+        if self.world.frontier_path_map(self.agent) == MapKind::True {
             let maps = self.world.maps();
             let (id, pos) = (self.agent, self.agent().pos);
             out.retain(|&(f, _)| {
@@ -192,10 +213,83 @@ impl<'a> DecisionCtx<'a> {
         }
     }
 
+    /// The nearest selectable frontiers within `radius` (MODEL M8.1): every one at the
+    /// smallest board distance, with that distance, in increasing cell index.
+    pub fn nearest_frontiers(&mut self, radius: f64) -> Vec<(CellIndex, f64)> {
+        let (rc, _) = self.margins();
+        if self.cache.metric() == DistanceKind::Euclidean
+            || self.world.frontier_path_map(self.agent) == MapKind::True
+        {
+            // Not shortest-first on the board: take the frontiers within reach and the least.
+            let all: Vec<(CellIndex, f64)> = self
+                .frontiers_within(radius)
+                .into_iter()
+                .filter(|&(f, d)| d > 0.0 && self.frontier_selectable(f, length_le(d, rc)))
+                .collect();
+            return least(all);
+        }
+        let maps = self.world.maps();
+        let (me, pos) = (self.agent, self.agent().pos);
+        let board = &self.world.board;
+        let mut found =
+            self.cache
+                .search_sources(&maps, MapKind::Board, &[pos], radius, |c, d, _| {
+                    d > 0.0
+                        && board.is_frontier(c)
+                        && selectable(board.hold(c), me, length_le(d, rc))
+                });
+        found.sort_unstable_by_key(|f| f.0);
+        found
+    }
+
+    /// The nearest selectable detected tasks within `radius` on the agent's task map (M8.1).
+    pub fn nearest_tasks(&mut self, radius: f64) -> Vec<(TaskId, f64)> {
+        let (rc, _) = self.margins();
+        let all: Vec<(TaskId, f64)> = self
+            .tasks_within(radius)
+            .into_iter()
+            .filter(|&(t, d)| d > 0.0 && self.task_selectable(t, length_le(d, rc)))
+            .collect();
+        let tasks = &self.world.tasks;
+        let best = least(all.iter().map(|&(t, d)| (tasks.get(t).cell, d)).collect());
+        best.iter()
+            .map(|&(cell, d)| (tasks.at(cell).expect("a live task"), d))
+            .collect()
+    }
+
+    /// The frontiers of the deciding hunter's own part (MODEL M8.3): the Voronoi cells of the
+    /// team's current positions in board distance, ties to the lower id. Returns the nearest
+    /// selectable ones of its part, with their distance (not bounded by the margins, M8.6).
+    pub fn nearest_own_frontiers(&mut self) -> Vec<(CellIndex, f64)> {
+        let (rc, _) = self.margins();
+        let maps = self.world.maps();
+        let team = self.team();
+        let sources: Vec<CellIndex> = team
+            .members()
+            .map(|a| self.world.agents[a as usize].pos)
+            .collect();
+        let mine = self.agent - team.first;
+        let (me, board) = (self.agent, &self.world.board);
+        let mut found = self.cache.search_sources(
+            &maps,
+            MapKind::Board,
+            &sources,
+            f64::INFINITY,
+            |c, d, owner| {
+                owner == mine
+                    && d > 0.0
+                    && board.is_frontier(c)
+                    && selectable(board.hold(c), me, length_le(d, rc))
+            },
+        );
+        found.sort_unstable_by_key(|f| f.0);
+        found
+    }
+
     /// Detected tasks within `radius` of the deciding agent on its team's planning map.
     pub fn tasks_within(&mut self, radius: f64) -> Vec<(TaskId, f64)> {
         let maps = self.world.maps();
-        let kind = self.world.plan_map(self.agent);
+        let kind = self.world.task_map(self.agent);
         let me = self.agent();
         let (id, pos) = (me.id, me.pos);
         let mut out = Vec::new();
@@ -234,7 +328,7 @@ impl<'a> DecisionCtx<'a> {
         let kind = if frontier {
             MapKind::Board
         } else {
-            self.world.plan_map(self.agent)
+            self.world.task_map(self.agent)
         };
         let w = self.world.grid.width() as i64;
         let (cx, cy) = (cell as i64 % w, cell as i64 / w);
@@ -366,7 +460,7 @@ impl<'a> DecisionCtx<'a> {
     /// planning map with their counter sums, and the frontiers within R_c on the board (λ_z).
     pub fn task_neighbourhood(&mut self, z: TaskId, both: bool) -> Neighbourhood {
         let (rc, _) = self.margins();
-        let kind = self.world.plan_map(self.agent);
+        let kind = self.world.task_map(self.agent);
         let cell = self.world.tasks.get(z).cell;
         if let Some(r) = self.cache.fast_radius(rc) {
             let mut n = self.fast_neighbourhood(kind, cell, r, both, false);
@@ -401,6 +495,15 @@ impl<'a> DecisionCtx<'a> {
             .count() as u32;
         n
     }
+}
+
+/// The entries of smallest length (lengths within the tolerance are equal), in increasing
+/// cell index.
+fn least(mut all: Vec<(CellIndex, f64)>) -> Vec<(CellIndex, f64)> {
+    let min = all.iter().map(|c| c.1).fold(f64::INFINITY, f64::min);
+    all.retain(|c| super::paths::length_eq(c.1, min));
+    all.sort_unstable_by_key(|c| c.0);
+    all
 }
 
 /// MODEL M4.4: open; held by `me`; or pending for another and within `me`'s CPM.

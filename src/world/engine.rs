@@ -349,6 +349,7 @@ impl Mission {
                     pos: starts[a as usize],
                     job: None,
                     in_flight: None,
+                    flight: None,
                     idle_since: None,
                     idle_ticks: 0,
                     distance: 0.0,
@@ -424,7 +425,9 @@ impl Mission {
             self.sense(a, sink);
         }
         self.check_job(a, sink);
-        if self.world.agents[a as usize].job.is_none() {
+        let agent = &self.world.agents[a as usize];
+        let flying = agent.flight.is_some_and(|(_, _, left)| left > 0);
+        if agent.job.is_none() && !flying {
             self.decide(a, sink);
         }
         self.advance(a, sink);
@@ -504,9 +507,9 @@ impl Mission {
         let pos = self.world.agents[a as usize].pos;
         let kind = match job.target {
             JobTarget::Frontier(_) => MapKind::Board,
-            JobTarget::Task(_) => self.world.plan_map(a),
+            JobTarget::Task(_) => self.world.task_map(a),
         };
-        if self.world.metric == DistanceKind::Path && kind == self.world.plan_map(a) {
+        if self.world.metric == DistanceKind::Path && kind == self.world.path_map(a, job.target) {
             // The path field the agent steps by is a search from its job on the same map: it
             // holds this distance already (and is needed for the next step anyway).
             return self
@@ -713,6 +716,10 @@ impl Mission {
                 }
             }
         }
+        if self.strategies[a as usize].walks() {
+            self.draw_flight(a, sink);
+            return;
+        }
         let detail = sink.wants_detail();
         let (choice, candidates) = {
             let mut ctx = DecisionCtx::new(
@@ -735,6 +742,125 @@ impl Mission {
                 sink.record(now, &Event::Idle { agent: a });
             }
         }
+    }
+
+    /// A random walker's next flight (MODEL M8.2), or idleness if its rule has none.
+    fn draw_flight(&mut self, a: AgentId, sink: &mut dyn Sink<Event>) {
+        let now = self.world.now;
+        let flight = {
+            let mut ctx = DecisionCtx::new(
+                &self.world,
+                &mut self.cache,
+                a,
+                &mut self.rngs[a as usize],
+                false,
+            );
+            self.strategies[a as usize].flight(&mut ctx)
+        };
+        let agent = &mut self.world.agents[a as usize];
+        match flight {
+            Some(f) => {
+                agent.flight = Some((f.dx, f.dy, f.steps));
+                if let Some(since) = agent.idle_since.take() {
+                    agent.idle_ticks += now - since;
+                }
+                sink.record(
+                    now,
+                    &Event::Flight {
+                        agent: a,
+                        dx: f.dx,
+                        dy: f.dy,
+                        steps: f.steps,
+                    },
+                );
+            }
+            None => {
+                agent.flight = None;
+                agent.idle_since.get_or_insert(now);
+                sink.record(now, &Event::Idle { agent: a });
+            }
+        }
+    }
+
+    /// The next step of a random walker's flight (MODEL M8.2, M8.6): a step off the grid or
+    /// into an obstacle of its planning map ends the flight, and so does a bump (which marks
+    /// the obstacle); a new flight is drawn at once. A walker boxed in on every side is idle
+    /// after a bounded number of draws, until the board changes.
+    fn advance_walker(&mut self, a: AgentId, sink: &mut dyn Sink<Event>) {
+        const MAX_DRAWS: u32 = 64;
+        let now = self.world.now;
+        let kind = self.world.frontier_path_map(a);
+        let mut draws = 0;
+        loop {
+            let Some((dx, dy, left)) = self.world.agents[a as usize].flight else {
+                return;
+            };
+            let pos = self.world.agents[a as usize].pos;
+            let step = (left > 0)
+                .then(|| self.walk_step(kind, pos, dx, dy))
+                .flatten();
+            let Some(step) = step else {
+                // The flight is over or blocked: draw the next one now.
+                self.world.agents[a as usize].flight = None;
+                draws += 1;
+                if draws > MAX_DRAWS {
+                    let agent = &mut self.world.agents[a as usize];
+                    agent.idle_since.get_or_insert(now);
+                    sink.record(now, &Event::Idle { agent: a });
+                    return;
+                }
+                self.draw_flight(a, sink);
+                continue;
+            };
+            let mut bumped = false;
+            for c in step_cells(&self.world.grid, pos, step.to, step.diagonal) {
+                if !self.world.grid.is_free(c) {
+                    self.observe_cell(c, now);
+                    sink.record(
+                        now,
+                        &Event::Bump {
+                            agent: a,
+                            cell: self.xy(c),
+                        },
+                    );
+                    bumped = true;
+                }
+            }
+            if bumped {
+                self.world.agents[a as usize].flight = Some((dx, dy, 0));
+                continue;
+            }
+            let ticks = self.world.team_of(a).ticks(step);
+            let agent = &mut self.world.agents[a as usize];
+            agent.in_flight = Some(step);
+            agent.flight = Some((dx, dy, left - 1));
+            self.sched
+                .schedule(Key::Arrival(a), now + ticks)
+                .expect("arrivals are in the future");
+            return;
+        }
+    }
+
+    /// The step from `pos` in direction `(dx, dy)` if the planning map allows it (on the grid,
+    /// not an obstacle, and for a diagonal both cells it passes open).
+    fn walk_step(&self, kind: MapKind, pos: CellIndex, dx: i32, dy: i32) -> Option<paths::Step> {
+        let (w, h) = (
+            self.world.grid.width() as i64,
+            self.world.grid.height() as i64,
+        );
+        let (x, y) = ((pos % w as u32) as i64, (pos / w as u32) as i64);
+        let (nx, ny) = (x + dx as i64, y + dy as i64);
+        if nx < 0 || ny < 0 || nx >= w || ny >= h {
+            return None;
+        }
+        let maps = self.world.maps();
+        let cell = |cx: i64, cy: i64| (cy * w + cx) as CellIndex;
+        let to = cell(nx, ny);
+        let diagonal = dx != 0 && dy != 0;
+        let open = maps.passable(kind, to)
+            && (!diagonal
+                || (maps.passable(kind, cell(nx, y)) && maps.passable(kind, cell(x, ny))));
+        open.then_some(paths::Step { to, diagonal })
     }
 
     fn take_job(
@@ -786,12 +912,17 @@ impl Mission {
         let now = self.world.now;
         // Each bump marks a new obstacle, and a released job has no path and so is not
         // selectable again (M9.10): this ends. The bound only guards against a bug.
+        if self.world.agents[a as usize].job.is_none()
+            && self.world.agents[a as usize].flight.is_some()
+        {
+            return self.advance_walker(a, sink);
+        }
         let mut releases = 0;
         loop {
             let Some(job) = self.world.agents[a as usize].job else {
                 return;
             };
-            let kind = self.world.plan_map(a);
+            let kind = self.world.path_map(a, job.target);
             let pos = self.world.agents[a as usize].pos;
             let maps = self.world.maps();
             // A job on a cell that cannot be entered (M5.4) has no path, wherever the agent is:

@@ -22,9 +22,9 @@ pub mod trace;
 use std::sync::Arc;
 
 use crate::kernel::Tick;
-use crate::model::{DistanceKind, Grid, Moves, PlanOn};
+use crate::model::{DistanceKind, Grid, Moves, PlanOn, Role};
 
-use agents::{Agent, AgentId, Team};
+use agents::{Agent, AgentId, JobTarget, Team};
 use board::Board;
 use cache::{MapKind, Maps};
 use tasks::Tasks;
@@ -69,6 +69,26 @@ impl World {
             PlanOn::Board => MapKind::Board,
             PlanOn::True => MapKind::True,
         }
+    }
+
+    /// The map an agent walks to a job of this kind on: its team's planning map, except that
+    /// generalists walk to frontiers on the board and to tasks on the true map (MODEL M8.6).
+    pub fn path_map(&self, agent: AgentId, target: JobTarget) -> MapKind {
+        match (self.team_of(agent).role(), target) {
+            (Role::Generalists, JobTarget::Frontier(_)) => MapKind::Board,
+            (Role::Generalists, JobTarget::Task(_)) => MapKind::True,
+            _ => self.plan_map(agent),
+        }
+    }
+
+    /// The map distances to and between tasks are taken on for an agent (MODEL M4.1).
+    pub fn task_map(&self, agent: AgentId) -> MapKind {
+        self.path_map(agent, JobTarget::Task(0))
+    }
+
+    /// The map an agent walks to frontiers on.
+    pub fn frontier_path_map(&self, agent: AgentId) -> MapKind {
+        self.path_map(agent, JobTarget::Frontier(0))
     }
 
     /// The team whose jobs are frontiers, if any.

@@ -218,6 +218,8 @@ impl Topology {
 #[derive(Debug, Clone)]
 pub struct Search {
     topology: Arc<Topology>,
+    /// For searches from several sources: the index of each cell's nearest source.
+    owner: Vec<u32>,
     /// Octile step counts (straight, diagonal) of the best path found.
     counts: Vec<(u32, u32)>,
     stamp: Vec<u32>,
@@ -254,6 +256,7 @@ impl Search {
     pub fn new(topology: &Arc<Topology>) -> Search {
         let cells = topology.cells();
         Search {
+            owner: Vec::new(),
             topology: Arc::clone(topology),
             counts: vec![(0, 0); cells],
             stamp: vec![0; cells],
@@ -382,6 +385,141 @@ impl Search {
                 }
             }
         }
+    }
+
+    /// A search from several sources at once, in non-decreasing length, that calls
+    /// `visit(cell, length, owner)` as each cell is settled, `owner` being the index in `sources`
+    /// of its nearest source (ties to the smaller index: a Voronoi partition). When `visit`
+    /// returns `true` the search finishes the cells of that length and stops, so that every
+    /// cell found at the smallest length is seen. Returns the cells found, in settling order.
+    pub fn run_sources<M: PassMap + ?Sized>(
+        &mut self,
+        map: &M,
+        sources: &[CellIndex],
+        limit: f64,
+        mut visit: impl FnMut(CellIndex, f64, u32) -> bool,
+    ) -> Vec<(CellIndex, f64)> {
+        self.next_epoch();
+        self.reached.clear();
+        self.source = sources.first().copied();
+        self.limit = limit;
+        if self.owner.len() != self.counts.len() {
+            self.owner = vec![0; self.counts.len()];
+        }
+        let e = self.epoch;
+        let topology = Arc::clone(&self.topology);
+        let mut found: Vec<(CellIndex, f64)> = Vec::new();
+        let mut found_at: Option<f64> = None;
+        let mut buf = [Step {
+            to: 0,
+            diagonal: false,
+        }; 8];
+        let mut settle = |this: &mut Search, c: CellIndex, d: f64| -> bool {
+            if let Some(f) = found_at {
+                if !length_le(d, f) {
+                    return false;
+                }
+            }
+            if visit(c, d, this.owner[c as usize]) {
+                found_at.get_or_insert(d);
+                found.push((c, d));
+            }
+            true
+        };
+        match topology.moves() {
+            Moves::Four => {
+                for (i, &s) in sources.iter().enumerate() {
+                    if self.settled_stamp[s as usize] != e {
+                        self.settled_stamp[s as usize] = e;
+                        self.counts[s as usize] = (0, 0);
+                        self.owner[s as usize] = i as u32;
+                        self.reached.push((s, 0.0));
+                    }
+                }
+                let mut head = 0;
+                while head < self.reached.len() {
+                    let (c, d) = self.reached[head];
+                    head += 1;
+                    if !settle(self, c, d) {
+                        break;
+                    }
+                    if !length_le(d + 1.0, limit) {
+                        continue;
+                    }
+                    let next = d as u32 + 1;
+                    let own = self.owner[c as usize];
+                    for &t in topology.neighbours_of(c) {
+                        if t == NONE || !map.passable(t) {
+                            continue;
+                        }
+                        if self.settled_stamp[t as usize] != e {
+                            self.settled_stamp[t as usize] = e;
+                            self.counts[t as usize] = (next, 0);
+                            self.owner[t as usize] = own;
+                            self.reached.push((t, next as f64));
+                        } else if self.counts[t as usize].0 == next && own < self.owner[t as usize]
+                        {
+                            // Reached at the same length from a smaller source: it owns it.
+                            self.owner[t as usize] = own;
+                        }
+                    }
+                }
+            }
+            Moves::Eight => {
+                self.heap.clear();
+                for (i, &s) in sources.iter().enumerate() {
+                    if self.stamp[s as usize] != e {
+                        self.stamp[s as usize] = e;
+                        self.counts[s as usize] = (0, 0);
+                        self.owner[s as usize] = i as u32;
+                        self.heap.push(Reverse((OrdLen(0.0), s)));
+                    }
+                }
+                while let Some(Reverse((OrdLen(d), c))) = self.heap.pop() {
+                    if self.settled_stamp[c as usize] == e {
+                        continue;
+                    }
+                    self.settled_stamp[c as usize] = e;
+                    self.reached.push((c, d));
+                    if !settle(self, c, d) {
+                        break;
+                    }
+                    let base = self.counts[c as usize];
+                    let own = self.owner[c as usize];
+                    let n = topology.steps(map, c, &mut buf);
+                    for s in &buf[..n] {
+                        let t = s.to as usize;
+                        if self.settled_stamp[t] == e {
+                            continue;
+                        }
+                        let cand = if s.diagonal {
+                            (base.0, base.1 + 1)
+                        } else {
+                            (base.0 + 1, base.1)
+                        };
+                        let len = octile(cand);
+                        if !length_le(len, limit) {
+                            continue;
+                        }
+                        if self.stamp[t] != e || len < octile(self.counts[t]) {
+                            self.stamp[t] = e;
+                            self.counts[t] = cand;
+                            self.owner[t] = own;
+                            self.heap.push(Reverse((OrdLen(len), s.to)));
+                        } else if cand == self.counts[t] && own < self.owner[t] {
+                            self.owner[t] = own;
+                        }
+                    }
+                }
+            }
+        }
+        found
+    }
+
+    /// The index of the nearest source of `cell` in the last [`Search::run_sources`].
+    pub fn owner(&self, cell: CellIndex) -> Option<u32> {
+        (self.settled_stamp[cell as usize] == self.epoch && !self.owner.is_empty())
+            .then(|| self.owner[cell as usize])
     }
 
     /// The length from the last run's source to `cell`, if it was settled within the limit.
@@ -547,6 +685,32 @@ mod tests {
         assert_eq!(s.reached().len(), 4);
         assert_eq!(s.distance(3), Some(3.0));
         assert_eq!(s.distance(4), None);
+    }
+
+    #[test]
+    fn several_sources_split_the_map_with_ties_to_the_smaller_index() {
+        // A 5 × 1 corridor with sources at x = 0 (index 0) and x = 4 (index 1): x = 2 is
+        // equally far from both and goes to source 0; x = 3 to source 1.
+        for moves in [Moves::Four, Moves::Eight] {
+            let g = grid(&["....."]);
+            let mut s = Search::new(&Arc::new(Topology::of(&g, moves)));
+            s.run_sources(&g, &[0, 4], f64::INFINITY, |_, _, _| false);
+            let owners: Vec<u32> = (0..5).map(|c| s.owner(c).unwrap()).collect();
+            assert_eq!(owners, [0, 0, 0, 1, 1], "{moves:?}");
+            assert_eq!(s.distance(2), Some(2.0));
+        }
+    }
+
+    #[test]
+    fn a_search_with_a_visitor_stops_after_the_first_length_found() {
+        // From (0,0) on an open 4 × 4 grid, looking for cells of index 5, 8 and 15: 5 = (1,1)
+        // and 8 = (0,2) are both at length 2; 15 at length 6 is never reached.
+        let g = grid(&["....", "....", "....", "...."]);
+        let mut s = Search::new(&Arc::new(Topology::of(&g, Moves::Four)));
+        let mut found = s.run_sources(&g, &[0], f64::INFINITY, |c, _, _| [5, 8, 15].contains(&c));
+        found.sort_by_key(|f| f.0);
+        assert_eq!(found, vec![(5, 2.0), (8, 2.0)]);
+        assert!(s.distance(15).is_none(), "the search stopped");
     }
 
     #[test]

@@ -109,6 +109,7 @@ pub fn world(
                 pos: grid.index(*p).expect("start on the grid"),
                 job: None,
                 in_flight: None,
+                flight: None,
                 idle_since: None,
                 idle_ticks: 0,
                 distance: 0.0,

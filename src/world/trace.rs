@@ -68,6 +68,13 @@ pub enum Event {
         #[serde(default, skip_serializing_if = "Option::is_none")]
         candidates: Option<Vec<Candidate>>,
     },
+    /// A random walker started a flight (MODEL M8.2): `steps` steps in direction `(dx, dy)`.
+    Flight {
+        agent: u32,
+        dx: i32,
+        dy: i32,
+        steps: u32,
+    },
     /// An agent found nothing to select (MODEL M5.7).
     Idle { agent: u32 },
     /// An idle agent woken by a board change (MODEL M5.7).
@@ -99,6 +106,7 @@ impl Event {
             Event::Spawn { .. } => "Spawn",
             Event::Detect { .. } => "Detect",
             Event::Decide { .. } => "Decide",
+            Event::Flight { .. } => "Flight",
             Event::Idle { .. } => "Idle",
             Event::Wake { .. } => "Wake",
             Event::Arrive { .. } => "Arrive",
