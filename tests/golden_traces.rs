@@ -1,0 +1,607 @@
+//! Golden traces (LANGUAGE L4.3, L4.5): small scenarios under `tests/golden/`, each built to
+//! show one behaviour of the model, with its whole trace as an insta snapshot.
+//!
+//! A snapshot is the trace file exactly as `hgsim trace tests/golden/NAME.hgs --out FILE`
+//! writes it (header comment with the relative path, then one `(t: TICKS, e: EVENT)` line per
+//! event), so any change of behaviour shows up as a snapshot diff. Each test also checks its
+//! behaviour on the events themselves, so that it fails when the scenario stops showing the
+//! behaviour, not only when the trace changes. Each `.hgs` file says in its opening comment
+//! what it shows, with which agents, cells and times.
+//!
+//! New or changed snapshots: `INSTA_UPDATE=always cargo test --test golden_traces`, then read
+//! the diff.
+
+use std::path::Path;
+
+use hgsim::app::load::Overrides;
+use hgsim::experiment::runner;
+use hgsim::kernel::{Tick, VecSink};
+use hgsim::model::{Point, Role, Scenario};
+use hgsim::report::trace;
+use hgsim::world::paths;
+use hgsim::world::trace::{Event, JobRef, Margin, Xy};
+
+/// No golden trace should grow beyond this: they are meant to be read.
+const MAX_EVENTS: usize = 300;
+
+/// One golden scenario's run 0: the scenario, its events and its trace file text.
+struct Golden {
+    scenario: Scenario,
+    events: Vec<(Tick, Event)>,
+    text: String,
+}
+
+fn golden(name: &str) -> Golden {
+    let relative = format!("tests/golden/{name}.hgs");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(&relative);
+    let checked = hgsim::lang::check_file(&path);
+    let scenario = checked
+        .scenario
+        .unwrap_or_else(|| panic!("{relative} is invalid: {:?}", checked.diagnostics));
+    assert_eq!(
+        scenario.runs, 1,
+        "{relative}: golden scenarios have one run"
+    );
+    let mut sink = VecSink::<Event>::default();
+    runner::run_one(&scenario, 0, &mut sink).unwrap();
+    let lines: Vec<String> = sink
+        .events
+        .iter()
+        .map(|(t, e)| trace::line(*t, e))
+        .collect();
+    assert!(
+        lines.len() <= MAX_EVENTS,
+        "{relative}: {} events; keep golden traces short",
+        lines.len()
+    );
+    let header =
+        hgsim::app::trace::header(&scenario, Path::new(&relative), 0, &Overrides::default());
+    Golden {
+        text: trace::file(&header, &lines),
+        events: sink.events,
+        scenario,
+    }
+}
+
+impl Golden {
+    fn margins(&self, role: Role) -> (f64, f64) {
+        let m = self.scenario.team(role).expect("team").margins;
+        (m.certain, m.uncertain)
+    }
+
+    /// Indices of the events that satisfy `f`.
+    fn find(&self, f: impl Fn(&Event) -> bool) -> Vec<usize> {
+        (0..self.events.len())
+            .filter(|&i| f(&self.events[i].1))
+            .collect()
+    }
+
+    fn first(&self, what: &str, f: impl Fn(&Event) -> bool) -> usize {
+        *self
+            .find(f)
+            .first()
+            .unwrap_or_else(|| panic!("no {what} in the trace:\n{}", self.text))
+    }
+
+    fn tick(&self, i: usize) -> Tick {
+        self.events[i].0
+    }
+
+    /// Where `agent` stands just before event `i`: its last arrival (or its start).
+    fn position_before(&self, i: usize, agent: u32) -> Xy {
+        self.events[..i]
+            .iter()
+            .rev()
+            .find_map(|(_, e)| match e {
+                Event::Arrive { agent: a, cell } | Event::Place { agent: a, cell, .. }
+                    if *a == agent =>
+                {
+                    Some(*cell)
+                }
+                _ => None,
+            })
+            .unwrap_or_else(|| panic!("agent {agent} is never placed"))
+    }
+
+    /// The cell of a task, from its placement.
+    fn task_cell(&self, task: u32) -> Xy {
+        self.events
+            .iter()
+            .find_map(|(_, e)| match e {
+                Event::Task { task: t, cell } | Event::Spawn { task: t, cell } if *t == task => {
+                    Some(*cell)
+                }
+                _ => None,
+            })
+            .unwrap_or_else(|| panic!("task {task} is never placed"))
+    }
+
+    fn job_cell(&self, job: JobRef) -> Xy {
+        match job {
+            JobRef::Frontier(c) => c,
+            JobRef::Task(t) => self.task_cell(t),
+        }
+    }
+
+    /// Shortest path length on the true map (the gatherers' planning map, MODEL M2.6).
+    fn true_distance(&self, a: Xy, b: Xy) -> f64 {
+        let grid = &self.scenario.grid;
+        let index = |c: Xy| grid.index(Point::new(c.0 as i64, c.1 as i64)).unwrap();
+        paths::distance(grid.as_ref(), self.scenario.map.moves, index(a), index(b)).expect("a path")
+    }
+
+    /// The events of one agent, with their indices.
+    fn of_agent(&self, agent: u32) -> Vec<(usize, &Event)> {
+        self.events
+            .iter()
+            .enumerate()
+            .filter(|(_, (_, e))| agent_of(e) == Some(agent))
+            .map(|(i, (_, e))| (i, e))
+            .collect()
+    }
+}
+
+/// The agent an event is about, if any.
+fn agent_of(e: &Event) -> Option<u32> {
+    match e {
+        Event::Place { agent, .. }
+        | Event::Decide { agent, .. }
+        | Event::Idle { agent }
+        | Event::Wake { agent }
+        | Event::Arrive { agent, .. }
+        | Event::Lock { agent, .. }
+        | Event::Lost { agent, .. }
+        | Event::Done { agent, .. }
+        | Event::Release { agent, .. }
+        | Event::Gather { agent, .. }
+        | Event::Bump { agent, .. } => Some(*agent),
+        Event::Detect { hunter, .. } => Some(*hunter),
+        Event::Task { .. } | Event::Spawn { .. } | Event::Decay { .. } => None,
+    }
+}
+
+fn decide_of(e: &Event, who: u32) -> Option<(JobRef, Margin, f64, f64, Option<u32>)> {
+    match e {
+        Event::Decide {
+            agent,
+            job,
+            margin,
+            distance,
+            gain,
+            took_from,
+            ..
+        } if *agent == who => Some((*job, *margin, *distance, *gain, *took_from)),
+        _ => None,
+    }
+}
+
+fn is_arrive_of(e: &Event, who: u32) -> bool {
+    matches!(e, Event::Arrive { agent, .. } if *agent == who)
+}
+
+fn euclidean(a: Xy, b: Xy) -> f64 {
+    let dx = a.0 as f64 - b.0 as f64;
+    let dy = a.1 as f64 - b.1 as f64;
+    (dx * dx + dy * dy).sqrt()
+}
+
+const HUNTER: u32 = 0;
+
+#[test]
+fn a_pending_task_is_locked_when_the_gatherer_comes_within_its_certainty_radius() {
+    // MODEL M4.4, M5.2, M9.8: a UPM job is pending; at the first arrival within R_c it locks.
+    let g = golden("cpm-lock");
+    let gatherer = 1;
+    let (rc, _) = g.margins(Role::Gatherers);
+    let decided = g.first("gatherer decision", |e| decide_of(e, gatherer).is_some());
+    let (job, margin, distance, _, _) = decide_of(&g.events[decided].1, gatherer).unwrap();
+    assert_eq!(margin, Margin::Upm, "the task is first seen beyond R_c");
+    assert!(distance > rc, "decided at {distance}, R_c = {rc}");
+    let locks = g.find(|e| matches!(e, Event::Lock { .. }));
+    assert_eq!(locks.len(), 1, "one lock:\n{}", g.text);
+    let lock = locks[0];
+    assert_eq!(
+        g.events[lock].1,
+        Event::Lock {
+            agent: gatherer,
+            job
+        }
+    );
+    assert!(lock > decided);
+    // The lock comes at the first arrival within R_c, not before and not later.
+    assert!(is_arrive_of(&g.events[lock - 1].1, gatherer));
+    let task = g.job_cell(job);
+    let here = g.position_before(lock, gatherer);
+    let before = g.position_before(lock - 1, gatherer);
+    assert!(g.true_distance(here, task) <= rc, "locked at {here:?}");
+    assert!(
+        g.true_distance(before, task) > rc,
+        "not locked at {before:?}"
+    );
+    let JobRef::Task(t) = job else {
+        panic!("a gatherer's job is a task")
+    };
+    let gathered = g.first("gather", |e| {
+        *e == Event::Gather {
+            agent: gatherer,
+            task: t,
+        }
+    });
+    assert!(gathered > lock);
+    insta::assert_snapshot!("cpm-lock", g.text);
+}
+
+#[test]
+fn a_closer_hunter_takes_over_a_pending_frontier_and_the_first_holder_loses_it() {
+    // MODEL M4.4: a job pending for another agent may be taken by an agent that has it in its
+    // CPM; M5.2: the former holder finds it lost at its next arrival.
+    let g = golden("upm-takeover");
+    let (first, second) = (0, 1);
+    let (rc, _) = g.margins(Role::Hunters);
+    let pending = g.first("hunter 0's decision", |e| decide_of(e, first).is_some());
+    let (job, margin, distance, _, took) = decide_of(&g.events[pending].1, first).unwrap();
+    assert_eq!(
+        (margin, took),
+        (Margin::Upm, None),
+        "hunter 0 holds it pending"
+    );
+    assert!(distance > rc);
+    let taken = g.first("hunter 1's decision", |e| decide_of(e, second).is_some());
+    let (job1, margin1, distance1, _, took1) = decide_of(&g.events[taken].1, second).unwrap();
+    assert_eq!(job1, job, "hunter 1 takes the same frontier");
+    assert_eq!(margin1, Margin::Cpm);
+    assert!(distance1 <= rc);
+    assert_eq!(took1, Some(first), "the decision names the former holder");
+    assert!(taken > pending);
+    // Hunter 0's next events: it arrives, finds the job lost, and decides anew.
+    let after: Vec<&Event> = g
+        .of_agent(first)
+        .into_iter()
+        .filter(|&(i, _)| i > pending)
+        .map(|(_, e)| e)
+        .collect();
+    assert!(is_arrive_of(after[0], first), "{:?}", after[0]);
+    assert_eq!(*after[1], Event::Lost { agent: first, job });
+    assert!(decide_of(after[2], first).is_some_and(|d| d.0 != job));
+    insta::assert_snapshot!("upm-takeover", g.text);
+}
+
+#[test]
+fn decay_makes_explored_cells_frontiers_again_and_they_are_explored_again() {
+    // MODEL M3.5: a cell not seen for D becomes unknown; M2.3: beside a known free cell it is
+    // a frontier again; M5.7: that wakes the idle hunter.
+    let g = golden("decay-regrowth");
+    let decay = hgsim::model::time_to_ticks(g.scenario.knowledge.decay.expect("a decay"));
+    let decays = g.find(|e| matches!(e, Event::Decay { .. }));
+    assert!(!decays.is_empty());
+    assert_eq!(
+        g.tick(decays[0]),
+        decay,
+        "cells seen at t = 0 decay first, at D"
+    );
+    let idle = g.first("idle hunter", |e| *e == Event::Idle { agent: HUNTER });
+    assert!(
+        idle < decays[0],
+        "the hunter has explored everything before"
+    );
+    assert_eq!(g.events[decays[0] + 1].1, Event::Wake { agent: HUNTER });
+    // Some cell is a job, explored, decays, is a job again and is explored again.
+    let mut regrown = Vec::new();
+    for &d in &decays {
+        let Event::Decay { cell } = g.events[d].1 else {
+            unreachable!()
+        };
+        let job = JobRef::Frontier(cell);
+        let done = |e: &Event| *e == Event::Done { agent: HUNTER, job };
+        let chosen = |e: &Event| decide_of(e, HUNTER).is_some_and(|x| x.0 == job);
+        let before = g.find(done).into_iter().any(|i| i < d);
+        let again = g.find(chosen).into_iter().find(|&i| i >= d);
+        if let (true, Some(again)) = (before, again) {
+            if g.find(done).into_iter().any(|i| i > again) {
+                regrown.push(cell);
+            }
+        }
+    }
+    assert!(
+        regrown.contains(&Xy(5, 0)),
+        "cells explored twice: {regrown:?}"
+    );
+    insta::assert_snapshot!("decay-regrowth", g.text);
+}
+
+#[test]
+fn in_the_perpetual_mode_every_gather_is_followed_by_a_spawn_and_m_tasks_stay() {
+    // MODEL M3.4: "there are always m tasks".
+    let g = golden("respawn");
+    let m = g.scenario.tasks.count as usize;
+    let gathers = g.find(|e| matches!(e, Event::Gather { .. }));
+    assert!(gathers.len() >= 3, "{} gathers", gathers.len());
+    let mut alive = 0usize;
+    let mut next_id = 0u32;
+    for (i, (t, e)) in g.events.iter().enumerate() {
+        match e {
+            Event::Task { task, .. } => {
+                assert_eq!(*task, next_id);
+                next_id += 1;
+                alive += 1;
+            }
+            Event::Gather { .. } => {
+                alive -= 1;
+                // The new task comes at once, with the next id.
+                let (t2, e2) = &g.events[i + 1];
+                assert_eq!(t2, t, "the spawn is at the gather's tick");
+                assert!(
+                    matches!(e2, Event::Spawn { task, .. } if *task == next_id),
+                    "after {e:?} comes {e2:?}"
+                );
+            }
+            Event::Spawn { task, .. } => {
+                assert_eq!(*task, next_id);
+                next_id += 1;
+                alive += 1;
+            }
+            _ => {}
+        }
+        // Once the m tasks are placed, m are alive between events (a gather's spawn is the
+        // very next event, checked above).
+        if next_id as usize >= m && !matches!(e, Event::Gather { .. }) {
+            assert_eq!(alive, m, "tasks alive after event {i} ({e:?})");
+        }
+    }
+    insta::assert_snapshot!("respawn", g.text);
+}
+
+#[test]
+fn an_idle_gatherer_is_woken_by_a_later_detection_and_decides_at_once() {
+    // MODEL M5.7: an idle agent is woken, at the time of the event, when the board gains a
+    // task; M9.1: the detection's own work, then the wakes, each woken agent deciding once.
+    let g = golden("idle-wake");
+    let gatherer = 1;
+    let own = g.of_agent(gatherer);
+    assert!(matches!(own[0].1, Event::Place { .. }));
+    assert_eq!(*own[1].1, Event::Idle { agent: gatherer });
+    assert_eq!(g.tick(own[1].0), 0, "idle from the start");
+    let detect = g.first("detection", |e| matches!(e, Event::Detect { .. }));
+    let Event::Detect { ref tasks, .. } = g.events[detect].1 else {
+        unreachable!()
+    };
+    assert!(g.tick(detect) > 0, "the task is found later, by walking");
+    assert_eq!(
+        own[2].0,
+        detect + 1,
+        "nothing of the gatherer's before the wake"
+    );
+    assert_eq!(*own[2].1, Event::Wake { agent: gatherer });
+    let (job, ..) = decide_of(own[3].1, gatherer).expect("a decision right after the wake");
+    assert_eq!(own[3].0, detect + 2);
+    assert_eq!(job, JobRef::Task(tasks[0]));
+    assert_eq!(g.tick(own[3].0), g.tick(detect));
+    insta::assert_snapshot!("idle-wake", g.text);
+}
+
+#[test]
+fn a_hunter_bumps_into_a_hidden_pillar_and_walks_around_it_to_the_same_frontier() {
+    // MODEL M9.6: before a step the hunter checks the cells it passes and marks true
+    // obstacles (sensor 0 sees nothing); M1.3: no corner cutting; M9.5: it re-plans.
+    let g = golden("bump-replan");
+    let bump = g.first("bump", |e| matches!(e, Event::Bump { .. }));
+    let Event::Bump { agent, cell } = g.events[bump].1 else {
+        unreachable!()
+    };
+    assert_eq!(agent, HUNTER);
+    let (job, _, distance, _, _) =
+        decide_of(&g.events[bump - 1].1, HUNTER).expect("the bump follows a decision");
+    assert_eq!(distance, std::f64::consts::SQRT_2, "a diagonal job");
+    let target = g.job_cell(job);
+    assert_ne!(cell, target, "the pillar is a cell the diagonal passes");
+    // Same job, no release: the hunter goes around with two straight steps.
+    let next: Vec<(usize, &Event)> = g
+        .of_agent(HUNTER)
+        .into_iter()
+        .filter(|&(i, _)| i > bump)
+        .take(3)
+        .collect();
+    let stop = g.position_before(bump, HUNTER);
+    match next.as_slice() {
+        [(i1, Event::Arrive { cell: c1, .. }), (i2, Event::Arrive { cell: c2, .. }), (_, done)] => {
+            assert_ne!(*c1, target);
+            assert_eq!(*c2, target);
+            assert_eq!(g.tick(*i1) - g.tick(bump), 1000, "a straight step");
+            assert_eq!(g.tick(*i2) - g.tick(*i1), 1000, "a straight step");
+            assert_eq!(euclidean(stop, *c1) + euclidean(*c1, *c2), 2.0);
+            assert_eq!(**done, Event::Done { agent: HUNTER, job });
+        }
+        other => panic!("after the bump: {other:?}"),
+    }
+    // Elsewhere diagonal steps take 1414 ticks (M1.4: √2 · 1000, rounded).
+    let arrivals: Vec<Tick> = g
+        .of_agent(HUNTER)
+        .into_iter()
+        .filter(|(_, e)| is_arrive_of(e, HUNTER))
+        .map(|(i, _)| g.tick(i))
+        .collect();
+    assert!(arrivals.windows(2).any(|w| w[1] - w[0] == 1414));
+    insta::assert_snapshot!("bump-replan", g.text);
+}
+
+#[test]
+fn the_coordination_factor_changes_which_task_the_gatherer_takes_first() {
+    // MODEL M4.6: a gatherer's gain is κ / (d · Σ) · (1 + μ λ).
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden");
+    let a = std::fs::read_to_string(dir.join("coordination-0.hgs")).unwrap();
+    let b = std::fs::read_to_string(dir.join("coordination-1.hgs")).unwrap();
+    let differing: Vec<(&str, &str)> = a.lines().zip(b.lines()).filter(|(x, y)| x != y).collect();
+    assert_eq!(a.lines().count(), b.lines().count());
+    assert_eq!(
+        differing,
+        vec![("    coordination 0", "    coordination 1")],
+        "the two files differ only in μ"
+    );
+    let (g0, g1) = (golden("coordination-0"), golden("coordination-1"));
+    let gatherer = 1;
+    let first_choice = |g: &Golden| {
+        let i = g.first("gatherer decision", |e| decide_of(e, gatherer).is_some());
+        (i, decide_of(&g.events[i].1, gatherer).unwrap())
+    };
+    let (i0, (job0, _, d0, gain0, _)) = first_choice(&g0);
+    let (i1, (job1, _, d1, gain1, _)) = first_choice(&g1);
+    assert_ne!(job0, job1, "μ changes the choice");
+    assert_eq!(i0, i1);
+    assert_eq!(
+        g0.events[..i0],
+        g1.events[..i1],
+        "the same world until the choice"
+    );
+    // μ = 0: the nearer task, gain 1/d; μ = 1: a farther one, its gain raised by frontiers.
+    assert!(d0 < d1);
+    assert!((gain0 - 1.0 / d0).abs() < 1e-12, "{gain0}");
+    assert!(gain1 > 1.0 / d1 && gain1 > gain0, "{gain1}");
+    // Each still gathers both tasks, in the other order.
+    let gathered = |g: &Golden| -> Vec<u32> {
+        g.events
+            .iter()
+            .filter_map(|(_, e)| match e {
+                Event::Gather { task, .. } => Some(*task),
+                _ => None,
+            })
+            .collect()
+    };
+    let (order0, mut order1) = (gathered(&g0), gathered(&g1));
+    order1.reverse();
+    assert_eq!(order0, order1);
+    assert_eq!(order0.len(), 2);
+    insta::assert_snapshot!("coordination-0", g0.text);
+    insta::assert_snapshot!("coordination-1", g1.text);
+}
+
+#[test]
+fn speeds_two_and_a_half_interleave_arrivals_every_500_and_2000_ticks() {
+    // MODEL M1.4: a step of length 1 takes 1 / v time units; M1.5: equal times run in the
+    // order they were scheduled.
+    let g = golden("speeds");
+    let gatherer = 1;
+    let arrivals = |agent: u32| -> Vec<Tick> {
+        g.find(|e| is_arrive_of(e, agent))
+            .into_iter()
+            .map(|i| g.tick(i))
+            .collect()
+    };
+    let (fast, slow) = (arrivals(HUNTER), arrivals(gatherer));
+    assert!(fast.len() >= 10 && slow.len() >= 4);
+    assert!(fast.windows(2).all(|w| w[1] - w[0] == 500), "{fast:?}");
+    assert!(slow.windows(2).all(|w| w[1] - w[0] == 2000), "{slow:?}");
+    // Three hunter arrivals strictly between two of the gatherer's, at least once.
+    assert!(slow
+        .windows(2)
+        .any(|w| { fast.iter().filter(|&&t| w[0] < t && t < w[1]).count() == 3 }));
+    // At a shared tick the gatherer's arrival, scheduled earlier, comes first.
+    let shared = slow
+        .iter()
+        .find(|t| fast.contains(t))
+        .expect("a shared tick");
+    let at = |agent: u32| {
+        g.find(|e| is_arrive_of(e, agent))
+            .into_iter()
+            .find(|&i| g.tick(i) == *shared)
+            .unwrap()
+    };
+    assert!(at(gatherer) < at(HUNTER));
+    insta::assert_snapshot!("speeds", g.text);
+}
+
+#[test]
+fn with_euclidean_distance_decisions_measure_straight_lines_while_agents_walk_paths() {
+    // MODEL M4.1: `distance euclidean` uses the Euclidean centre distance for decisions.
+    let g = golden("euclidean");
+    let gatherer = 1;
+    let mut longer_walks = 0;
+    for (i, (_, e)) in g.events.iter().enumerate() {
+        let Event::Decide {
+            agent,
+            job,
+            distance,
+            ..
+        } = e
+        else {
+            continue;
+        };
+        let from = g.position_before(i, *agent);
+        let to = g.job_cell(*job);
+        let straight = euclidean(from, to);
+        assert!(
+            (distance - straight).abs() < 1e-12,
+            "event {i}: {distance} from {from:?} to {to:?}, Euclidean {straight}"
+        );
+        if *agent == gatherer && g.true_distance(from, to) > straight + 5.0 {
+            longer_walks += 1;
+        }
+    }
+    assert_eq!(longer_walks, 1, "the task behind the wall");
+    // The lock comes within R_c by Euclidean distance.
+    let (rc, _) = g.margins(Role::Gatherers);
+    let lock = g.first("lock", |e| matches!(e, Event::Lock { .. }));
+    let Event::Lock { agent, job } = g.events[lock].1 else {
+        unreachable!()
+    };
+    let here = g.position_before(lock, agent);
+    assert!(euclidean(here, g.job_cell(job)) <= rc);
+    assert!(euclidean(g.position_before(lock - 1, agent), g.job_cell(job)) > rc);
+    insta::assert_snapshot!("euclidean", g.text);
+}
+
+#[test]
+fn without_respawn_the_mission_ends_when_the_last_task_is_gathered() {
+    // MODEL M3.6.
+    let g = golden("mission-end");
+    let m = g.scenario.tasks.count as usize;
+    let gathers = g.find(|e| matches!(e, Event::Gather { .. }));
+    assert_eq!(gathers.len(), m);
+    assert!(g.find(|e| matches!(e, Event::Spawn { .. })).is_empty());
+    let end = g.tick(*gathers.last().unwrap());
+    assert_eq!(
+        g.events.last().unwrap().0,
+        end,
+        "nothing after the last gather"
+    );
+    assert!(
+        end * 5 < g.scenario.horizon_ticks(),
+        "long before the horizon"
+    );
+    // The hunter was still exploring: its last event is a decision it never finished.
+    let hunter = g.of_agent(HUNTER);
+    assert!(decide_of(hunter.last().unwrap().1, HUNTER).is_some());
+    insta::assert_snapshot!("mission-end", g.text);
+}
+
+#[test]
+#[ignore = "engine bug: after a bump marks the job's own cell as an obstacle, the path search \
+            from that cell still finds a finite distance, so the hunter walks a step towards \
+            it instead of releasing the job (MODEL M5.5)"]
+fn a_bump_that_marks_the_target_itself_releases_the_job_at_once() {
+    // MODEL M9.6: the agent re-plans after a bump; M5.5: a job without a path is released and
+    // the agent decides anew. A known obstacle cannot be entered (M5.4), so once the target
+    // itself is marked there is no path to it. With only (1, 3) an obstacle the engine does
+    // release at once; with (1, 2) blocked too it walks to (2, 3) and finds the job done there.
+    let g = golden("bump-into-target");
+    let bump = g.first("bump of the target", |e| {
+        *e == Event::Bump {
+            agent: HUNTER,
+            cell: Xy(1, 3),
+        }
+    });
+    let next = g
+        .of_agent(HUNTER)
+        .into_iter()
+        .find(|&(i, _)| i > bump)
+        .expect("something after the bump");
+    assert_eq!(
+        *next.1,
+        Event::Release {
+            agent: HUNTER,
+            job: JobRef::Frontier(Xy(1, 3)),
+        },
+        "trace:\n{}",
+        g.text
+    );
+    assert_eq!(g.tick(next.0), g.tick(bump));
+}
