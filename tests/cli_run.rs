@@ -461,3 +461,18 @@ fn a_traced_run_beyond_the_scenarios_runs_exits_1_and_writes_nothing() {
     );
     assert!(text.lines().next().unwrap().contains("run 1 of seed 1"));
 }
+
+#[test]
+#[ignore = "command-line usage errors exit 2 (clap's code) although LANGUAGE L4.7 keeps 2 for \
+            failed runs and I/O errors and makes invalid input exit 1"]
+fn a_malformed_flag_value_is_invalid_input_and_exits_1() {
+    for args in [
+        [QUICK, "--format", "xml"],
+        [QUICK, "--runs", "0"],
+        [QUICK, "--jobs", "many"],
+    ] {
+        let out = run(&args);
+        assert!(!out.stderr.is_empty(), "{args:?}: a message");
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {}", stderr(&out));
+    }
+}
