@@ -573,6 +573,37 @@ fn without_respawn_the_mission_ends_when_the_last_task_is_gathered() {
     insta::assert_snapshot!("mission-end", g.text);
 }
 
+/// Scenarios under `tests/golden/` that check a behaviour without a snapshot (a known bug's
+/// expected behaviour: the trace would record the bug).
+const WITHOUT_SNAPSHOT: &[&str] = &["bump-into-target"];
+
+#[test]
+fn every_golden_scenario_says_what_it_shows_and_has_its_snapshot() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut names: Vec<String> = std::fs::read_dir(root.join("tests/golden"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "hgs"))
+        .map(|p| p.file_stem().unwrap().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert!(names.len() >= 11, "{names:?}");
+    for name in &names {
+        let text = std::fs::read_to_string(root.join(format!("tests/golden/{name}.hgs"))).unwrap();
+        assert!(
+            text.starts_with("# Golden trace: ") || text.starts_with("# Trace check"),
+            "{name}.hgs opens with the behaviour it shows"
+        );
+        let snapshot = root.join(format!("tests/snapshots/golden_traces__{name}.snap"));
+        assert_eq!(
+            snapshot.exists(),
+            !WITHOUT_SNAPSHOT.contains(&name.as_str()),
+            "{name}: snapshot {}",
+            snapshot.display()
+        );
+    }
+}
+
 #[test]
 #[ignore = "engine bug: after a bump marks the job's own cell as an obstacle, the path search \
             from that cell still finds a finite distance, so the hunter walks a step towards \
