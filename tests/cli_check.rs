@@ -116,12 +116,13 @@ fn explain_prints_the_scenario_with_its_defaults() {
 }
 
 #[test]
-fn an_unreadable_file_is_invalid_and_named() {
+fn an_unreadable_file_is_an_io_error_and_named() {
+    // LANGUAGE L4.7: 2 is for I/O errors; a file that cannot be read is not invalid input.
     let out = hgsim()
         .args(["check", "tests/no-such-file.hgs"])
         .output()
         .unwrap();
-    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(out.status.code(), Some(2));
     let stderr = String::from_utf8(out.stderr).unwrap();
     assert!(
         stderr.contains("cannot read `tests/no-such-file.hgs`"),

@@ -234,8 +234,6 @@ fn an_obstacle_or_a_cell_off_the_map_exits_1_with_a_message() {
 }
 
 #[test]
-#[ignore = "hgsim map prints the map's facts on standard output before it rejects a bad \
-            --distance cell, so a failing command leaves partial output (LANGUAGE L4.7)"]
 fn a_rejected_distance_prints_no_map_facts() {
     let arena = Path::new(MOVINGAI).join("arena.map");
     let out = map(&[arena.to_str().unwrap(), "--distance", "19,26", "0,0"]);

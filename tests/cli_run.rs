@@ -463,8 +463,6 @@ fn a_traced_run_beyond_the_scenarios_runs_exits_1_and_writes_nothing() {
 }
 
 #[test]
-#[ignore = "command-line usage errors exit 2 (clap's code) although LANGUAGE L4.7 keeps 2 for \
-            failed runs and I/O errors and makes invalid input exit 1"]
 fn a_malformed_flag_value_is_invalid_input_and_exits_1() {
     for args in [
         [QUICK, "--format", "xml"],

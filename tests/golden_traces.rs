@@ -143,21 +143,7 @@ impl Golden {
 
 /// The agent an event is about, if any.
 fn agent_of(e: &Event) -> Option<u32> {
-    match e {
-        Event::Place { agent, .. }
-        | Event::Decide { agent, .. }
-        | Event::Idle { agent }
-        | Event::Wake { agent }
-        | Event::Arrive { agent, .. }
-        | Event::Lock { agent, .. }
-        | Event::Lost { agent, .. }
-        | Event::Done { agent, .. }
-        | Event::Release { agent, .. }
-        | Event::Gather { agent, .. }
-        | Event::Bump { agent, .. } => Some(*agent),
-        Event::Detect { hunter, .. } => Some(*hunter),
-        Event::Task { .. } | Event::Spawn { .. } | Event::Decay { .. } => None,
-    }
+    e.agent()
 }
 
 fn decide_of(e: &Event, who: u32) -> Option<(JobRef, Margin, f64, f64, Option<u32>)> {
@@ -605,9 +591,6 @@ fn every_golden_scenario_says_what_it_shows_and_has_its_snapshot() {
 }
 
 #[test]
-#[ignore = "engine bug: after a bump marks the job's own cell as an obstacle, the path search \
-            from that cell still finds a finite distance, so the hunter walks a step towards \
-            it instead of releasing the job (MODEL M5.5)"]
 fn a_bump_that_marks_the_target_itself_releases_the_job_at_once() {
     // MODEL M9.6: the agent re-plans after a bump; M5.5: a job without a path is released and
     // the agent decides anew. A known obstacle cannot be entered (M5.4), so once the target

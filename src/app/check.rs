@@ -37,7 +37,12 @@ pub fn execute(options: &CheckOptions, io: &mut Io) -> Exit {
                 }
             }
             None => {
-                exit = Exit::Invalid;
+                // An unreadable file is an I/O error (2); the worst outcome wins.
+                if checked.is_unreadable() {
+                    exit = Exit::Failed;
+                } else if exit == Exit::Ok {
+                    exit = Exit::Invalid;
+                }
                 let _ = writeln!(
                     io.stderr,
                     "{name}: {}",
@@ -53,7 +58,8 @@ fn plural(n: u64, one: &str, many: &str) -> String {
     format!("{n} {}", if n == 1 { one } else { many })
 }
 
-fn counts(errors: usize, warnings: usize) -> String {
+/// `N errors[, M warnings]`, as the last line after a file's diagnostics.
+pub fn counts(errors: usize, warnings: usize) -> String {
     let mut s = plural(errors as u64, "error", "errors");
     if warnings > 0 {
         s.push_str(&format!(
@@ -147,9 +153,10 @@ mod tests {
     }
 
     #[test]
-    fn a_missing_file_is_invalid_with_a_message_naming_it() {
+    fn a_missing_file_is_an_io_error_with_a_message_naming_it() {
+        // LANGUAGE L4.7: exit 2 for an I/O error.
         let (exit, out, err) = run(&["no/such/file.hgs"], false);
-        assert_eq!(exit, Exit::Invalid);
+        assert_eq!(exit, Exit::Failed);
         assert!(out.is_empty());
         assert!(err.contains("cannot read `no/such/file.hgs`"), "{err}");
         assert!(err.contains("no/such/file.hgs: 1 error"), "{err}");

@@ -44,11 +44,15 @@ pub fn scenario(path: &Path, overrides: &Overrides, io: &mut Io) -> Result<Scena
         print_diagnostics(io, &checked.diagnostics);
         let _ = writeln!(
             io.stderr,
-            "{}: {} error(s)",
+            "{}: {}",
             path.display(),
-            checked.error_count()
+            super::check::counts(checked.error_count(), checked.warning_count())
         );
-        return Err(Exit::Invalid);
+        return Err(if checked.is_unreadable() {
+            Exit::Failed
+        } else {
+            Exit::Invalid
+        });
     };
     // Sweep warnings belong to `check` and `experiment`; a run does not use the experiment.
     let _ = warnings;
@@ -65,9 +69,9 @@ pub fn scenario(path: &Path, overrides: &Overrides, io: &mut Io) -> Result<Scena
             print_diagnostics(io, &diags);
             let _ = writeln!(
                 io.stderr,
-                "{}: {} error(s) in the command-line settings",
+                "{}: {} in the command-line settings",
                 path.display(),
-                diags.len()
+                super::check::counts(diags.len(), 0)
             );
             return Err(Exit::Invalid);
         }

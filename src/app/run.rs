@@ -7,7 +7,7 @@ use crate::report::trace::{self, TraceRecorder};
 use crate::report::{Format, Report};
 
 use super::load::{self, Overrides};
-use super::output::write_whole;
+use super::output::Pending;
 use super::{Exit, Io};
 
 /// Validated options of `hgsim run`.
@@ -38,6 +38,37 @@ pub fn execute(options: &RunOptions, io: &mut Io) -> Exit {
         );
         return Exit::Invalid;
     }
+    // Reserve the output files before any work: an unwritable path fails at once, and
+    // nothing appears unless every output is written (LANGUAGE L4.7).
+    let reserve = |path: &PathBuf, what: &str, io: &mut Io| match Pending::create(path) {
+        Ok(p) => Ok(p),
+        Err(e) => {
+            let _ = writeln!(
+                io.stderr,
+                "error: cannot write the {what} to {}: {e}",
+                path.display()
+            );
+            Err(Exit::Failed)
+        }
+    };
+    let mut out_file = match options
+        .out
+        .as_ref()
+        .map(|p| reserve(p, "report", io))
+        .transpose()
+    {
+        Ok(f) => f,
+        Err(exit) => return exit,
+    };
+    let mut trace_file = match options
+        .trace
+        .as_ref()
+        .map(|p| reserve(p, "trace", io))
+        .transpose()
+    {
+        Ok(f) => f,
+        Err(exit) => return exit,
+    };
     let outcomes = match runner::run_all(&scenario, scenario.runs, options.jobs) {
         Ok(o) => o,
         Err(e) => {
@@ -47,7 +78,7 @@ pub fn execute(options: &RunOptions, io: &mut Io) -> Exit {
     };
     let report = Report::new(&scenario, &outcomes);
     let text = report.render(options.format);
-    if let Some(path) = &options.trace {
+    if let Some(file) = trace_file.as_mut() {
         let mut recorder = TraceRecorder::default();
         if let Err(e) = runner::run_one(&scenario, options.trace_run, &mut recorder) {
             let _ = writeln!(io.stderr, "error: {e}");
@@ -59,31 +90,34 @@ pub fn execute(options: &RunOptions, io: &mut Io) -> Exit {
             options.trace_run,
             &options.overrides,
         );
-        if let Err(e) = write_whole(path, trace::file(&header, &recorder.lines).as_bytes()) {
+        if let Err(e) = file.write(trace::file(&header, &recorder.lines).as_bytes()) {
             let _ = writeln!(
                 io.stderr,
                 "error: cannot write the trace to {}: {e}",
-                path.display()
+                file.path().display()
             );
             return Exit::Failed;
         }
     }
-    match &options.out {
-        Some(path) => {
-            if let Err(e) = write_whole(path, text.as_bytes()) {
-                let _ = writeln!(
-                    io.stderr,
-                    "error: cannot write the report to {}: {e}",
-                    path.display()
-                );
-                return Exit::Failed;
-            }
+    if let Some(file) = out_file.as_mut() {
+        if let Err(e) = file.write(text.as_bytes()) {
+            let _ = writeln!(
+                io.stderr,
+                "error: cannot write the report to {}: {e}",
+                file.path().display()
+            );
+            return Exit::Failed;
         }
-        None => {
-            if io.stdout.write_all(text.as_bytes()).is_err() {
-                return Exit::Failed;
-            }
+    }
+    for file in [trace_file, out_file].into_iter().flatten() {
+        let path = file.path().to_path_buf();
+        if let Err(e) = file.commit() {
+            let _ = writeln!(io.stderr, "error: cannot write {}: {e}", path.display());
+            return Exit::Failed;
         }
+    }
+    if options.out.is_none() && io.stdout.write_all(text.as_bytes()).is_err() {
+        return Exit::Failed;
     }
     Exit::Ok
 }

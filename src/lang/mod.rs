@@ -51,6 +51,12 @@ impl Checked {
         }
     }
 
+    /// Whether the file could not be read at all (an I/O error, exit 2 by LANGUAGE L4.7,
+    /// rather than invalid input).
+    pub fn is_unreadable(&self) -> bool {
+        self.diagnostics.iter().any(|d| d.code == "hgs::io")
+    }
+
     /// How many diagnostics are errors.
     pub fn error_count(&self) -> usize {
         self.diagnostics.iter().filter(|d| d.is_error()).count()
@@ -118,7 +124,7 @@ pub fn check_file(path: &Path) -> Checked {
         Ok(b) => b,
         Err(lower::ReadError::Io(e)) => {
             return Checked::failed(
-                Diagnostic::error("hgs::file", format!("cannot read `{name}`: {e}"))
+                Diagnostic::error("hgs::io", format!("cannot read `{name}`: {e}"))
                     .with_help("check the path and the file's permissions"),
             )
         }

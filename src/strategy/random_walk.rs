@@ -27,8 +27,10 @@ const EIGHT: [(i32, i32); 8] = [
 ///
 /// ```
 /// use hgsim::strategy::RandomWalk;
-/// assert_eq!(RandomWalk::flight_steps(0.0, 25.0, 1.0), 1, "u = 0: the shortest flight");
-/// assert_eq!(RandomWalk::flight_steps(1.0, 25.0, 1.0), 25, "u = 1: L_max");
+/// // L = 1 / (1 − u (1 − 1/L_max)): u = 0 gives L = 1; L_max = 25, u = 0.99 gives 20.16.
+/// assert_eq!(RandomWalk::flight_steps(0.0, 25.0, 1.0), 1);
+/// assert_eq!(RandomWalk::flight_steps(0.99, 25.0, 1.0), 20);
+/// assert_eq!(RandomWalk::flight_steps(0.99, 25.0, std::f64::consts::SQRT_2), 14, "diagonal steps");
 /// ```
 #[derive(Debug, Clone, Copy)]
 pub struct RandomWalk {

@@ -98,6 +98,26 @@ pub enum Event {
 }
 
 impl Event {
+    /// The agent the event is about (the hunter, for a detection), if any.
+    pub fn agent(&self) -> Option<u32> {
+        match self {
+            Event::Place { agent, .. }
+            | Event::Decide { agent, .. }
+            | Event::Flight { agent, .. }
+            | Event::Idle { agent }
+            | Event::Wake { agent }
+            | Event::Arrive { agent, .. }
+            | Event::Lock { agent, .. }
+            | Event::Lost { agent, .. }
+            | Event::Done { agent, .. }
+            | Event::Release { agent, .. }
+            | Event::Gather { agent, .. }
+            | Event::Bump { agent, .. } => Some(*agent),
+            Event::Detect { hunter, .. } => Some(*hunter),
+            Event::Task { .. } | Event::Spawn { .. } | Event::Decay { .. } => None,
+        }
+    }
+
     /// The event's kind, as a short word (the RON variant name).
     pub fn kind(&self) -> &'static str {
         match self {
