@@ -204,6 +204,42 @@ struct BallKey {
 /// Most balls kept at once; beyond it the ball cache is emptied (a crude but bounded policy).
 const MAX_BALLS: usize = 8192;
 
+/// Whether a cached reach set still holds, bringing its version up to date if so: a change
+/// can only matter within the window (blocks first: cheap), and then only if it touches the
+/// reached cells (exact).
+fn still_valid(
+    maps: &Maps,
+    kind: MapKind,
+    centre: CellIndex,
+    r: u32,
+    w: &Reach,
+    version: &mut u64,
+) -> bool {
+    let current = maps.version(kind);
+    if *version == current {
+        return true;
+    }
+    let (width, height) = (maps.grid.width(), maps.grid.height());
+    // Few changes since the last check (the usual case): look at them directly.
+    let few = current - *version <= 32;
+    let still = (!few && !maps.changed_near(kind, centre, r as f64 + 1.0, *version))
+        || maps
+            .board
+            .changes_since(*version)
+            .iter()
+            .all(|&(c, blocked)| {
+                let (dx, dy) = (
+                    (c % width).abs_diff(centre % width),
+                    (c / width).abs_diff(centre / width),
+                );
+                dx.max(dy) > r + 1 || !w.affected_by(c, blocked, width, height)
+            });
+    if still {
+        *version = current;
+    }
+    still
+}
+
 /// A cached reach set: its map, centre and radius.
 type ReachKey = (MapKind, CellIndex, u32);
 
@@ -232,6 +268,9 @@ pub struct PathCache {
     components: [Components; 2],
     /// Bit-parallel reach sets (4-connected path metric only), by map, centre and radius.
     windows: HashMap<ReachKey, (Rc<Reach>, u64), FxBuildHasher>,
+    /// The same cache for the few (map, radius) pairs a mission uses most, indexed by cell:
+    /// no hashing and no eviction.
+    reach_slots: Vec<(MapKind, u32, Vec<Option<(Rc<Reach>, u64)>>)>,
     true_pass: BitRows,
     scratch_bits: bits::Scratch,
     scratch_rows: bits::RowScratch,
@@ -303,6 +342,7 @@ impl PathCache {
             scratch: Search::new(&topology),
             memo: CounterMemo::new(grid.len()),
             windows: HashMap::default(),
+            reach_slots: Vec::new(),
             bit_parallel: true,
             scratch_bits: bits::Scratch::default(),
             scratch_rows: bits::RowScratch::default(),
@@ -503,29 +543,26 @@ impl PathCache {
     /// The cells within `r` steps of `centre` on `kind` (cached until a passability change
     /// within its reach).
     pub fn reach(&mut self, maps: &Maps, kind: MapKind, centre: CellIndex, r: u32) -> Rc<Reach> {
-        let key = (kind, centre, r);
-        let (width, height) = (maps.grid.width(), maps.grid.height());
-        if let Some((w, version)) = self.windows.get_mut(&key) {
-            let current = maps.version(kind);
-            if *version == current {
-                return Rc::clone(w);
+        const SLOTS: usize = 6;
+        let slot = match self
+            .reach_slots
+            .iter()
+            .position(|s| s.0 == kind && s.1 == r)
+        {
+            Some(i) => Some(i),
+            None if self.reach_slots.len() < SLOTS => {
+                self.reach_slots
+                    .push((kind, r, vec![None; self.topology.cells()]));
+                Some(self.reach_slots.len() - 1)
             }
-            // A change can only matter within the window (blocks first: cheap), and then only
-            // if it touches the reached cells (exact).
-            let still = !maps.changed_near(kind, centre, r as f64 + 1.0, *version)
-                || maps
-                    .board
-                    .changes_since(*version)
-                    .iter()
-                    .all(|&(c, blocked)| {
-                        let (dx, dy) = (
-                            (c % width).abs_diff(centre % width),
-                            (c / width).abs_diff(centre / width),
-                        );
-                        dx.max(dy) > r + 1 || !w.affected_by(c, blocked, width, height)
-                    });
-            if still {
-                *version = current;
+            None => None,
+        };
+        let entry = match slot {
+            Some(i) => self.reach_slots[i].2[centre as usize].as_mut(),
+            None => self.windows.get_mut(&(kind, centre, r)),
+        };
+        if let Some((w, version)) = entry {
+            if still_valid(maps, kind, centre, r, w, version) {
                 return Rc::clone(w);
             }
         }
@@ -540,11 +577,17 @@ impl PathCache {
             &mut self.scratch_bits,
             &mut self.scratch_rows,
         ));
-        if self.windows.len() >= 4 * MAX_BALLS {
-            self.windows.clear();
+        let stored = Some((Rc::clone(&reach), maps.version(kind)));
+        match slot {
+            Some(i) => self.reach_slots[i].2[centre as usize] = stored,
+            None => {
+                if self.windows.len() >= 4 * MAX_BALLS {
+                    self.windows.clear();
+                }
+                self.windows
+                    .insert((kind, centre, r), stored.expect("just made"));
+            }
         }
-        self.windows
-            .insert(key, (Rc::clone(&reach), maps.version(kind)));
         reach
     }
 
