@@ -80,6 +80,32 @@ impl BitRows {
         self.row_window(y, x0, len)
     }
 
+    /// [`BitRows::window_row`] for the `n` rows from `y0`, appended to `out`: the shift and
+    /// the mask are worked out once for all of them.
+    pub fn window_rows(&self, y0: i64, x0: i64, len: u32, n: usize, out: &mut Vec<u128>) {
+        out.reserve(n);
+        if self.words != 2 || len == 0 || x0 >= 128 || x0 <= -128 {
+            out.extend((0..n as i64).map(|j| self.row_window(y0 + j, x0, len)));
+            return;
+        }
+        let mask = if len < 128 {
+            (1u128 << len) - 1
+        } else {
+            u128::MAX
+        };
+        let (right, shift) = (x0 >= 0, x0.unsigned_abs() as u32);
+        let h = self.height as i64;
+        for y in y0..y0 + n as i64 {
+            if y < 0 || y >= h {
+                out.push(0);
+                continue;
+            }
+            let start = y as usize * 2;
+            let row = self.bits[start] as u128 | (self.bits[start + 1] as u128) << 64;
+            out.push(if right { row >> shift } else { row << shift } & mask);
+        }
+    }
+
     #[inline]
     fn row_window(&self, y: i64, x0: i64, len: u32) -> u128 {
         if y < 0 || y >= self.height as i64 || len == 0 {
@@ -187,14 +213,18 @@ impl Window {
     pub fn count_with(&self, set: &BitRows) -> u32 {
         let side = 2 * self.r + 1;
         let x0 = self.cx - self.r as i64;
-        let mut n = 0;
-        for (j, &row) in self.rows.iter().enumerate() {
-            if row != 0 {
-                n += (row & set.row_window(self.cy - self.r as i64 + j as i64, x0, side))
-                    .count_ones();
-            }
-        }
-        n
+        let mut rows = Vec::with_capacity(self.rows.len());
+        set.window_rows(
+            self.cy - self.r as i64,
+            x0,
+            side,
+            self.rows.len(),
+            &mut rows,
+        );
+        rows.iter()
+            .zip(&self.rows)
+            .map(|(&s, &w)| (s & w).count_ones())
+            .sum()
     }
 
     /// |self ∩ set ∩ other|, `other` being a window around another centre.
@@ -237,6 +267,8 @@ pub struct Scratch {
     frontier: Vec<u128>,
     next: Vec<u128>,
     narrow: [Vec<u64>; 3],
+    /// The diamond |dx| + |dy| ≤ r of the last radius, as window rows.
+    diamond: Vec<u128>,
 }
 
 /// Fills `out` with the cells within 4-connected path distance `r` of `centre` through cells
@@ -280,18 +312,22 @@ pub fn reach4_shortcut(
     out.rows.clear();
     out.rows.reserve_exact(side as usize);
     scratch.pass.clear();
-    for j in 0..side as i64 {
-        let dy = (j - r as i64).unsigned_abs() as u32;
-        let spread = r - dy;
-        let diamond: u128 = ((1u128 << (2 * spread + 1)) - 1) << (r - spread);
-        let y = y0 + j;
+    passable.window_rows(y0, x0, side, side as usize, &mut scratch.pass);
+    if scratch.diamond.len() != side as usize {
+        scratch.diamond = (0..side)
+            .map(|j| {
+                let spread = r - j.abs_diff(r);
+                ((1u128 << (2 * spread + 1)) - 1) << (r - spread)
+            })
+            .collect();
+    }
+    for (j, (&pass, &diamond)) in scratch.pass.iter().zip(&scratch.diamond).enumerate() {
+        let y = y0 + j as i64;
         let in_grid = if y >= 0 && y < passable.height as i64 {
             in_grid_cols
         } else {
             0
         };
-        let pass = passable.row_window(y, x0, side);
-        scratch.pass.push(pass);
         clear &= diamond & in_grid & !pass == 0;
         out.rows.push(diamond & pass);
     }
@@ -326,9 +362,7 @@ pub fn reach4_layers(
     out.r = r;
     out.diamond = false;
     scratch.pass.clear();
-    scratch
-        .pass
-        .extend((0..side as i64).map(|j| passable.row_window(y0 + j, x0, side)));
+    passable.window_rows(y0, x0, side, side as usize, &mut scratch.pass);
     search_window(centre, r, out, scratch, layer);
 }
 
@@ -413,12 +447,14 @@ fn search_window_narrow(
     let [pass, frontier, seen] = &mut scratch.narrow;
     pass.clear();
     pass.extend(scratch.pass.iter().map(|&p| p as u64));
+    // The frontier has a zero row above and below the window, so that row j's neighbours
+    // are frontier[j] and frontier[j + 2] without bounds tests.
     frontier.clear();
-    frontier.resize(side, 0);
+    frontier.resize(side + 2, 0);
     seen.clear();
     seen.resize(side, 0);
     let centre_row = r as usize;
-    frontier[centre_row] = 1u64 << r;
+    frontier[centre_row + 1] = 1u64 << r;
     seen[centre_row] = 1u64 << r;
     layer(0, cy, x0, 1u128 << r);
     let mask: u64 = if side == 64 {
@@ -431,34 +467,37 @@ fn search_window_narrow(
     for k in 1..=r as usize {
         // Only rows next to the last layer can grow.
         let (nlo, nhi) = (lo.saturating_sub(1), (hi + 1).min(side - 1));
-        let mut any = false;
         let (mut first, mut last) = (usize::MAX, 0);
-        for j in nlo..=nhi {
-            let f = frontier[j];
-            let mut grow = f << 1 | f >> 1;
-            if j > 0 {
-                grow |= frontier[j - 1];
-            }
-            if j + 1 < side {
-                grow |= frontier[j + 1];
-            }
-            let new = grow & pass[j] & !seen[j] & mask;
-            new_rows[j] = new;
-            if new != 0 {
-                any = true;
+        let rows = nlo..nhi + 1;
+        for (((j, f), (&p, &s)), n) in rows
+            .clone()
+            .zip(frontier[nlo..nhi + 3].windows(3))
+            .zip(pass[rows.clone()].iter().zip(&seen[rows.clone()]))
+            .zip(new_rows[rows.clone()].iter_mut())
+        {
+            let grow = f[1] << 1 | f[1] >> 1 | f[0] | f[2];
+            *n = grow & p & !s & mask;
+            if *n != 0 {
                 first = first.min(j);
                 last = last.max(j);
             }
         }
-        for j in nlo..=nhi {
-            let new = new_rows[j];
-            frontier[j] = new;
-            if new != 0 {
-                seen[j] |= new;
-                layer(k as u32, y0 + j as i64, x0, new as u128);
+        for ((j, (f, s)), &n) in rows
+            .clone()
+            .zip(
+                frontier[nlo + 1..nhi + 2]
+                    .iter_mut()
+                    .zip(&mut seen[rows.clone()]),
+            )
+            .zip(&new_rows[rows])
+        {
+            *f = n;
+            if n != 0 {
+                *s |= n;
+                layer(k as u32, y0 + j as i64, x0, n as u128);
             }
         }
-        if !any {
+        if first == usize::MAX {
             break;
         }
         lo = first;
@@ -848,14 +887,10 @@ impl Window {
         out.r = self.r;
         out.diamond = self.diamond;
         out.rows.clear();
-        out.rows
-            .extend(self.rows.iter().enumerate().map(|(j, &row)| {
-                if row == 0 {
-                    0
-                } else {
-                    row & set.row_window(y0 + j as i64, x0, side)
-                }
-            }));
+        set.window_rows(y0, x0, side, self.rows.len(), &mut out.rows);
+        for (o, &row) in out.rows.iter_mut().zip(&self.rows) {
+            *o &= row;
+        }
     }
 
     /// |self ∩ other|, `other` being a window around another centre.
