@@ -240,6 +240,10 @@ fn still_valid(
     still
 }
 
+/// The cached reach sets of one (map, radius) pair, by centre cell, with the board version
+/// each was last known valid at.
+type ReachSlot = (MapKind, u32, Vec<Option<(Rc<Reach>, u64)>>);
+
 /// A cached reach set: its map, centre and radius.
 type ReachKey = (MapKind, CellIndex, u32);
 
@@ -270,7 +274,7 @@ pub struct PathCache {
     windows: HashMap<ReachKey, (Rc<Reach>, u64), FxBuildHasher>,
     /// The same cache for the few (map, radius) pairs a mission uses most, indexed by cell:
     /// no hashing and no eviction.
-    reach_slots: Vec<(MapKind, u32, Vec<Option<(Rc<Reach>, u64)>>)>,
+    reach_slots: Vec<ReachSlot>,
     true_pass: BitRows,
     scratch_bits: bits::Scratch,
     scratch_rows: bits::RowScratch,
@@ -577,15 +581,14 @@ impl PathCache {
             &mut self.scratch_bits,
             &mut self.scratch_rows,
         ));
-        let stored = Some((Rc::clone(&reach), maps.version(kind)));
+        let stored = (Rc::clone(&reach), maps.version(kind));
         match slot {
-            Some(i) => self.reach_slots[i].2[centre as usize] = stored,
+            Some(i) => self.reach_slots[i].2[centre as usize] = Some(stored),
             None => {
                 if self.windows.len() >= 4 * MAX_BALLS {
                     self.windows.clear();
                 }
-                self.windows
-                    .insert((kind, centre, r), stored.expect("just made"));
+                self.windows.insert((kind, centre, r), stored);
             }
         }
         reach
