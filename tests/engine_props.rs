@@ -7,7 +7,7 @@
 use std::collections::HashMap;
 
 use hgsim::kernel::VecSink;
-use hgsim::model::{DistanceKind, Grid, Moves, PlanOn, Point, Scenario, Start};
+use hgsim::model::{DistanceKind, Grid, Moves, PlanOn, Point, Role, Scenario, Start, StrategySpec};
 use hgsim::world::testing;
 use hgsim::world::trace::{Event, Xy};
 use hgsim::world::Mission;
@@ -32,6 +32,12 @@ struct Case {
     gatherers_plan_board: bool,
     sensor: f64,
     seed: u64,
+    /// 0 eg, 1 nearest, 2 partition, 3 random-walk (MODEL M8).
+    hunter_rule: u8,
+    /// 0 eg, 1 nearest.
+    gatherer_rule: u8,
+    /// One team of generalists instead of hunters and gatherers (M8.5).
+    generalists: bool,
 }
 
 fn case() -> impl Strategy<Value = Case> {
@@ -55,7 +61,7 @@ fn case() -> impl Strategy<Value = Case> {
             prop::bool::weighted(0.2),
             prop::sample::select(vec![0.0, 1.0, 2.0, 3.0, 4.5]),
         ),
-        any::<u64>(),
+        (any::<u64>(), 0u8..4, 0u8..2, prop::bool::weighted(0.2)),
     )
         .prop_map(
             |(
@@ -67,7 +73,7 @@ fn case() -> impl Strategy<Value = Case> {
                 speeds,
                 (mh, mg),
                 (hpt, gpb, sensor),
-                seed,
+                (seed, hunter_rule, gatherer_rule, generalists),
             )| Case {
                 width: w,
                 height: h,
@@ -89,6 +95,9 @@ fn case() -> impl Strategy<Value = Case> {
                 gatherers_plan_board: gpb,
                 sensor,
                 seed,
+                hunter_rule,
+                gatherer_rule,
+                generalists,
             },
         )
 }
@@ -139,6 +148,23 @@ fn scenario(c: &Case) -> Scenario {
     g.margins.uncertain = c.margins.1 .1;
     if c.gatherers_plan_board {
         g.plan = PlanOn::Board;
+    }
+    let rule = |n: u8| match n {
+        0 => StrategySpec::Eg,
+        1 => StrategySpec::Nearest,
+        2 => StrategySpec::Partition,
+        _ => StrategySpec::RandomWalk { flight: Some(4.0) },
+    };
+    s.hunters.as_mut().unwrap().strategy = rule(c.hunter_rule);
+    s.gatherers.as_mut().unwrap().strategy = rule(c.gatherer_rule);
+    if c.generalists {
+        let mut team = s.hunters.take().unwrap();
+        let g = s.gatherers.take().unwrap();
+        team.role = Role::Generalists;
+        team.count += g.count;
+        team.plan = PlanOn::Board;
+        team.strategy = rule(c.gatherer_rule);
+        s.generalists = Some(team);
     }
     s
 }

@@ -619,3 +619,132 @@ fn a_bump_that_marks_the_target_itself_releases_the_job_at_once() {
     );
     assert_eq!(g.tick(next.0), g.tick(bump));
 }
+
+/// The number of arrivals of `agent` between event `from` and the next event that matches
+/// `until` (or the end).
+fn arrivals_until(
+    g: &Golden,
+    agent: u32,
+    from: usize,
+    until: impl Fn(&Event) -> bool,
+) -> (usize, Option<usize>) {
+    let mut n = 0;
+    for i in from + 1..g.events.len() {
+        let e = &g.events[i].1;
+        if until(e) {
+            return (n, Some(i));
+        }
+        if is_arrive_of(e, agent) {
+            n += 1;
+        }
+    }
+    (n, None)
+}
+
+#[test]
+fn a_random_walkers_flight_ends_at_an_obstacle_and_a_new_one_is_drawn_at_once() {
+    // MODEL M8.2, M8.6.
+    let g = golden("random-walk");
+    let walker = 0;
+    assert!(
+        g.find(|e| decide_of(e, walker).is_some()).is_empty(),
+        "walkers hold no jobs"
+    );
+    let flights = g.find(|e| matches!(e, Event::Flight { agent, .. } if *agent == walker));
+    assert!(flights.len() >= 5, "{}", g.text);
+    let is_flight = |e: &Event| matches!(e, Event::Flight { agent, .. } if *agent == walker);
+    let (mut blocked_at_once, mut cut_short) = (0, 0);
+    for &f in &flights {
+        let Event::Flight { dx, dy, steps, .. } = g.events[f].1 else {
+            unreachable!()
+        };
+        let (walked, next) = arrivals_until(&g, walker, f, is_flight);
+        assert!(
+            walked <= steps as usize,
+            "a flight is never longer than drawn"
+        );
+        if let Some(next) = next {
+            if walked < steps as usize {
+                // Ended early: the next cell in the flight's direction is off the grid or an
+                // obstacle, and the new flight comes in the same tick.
+                assert_eq!(g.tick(next), g.tick(next - 1), "drawn at once");
+                let here = g.position_before(next, walker);
+                let (nx, ny) = (here.0 as i64 + dx as i64, here.1 as i64 + dy as i64);
+                assert!(
+                    !g.scenario.grid.is_free_at(Point::new(nx, ny)),
+                    "blocked at {here:?} going ({dx},{dy})"
+                );
+                if walked == 0 {
+                    blocked_at_once += 1;
+                } else {
+                    cut_short += 1;
+                }
+            }
+        }
+    }
+    assert!(
+        blocked_at_once >= 1 && cut_short >= 1,
+        "both kinds of end:\n{}",
+        g.text
+    );
+    insta::assert_snapshot!("random-walk", g.text);
+}
+
+#[test]
+fn a_generalist_gathers_a_task_it_detected_itself() {
+    // MODEL M8.5: sensing like a hunter, gathering like a gatherer, in one agent.
+    let g = golden("generalist");
+    let detects = g.find(|e| matches!(e, Event::Detect { hunter: 0, .. }));
+    assert!(!detects.is_empty(), "{}", g.text);
+    for d in detects {
+        let Event::Detect { tasks, .. } = &g.events[d].1 else {
+            unreachable!()
+        };
+        for &t in tasks {
+            let gathered = g.first("its gathering", |e| {
+                *e == Event::Gather { agent: 0, task: t }
+            });
+            assert!(gathered > d);
+        }
+    }
+    insta::assert_snapshot!("generalist", g.text);
+}
+
+#[test]
+fn nearest_hunters_take_the_nearest_frontier_with_gain_one_over_distance() {
+    // MODEL M8.1 (the rule's choices are unit-tested by hand in src/strategy/nearest.rs).
+    let g = golden("nearest");
+    let decisions = g.find(|e| matches!(e, Event::Decide { .. }));
+    assert!(decisions.len() >= 10);
+    for i in decisions {
+        let Event::Decide { distance, gain, .. } = g.events[i].1 else {
+            unreachable!()
+        };
+        assert!((gain - 1.0 / distance).abs() < 1e-12);
+    }
+    insta::assert_snapshot!("nearest", g.text);
+}
+
+#[test]
+fn partitioning_hunters_keep_to_their_own_sides() {
+    // MODEL M8.3: agent 0 starts west of the wall and works west, agent 1 east.
+    let g = golden("partition");
+    let x_of = |who: u32| -> Vec<u32> {
+        g.events
+            .iter()
+            .filter_map(|(_, e)| match decide_of(e, who) {
+                Some((JobRef::Frontier(c), ..)) => Some(c.0),
+                _ => None,
+            })
+            .take(5)
+            .collect()
+    };
+    let (west, east) = (x_of(0), x_of(1));
+    assert!(
+        west.iter().all(|&x| x < 7) && east.iter().all(|&x| x > 7),
+        "{west:?} {east:?}"
+    );
+    assert!(west.windows(2).all(|w| w[1] < w[0]), "west: {west:?}");
+    assert!(east.windows(2).all(|w| w[1] > w[0]), "east: {east:?}");
+    insta::assert_snapshot!("partition", g.text);
+}

@@ -81,3 +81,43 @@ impl Strategy for RandomWalk {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::Point;
+    use crate::rng::{stream, Stream};
+    use crate::world::testing::{grid, world};
+
+    #[test]
+    fn m8_6_a_flight_draws_its_direction_then_its_length_from_the_agents_stream() {
+        let (w, mut c) = world(
+            grid(&["........"; 8]),
+            &[Point::new(3, 3)],
+            (10.0, 110.0),
+            &[],
+            (3.0, 6.0),
+        );
+        let mut rng = stream(9, Stream::Agent(0));
+        let mut copy = rng.clone();
+        let mut ctx = DecisionCtx::new(&w, &mut c, 0, &mut rng, false);
+        let f = RandomWalk { max_flight: 25.0 }.flight(&mut ctx).unwrap();
+        let d = FOUR[copy.random_range(0..4)];
+        let u: f64 = copy.random();
+        assert_eq!((f.dx, f.dy), d);
+        assert_eq!(f.steps, RandomWalk::flight_steps(u, 25.0, 1.0));
+        assert!(f.steps >= 1 && f.steps <= 25);
+    }
+
+    #[test]
+    fn flight_lengths_follow_the_truncated_power_law() {
+        // P(L ≥ x) for p(L) ∝ L⁻² on [1, L_max] is (1/x − 1/L_max) / (1 − 1/L_max); with
+        // L_max = 25 and whole steps, P(steps ≥ 2) = (1/2 − 1/25) / (24/25) = 0.479166…
+        let n = 20_000;
+        let long = (0..n)
+            .filter(|&i| RandomWalk::flight_steps((i as f64 + 0.5) / n as f64, 25.0, 1.0) >= 2)
+            .count();
+        let share = long as f64 / n as f64;
+        assert!((share - 0.4791666).abs() < 1e-3, "{share}");
+    }
+}

@@ -372,6 +372,12 @@ impl PathCache {
         (((ax - bx).pow(2) + (ay - by).pow(2)) as f64).sqrt()
     }
 
+    /// The connected region of every cell of `kind` (`u32::MAX` for impassable cells), kept
+    /// until its passability changes; the true map's never do.
+    pub fn regions(&mut self, maps: &Maps, kind: MapKind) -> &[u32] {
+        self.component_labels(maps, kind)
+    }
+
     fn component_labels(&mut self, maps: &Maps, kind: MapKind) -> &[u32] {
         let slot = match kind {
             MapKind::Board => 0,

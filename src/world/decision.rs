@@ -161,17 +161,24 @@ impl<'a> DecisionCtx<'a> {
     /// frontiers are taken on the board (MODEL M4.1); unreachable frontiers are absent (M9.10).
     pub fn frontiers_within(&mut self, radius: f64) -> Vec<(CellIndex, f64)> {
         let mut out = self.frontiers_on_board(radius);
-        // M9.10: a frontier with no path on the agent's planning map is not selectable by it.
-        if self.world.frontier_path_map(self.agent) == MapKind::True {
-            let maps = self.world.maps();
-            let (id, pos) = (self.agent, self.agent().pos);
-            out.retain(|&(f, _)| {
-                self.cache
-                    .agent_distance(&maps, MapKind::True, id, pos, f, f64::INFINITY)
-                    .is_finite()
-            });
+        if let Some(reachable) = self.true_reachable() {
+            out.retain(|&(f, _)| reachable(f));
         }
         out
+    }
+
+    /// M9.10 for agents that walk to frontiers on the true map (a scenario option): a frontier
+    /// that no path on the true map reaches is not selectable. `None` when the agent walks on
+    /// the board, where every frontier a board search finds is reachable.
+    fn true_reachable(&mut self) -> Option<impl Fn(CellIndex) -> bool + 'static> {
+        if self.world.frontier_path_map(self.agent) != MapKind::True {
+            return None;
+        }
+        let maps = self.world.maps();
+        let pos = self.agent().pos;
+        let labels: std::rc::Rc<[u32]> = self.cache.regions(&maps, MapKind::True).into();
+        let mine = labels[pos as usize];
+        Some(move |c: CellIndex| mine != u32::MAX && labels[c as usize] == mine)
     }
 
     fn frontiers_on_board(&mut self, radius: f64) -> Vec<(CellIndex, f64)> {
@@ -217,9 +224,7 @@ impl<'a> DecisionCtx<'a> {
     /// smallest board distance, with that distance, in increasing cell index.
     pub fn nearest_frontiers(&mut self, radius: f64) -> Vec<(CellIndex, f64)> {
         let (rc, _) = self.margins();
-        if self.cache.metric() == DistanceKind::Euclidean
-            || self.world.frontier_path_map(self.agent) == MapKind::True
-        {
+        if self.cache.metric() == DistanceKind::Euclidean {
             // Not shortest-first on the board: take the frontiers within reach and the least.
             let all: Vec<(CellIndex, f64)> = self
                 .frontiers_within(radius)
@@ -228,6 +233,7 @@ impl<'a> DecisionCtx<'a> {
                 .collect();
             return least(all);
         }
+        let reachable = self.true_reachable();
         let maps = self.world.maps();
         let (me, pos) = (self.agent, self.agent().pos);
         let board = &self.world.board;
@@ -237,6 +243,7 @@ impl<'a> DecisionCtx<'a> {
                     d > 0.0
                         && board.is_frontier(c)
                         && selectable(board.hold(c), me, length_le(d, rc))
+                        && reachable.as_ref().is_none_or(|r| r(c))
                 });
         found.sort_unstable_by_key(|f| f.0);
         found
@@ -269,6 +276,7 @@ impl<'a> DecisionCtx<'a> {
             .map(|a| self.world.agents[a as usize].pos)
             .collect();
         let mine = self.agent - team.first;
+        let reachable = self.true_reachable();
         let (me, board) = (self.agent, &self.world.board);
         let mut found = self.cache.search_sources(
             &maps,
@@ -280,6 +288,7 @@ impl<'a> DecisionCtx<'a> {
                     && d > 0.0
                     && board.is_frontier(c)
                     && selectable(board.hold(c), me, length_le(d, rc))
+                    && reachable.as_ref().is_none_or(|r| r(c))
             },
         );
         found.sort_unstable_by_key(|f| f.0);
