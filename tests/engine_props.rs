@@ -7,7 +7,9 @@
 use std::collections::HashMap;
 
 use hgsim::kernel::VecSink;
-use hgsim::model::{DistanceKind, Grid, Moves, PlanOn, Point, Role, Scenario, Start, StrategySpec};
+use hgsim::model::{
+    DistanceKind, Grid, Moves, NegotiationSpec, PlanOn, Point, Role, Scenario, Start, StrategySpec,
+};
 use hgsim::world::testing;
 use hgsim::world::trace::{Event, Xy};
 use hgsim::world::Mission;
@@ -32,7 +34,7 @@ struct Case {
     gatherers_plan_board: bool,
     sensor: f64,
     seed: u64,
-    /// 0 eg, 1 nearest, 2 partition, 3 random-walk (MODEL M8).
+    /// 0 eg, 1 nearest, 2 partition, 3 random-walk, 4 negotiation for both teams (MODEL M8).
     hunter_rule: u8,
     /// 0 eg, 1 nearest.
     gatherer_rule: u8,
@@ -61,7 +63,7 @@ fn case() -> impl Strategy<Value = Case> {
             prop::bool::weighted(0.2),
             prop::sample::select(vec![0.0, 1.0, 2.0, 3.0, 4.5]),
         ),
-        (any::<u64>(), 0u8..4, 0u8..2, prop::bool::weighted(0.2)),
+        (any::<u64>(), 0u8..5, 0u8..2, prop::bool::weighted(0.2)),
     )
         .prop_map(
             |(
@@ -157,6 +159,19 @@ fn scenario(c: &Case) -> Scenario {
     };
     s.hunters.as_mut().unwrap().strategy = rule(c.hunter_rule);
     s.gatherers.as_mut().unwrap().strategy = rule(c.gatherer_rule);
+    if c.hunter_rule == 4 && !c.generalists {
+        // Both teams negotiate (M8.6), with incomes small enough that trades also fail.
+        let spec = |margins| {
+            StrategySpec::Negotiation(NegotiationSpec {
+                incomes: [40.0, 40.0, 40.0],
+                margins,
+                wait: 6.0,
+                queue: 2,
+            })
+        };
+        s.hunters.as_mut().unwrap().strategy = spec((0.3, 0.3));
+        s.gatherers.as_mut().unwrap().strategy = spec((0.2, 0.2));
+    }
     if c.generalists {
         let mut team = s.hunters.take().unwrap();
         let g = s.gatherers.take().unwrap();
@@ -225,6 +240,13 @@ proptest! {
                     for task in tasks {
                         prop_assert!(detected.insert(*task, *t).is_none(), "task {task} detected twice");
                     }
+                }
+                // Negotiation (M8.4): a posted task is detected; an abandoned one is not any more.
+                Event::Post { task, .. } => {
+                    prop_assert!(detected.insert(*task, *t).is_none(), "task {task} posted twice");
+                }
+                Event::Abandon { task, .. } => {
+                    detected.remove(task);
                 }
                 Event::Gather { task, .. } => {
                     prop_assert!(detected.contains_key(task), "task {task} gathered before detection");

@@ -5,14 +5,16 @@
 
 pub mod eg;
 pub mod nearest;
+pub mod negotiation;
 pub mod partition;
 pub mod random_walk;
 
-use crate::model::{Scenario, StrategySpec};
+use crate::model::{Role, Scenario, StrategySpec};
 use crate::world::decision::Strategy;
 
 pub use eg::ExpectedGain;
 pub use nearest::Nearest;
+pub use negotiation::QueueNearest;
 pub use partition::Partition;
 pub use random_walk::RandomWalk;
 
@@ -22,7 +24,7 @@ pub fn for_agents(scenario: &Scenario) -> Result<Vec<Box<dyn Strategy>>, String>
     let mut out: Vec<Box<dyn Strategy>> = Vec::new();
     for team in scenario.teams() {
         for _ in 0..team.count {
-            out.push(build_on(&team.strategy, larger_side)?);
+            out.push(build_for(&team.strategy, team.role, larger_side)?);
         }
     }
     Ok(out)
@@ -36,13 +38,24 @@ pub fn build(spec: &StrategySpec) -> Result<Box<dyn Strategy>, String> {
 /// The rule for one agent on a map whose larger side is `larger_side` cells (the random
 /// walk's default L_max is a quarter of it, MODEL M8.2).
 pub fn build_on(spec: &StrategySpec, larger_side: f64) -> Result<Box<dyn Strategy>, String> {
+    build_for(spec, Role::Hunters, larger_side)
+}
+
+/// The rule for one agent of a team with role `role` (negotiating hunters explore by nearest
+/// frontier, negotiating gatherers walk their queues, MODEL M8.4).
+pub fn build_for(
+    spec: &StrategySpec,
+    role: Role,
+    larger_side: f64,
+) -> Result<Box<dyn Strategy>, String> {
     match spec {
+        StrategySpec::Negotiation(_) if role == Role::Gatherers => Ok(Box::new(QueueNearest)),
+        StrategySpec::Negotiation(_) => Ok(Box::new(Nearest)),
         StrategySpec::Eg => Ok(Box::new(ExpectedGain)),
         StrategySpec::Nearest => Ok(Box::new(Nearest)),
         StrategySpec::Partition => Ok(Box::new(Partition)),
         StrategySpec::RandomWalk { flight } => Ok(Box::new(RandomWalk {
             max_flight: flight.unwrap_or(larger_side / 4.0).max(1.0),
         })),
-        other => Err(format!("strategy `{}` is not available yet", other.name())),
     }
 }

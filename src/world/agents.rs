@@ -45,6 +45,8 @@ pub struct Agent {
     pub in_flight: Option<Step>,
     /// A random walker's current flight: direction and steps left (MODEL M8.2).
     pub flight: Option<(i32, i32, u32)>,
+    /// A negotiating hunter stopped to trade a task it detected (MODEL M8.4).
+    pub trading: bool,
     /// Since when it has been idle (MODEL M5.7), if it is.
     pub idle_since: Option<Tick>,
     pub idle_ticks: Tick,
@@ -60,7 +62,7 @@ pub struct Agent {
 impl Agent {
     /// No job and no step in flight.
     pub fn is_idle(&self) -> bool {
-        self.job.is_none() && self.in_flight.is_none()
+        self.job.is_none() && self.in_flight.is_none() && !self.trading
     }
 }
 

@@ -708,6 +708,23 @@ impl PathCache {
         }
     }
 
+    /// The distance between two cells on `kind` (MODEL M4.1; one search, not cached).
+    pub fn distance(&mut self, maps: &Maps, kind: MapKind, a: CellIndex, b: CellIndex) -> f64 {
+        match self.metric {
+            DistanceKind::Path => {
+                maps.run(kind, &mut self.scratch, a, f64::INFINITY, Some(b));
+                self.scratch.distance_or_inf(b)
+            }
+            DistanceKind::Euclidean => {
+                if self.connected(maps, kind, a, b) {
+                    self.euclid(a, b)
+                } else {
+                    f64::INFINITY
+                }
+            }
+        }
+    }
+
     /// The grid's neighbourhood structure.
     pub fn topology(&self) -> &Arc<Topology> {
         &self.topology

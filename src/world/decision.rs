@@ -295,6 +295,16 @@ impl<'a> DecisionCtx<'a> {
         found
     }
 
+    /// The distance from the deciding agent to task `t` on its task map (M4.1), unbounded.
+    pub fn task_distance(&mut self, t: TaskId) -> f64 {
+        let maps = self.world.maps();
+        let kind = self.world.task_map(self.agent);
+        let (me, pos) = (self.agent, self.agent().pos);
+        let cell = self.world.tasks.get(t).cell;
+        self.cache
+            .agent_distance(&maps, kind, me, pos, cell, f64::INFINITY)
+    }
+
     /// Detected tasks within `radius` of the deciding agent on its team's planning map.
     pub fn tasks_within(&mut self, radius: f64) -> Vec<(TaskId, f64)> {
         let maps = self.world.maps();

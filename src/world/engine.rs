@@ -10,7 +10,8 @@ use std::sync::Arc;
 
 use crate::kernel::{Fired, LaneId, Scheduler, Sink, Tick};
 use crate::model::{
-    time_to_ticks, CellIndex, DistanceKind, Grid, Point, Role, Scenario, Start, TICKS_PER_UNIT,
+    time_to_ticks, CellIndex, DistanceKind, Grid, Point, Role, Scenario, Start, StrategySpec,
+    TICKS_PER_UNIT,
 };
 use crate::rng::{self, RngExt, Stream, StreamRng};
 
@@ -19,6 +20,7 @@ use super::board::{Board, Hold, HoldStatus, Known};
 use super::cache::{MapKind, PathCache};
 use super::decision::{Choice, DecisionCtx, Strategy};
 use super::measures::{AgentOutcome, RunOutcome};
+use super::negotiation::{nearest_first_tour, Economics, Phase, Protocol, Trade};
 use super::paths::{self, length_le, SQRT2};
 use super::sensing::Sensor;
 use super::tasks::{TaskId, Tasks};
@@ -32,6 +34,8 @@ enum Key {
     Arrival(AgentId),
     /// The n-th detection (its tasks are kept in `Mission::detections`).
     Detection(u32),
+    /// A negotiating hunter's next round (MODEL M8.4, M8.6).
+    Round(AgentId),
 }
 
 /// One mission, ready to run or running.
@@ -77,6 +81,8 @@ pub struct Mission {
     observed: Vec<CellIndex>,
     /// Check the world's invariants after every event (for tests; slow).
     checking: bool,
+    /// The negotiation benchmark's protocol, when both teams negotiate (MODEL M8.4).
+    negotiation: Option<Protocol>,
 }
 
 /// Runs run `run` of a scenario with the given strategies (one per agent, in agent order) and
@@ -125,6 +131,7 @@ impl Mission {
             decay,
             respawn: scenario.tasks.respawn,
             task_count: scenario.tasks.count,
+            queues: vec![Vec::new(); agents_n],
             grid: Arc::clone(&grid),
         };
         let cache = PathCache::new(&grid, world.moves, world.metric, agents_n);
@@ -152,6 +159,15 @@ impl Mission {
             area_series: Vec::new(),
             observed: Vec::new(),
             checking: false,
+            negotiation: match (
+                scenario.hunters.as_ref().map(|t| &t.strategy),
+                scenario.gatherers.as_ref().map(|t| &t.strategy),
+            ) {
+                (Some(StrategySpec::Negotiation(h)), Some(StrategySpec::Negotiation(g))) => {
+                    Some(Protocol::new(Economics::new(h, g), agents_n))
+                }
+                _ => None,
+            },
         }
     }
 
@@ -231,7 +247,11 @@ impl Mission {
         for t in w.tasks.all().iter().filter(|t| t.is_live()) {
             if let Some(h) = t.hold {
                 let job = w.agents[h.agent as usize].job;
-                if job.is_none_or(|j| j.target != JobTarget::Task(t.id) || j.status != h.status) {
+                // A negotiated task is held by its gatherer while it waits in the queue.
+                let queued = w.queues[h.agent as usize].contains(&t.id);
+                if !queued
+                    && job.is_none_or(|j| j.target != JobTarget::Task(t.id) || j.status != h.status)
+                {
                     return Err(format!(
                         "task {} held by agent {} who does not have that job",
                         t.id, h.agent
@@ -304,6 +324,10 @@ impl Mission {
                     self.detection(id, sink);
                     self.wake_round(sink, None);
                 }
+                Fired::Keyed(Key::Round(h)) => {
+                    self.round(h, sink);
+                    self.wake_round(sink, None);
+                }
                 Fired::Lane(_, cell) => {
                     self.decay(cell as CellIndex, sink);
                     self.wake_round(sink, None);
@@ -350,6 +374,7 @@ impl Mission {
                     job: None,
                     in_flight: None,
                     flight: None,
+                    trading: false,
                     idle_since: None,
                     idle_ticks: 0,
                     distance: 0.0,
@@ -388,12 +413,17 @@ impl Mission {
             );
         }
         let ids: Vec<AgentId> = self.world.agents.iter().map(|a| a.id).collect();
+        let mut saw = vec![false; ids.len()];
         for &a in &ids {
             if self.world.team_of(a).sensor.is_some() {
-                self.sense(a, sink);
+                saw[a as usize] = self.sense(a, sink);
             }
         }
         for &a in &ids {
+            if saw[a as usize] && self.negotiates(a) {
+                self.stop_to_trade(a, sink);
+                continue;
+            }
             self.decide(a, sink);
             self.advance(a, sink);
         }
@@ -421,8 +451,14 @@ impl Mission {
                 cell: self.xy(step.to),
             },
         );
-        if self.world.team_of(a).sensor.is_some() {
-            self.sense(a, sink);
+        let saw_tasks = self.world.team_of(a).sensor.is_some() && self.sense(a, sink);
+        if saw_tasks && self.negotiates(a) {
+            // M8.6: a hunter stops when its own sensing sees new tasks, and releases its job.
+            self.stop_to_trade(a, sink);
+            return;
+        }
+        if self.negotiation.is_some() && self.world.agents[a as usize].role == Role::Gatherers {
+            self.scan(a, sink);
         }
         self.check_job(a, sink);
         let agent = &self.world.agents[a as usize];
@@ -545,6 +581,10 @@ impl Mission {
     fn detection(&mut self, id: u32, sink: &mut dyn Sink<Event>) {
         let now = self.world.now;
         let (hunter, tasks) = std::mem::take(&mut self.detections[id as usize]);
+        if self.negotiation.is_some() {
+            self.negotiate_detection(hunter, tasks, sink);
+            return;
+        }
         let mut shown = Vec::new();
         for t in tasks {
             if self.world.tasks.get(t).is_live() && self.world.tasks.get(t).detected_at.is_none() {
@@ -591,7 +631,7 @@ impl Mission {
 
     /// MODEL M2.4, M9.3: observe the disc in cell-index order; tasks seen for the first time
     /// are detected together in one detection event at the current tick.
-    fn sense(&mut self, a: AgentId, _sink: &mut dyn Sink<Event>) {
+    fn sense(&mut self, a: AgentId, _sink: &mut dyn Sink<Event>) -> bool {
         let now = self.world.now;
         let pos = self.world.agents[a as usize].pos;
         let mut observed = std::mem::take(&mut self.observed);
@@ -606,21 +646,25 @@ impl Mission {
         for &q in &observed {
             self.observe_cell(q, now);
             if let Some(t) = self.world.tasks.at(q) {
+                // M8.6: a hunter ignores the tasks it abandoned.
+                let ignored = self.negotiation.as_ref().is_some_and(|n| n.ignores(a, t));
                 let task = self.world.tasks.get_mut(t);
-                if task.seen_by.is_none() {
+                if task.seen_by.is_none() && !ignored {
                     task.seen_by = Some(a);
                     seen.push(t);
                 }
             }
         }
         self.observed = observed;
-        if !seen.is_empty() {
-            let id = self.detections.len() as u32;
-            self.detections.push((a, seen));
-            self.sched
-                .schedule(Key::Detection(id), now)
-                .expect("a detection is scheduled now");
+        if seen.is_empty() {
+            return false;
         }
+        let id = self.detections.len() as u32;
+        self.detections.push((a, seen));
+        self.sched
+            .schedule(Key::Detection(id), now)
+            .expect("a detection is scheduled now");
+        true
     }
 
     /// A cell takes its true state and last-seen time `now` (M2.4), with a new decay (M3.5).
@@ -658,6 +702,11 @@ impl Mission {
         sink.record(now, &Event::Gather { agent: a, task: t });
         if self.world.respawn {
             self.respawn(sink);
+        }
+        if self.negotiation.is_some() {
+            self.world.queues[a as usize].retain(|&q| q != t);
+            // A gatherer whose queue has room again is free (M8.6).
+            self.scan(a, sink);
         }
     }
 
@@ -711,7 +760,10 @@ impl Mission {
                 let free = task
                     .hold
                     .is_none_or(|h| h.agent == a || h.status == HoldStatus::Pending);
-                if task.is_detected() && free {
+                // Negotiating gatherers gather only the tasks they agreed to (M8.4).
+                let agreed =
+                    self.negotiation.is_none() || self.world.queues[a as usize].contains(&t);
+                if task.is_detected() && free && agreed {
                     self.gather(a, t, sink);
                 }
             }
@@ -1002,8 +1054,9 @@ impl Mission {
                 continue;
             }
             sink.record(self.world.now, &Event::Wake { agent: a });
-            if self.world.team_of(a).sensor.is_some() {
-                self.sense(a, sink);
+            if self.world.team_of(a).sensor.is_some() && self.sense(a, sink) && self.negotiates(a) {
+                self.stop_to_trade(a, sink);
+                continue;
             }
             self.decide(a, sink);
             self.advance(a, sink);
@@ -1025,6 +1078,398 @@ impl Mission {
                 pending.insert(agent.id);
             }
         }
+    }
+
+    // ----- the negotiation benchmark (MODEL M8.4, M8.6) --------------------------------------
+
+    /// Whether agent `a` is a hunter of a negotiating mission.
+    fn negotiates(&self, a: AgentId) -> bool {
+        self.negotiation.is_some() && self.world.agents[a as usize].role == Role::Hunters
+    }
+
+    /// The hunter stops where it is and releases its job; its detection event posts the tasks.
+    fn stop_to_trade(&mut self, h: AgentId, sink: &mut dyn Sink<Event>) {
+        let now = self.world.now;
+        if let Some(job) = self.world.agents[h as usize].job.take() {
+            self.set_hold(job.target, None);
+            self.cache.drop_plan(h);
+            sink.record(
+                now,
+                &Event::Release {
+                    agent: h,
+                    job: self.job_ref(job.target),
+                },
+            );
+            self.wake_hunters = true;
+        }
+        self.world.agents[h as usize].flight = None;
+        self.world.agents[h as usize].trading = true;
+        sink.record(now, &Event::Stop { agent: h });
+    }
+
+    /// The tasks a hunter's sensing saw together join its backlog with their shared c_h.
+    fn negotiate_detection(&mut self, h: AgentId, tasks: Vec<TaskId>, sink: &mut dyn Sink<Event>) {
+        let travelled = self.world.agents[h as usize].distance;
+        let n = self.negotiation.as_mut().expect("negotiating");
+        let c_h = travelled - n.detected_at_distance[h as usize];
+        n.detected_at_distance[h as usize] = travelled;
+        for t in tasks {
+            if self.world.tasks.get(t).is_live() && self.world.tasks.get(t).seen_by == Some(h) {
+                n.backlog[h as usize].push_back((t, c_h));
+            }
+        }
+        if n.trades[h as usize].is_none() {
+            self.post_next(h, sink);
+        }
+    }
+
+    /// Posts the hunter's next task (credited when posted), or lets it explore on.
+    fn post_next(&mut self, h: AgentId, sink: &mut dyn Sink<Event>) {
+        let now = self.world.now;
+        loop {
+            let n = self.negotiation.as_mut().expect("negotiating");
+            let Some((t, c_h)) = n.backlog[h as usize].pop_front() else {
+                // Nothing left to trade: explore on (M8.4).
+                self.world.agents[h as usize].trading = false;
+                self.decide(h, sink);
+                self.advance(h, sink);
+                return;
+            };
+            if !self.world.tasks.get(t).is_live() {
+                continue;
+            }
+            let Some(prices) = n.economics.prices(c_h) else {
+                // Not even the whole income pays for the way here: abandoned unposted.
+                n.ignored[h as usize].push(t);
+                self.world.tasks.get_mut(t).seen_by = None;
+                sink.record(now, &Event::Abandon { hunter: h, task: t });
+                continue;
+            };
+            n.trades[h as usize] = Some(Trade {
+                task: t,
+                prices,
+                c_h,
+                phase: Phase::Waiting { pause: false },
+                waited: 0,
+                last_round: now,
+            });
+            n.posted.push((t, h));
+            let agent = &mut self.world.agents[h as usize];
+            agent.tasks += 1;
+            agent.hunted += 1;
+            self.tasks_detected += 1;
+            self.world.tasks.get_mut(t).detected_at = Some(now);
+            sink.record(
+                now,
+                &Event::Post {
+                    hunter: h,
+                    task: t,
+                    prices,
+                },
+            );
+            self.sched
+                .schedule(Key::Round(h), now + TICKS_PER_UNIT)
+                .expect("rounds are in the future");
+            self.scan_all(sink);
+            return;
+        }
+    }
+
+    /// One round of a hunter's trade (M8.6): the waiting limit first, then a bargain or an
+    /// auction with the gatherers ready for the task.
+    fn round(&mut self, h: AgentId, sink: &mut dyn Sink<Event>) {
+        let now = self.world.now;
+        let n = self.negotiation.as_mut().expect("negotiating");
+        let Some(trade) = n.trades[h as usize].as_mut() else {
+            return;
+        };
+        let task = trade.task;
+        match trade.phase {
+            Phase::Waiting { pause } => {
+                trade.waited += now - trade.last_round;
+                trade.last_round = now;
+                if trade.waited > n.economics.wait {
+                    self.abandon(h, sink);
+                    return;
+                }
+                let ready: Vec<AgentId> = if pause {
+                    Vec::new()
+                } else {
+                    (0..n.ready.len() as AgentId)
+                        .filter(|&g| n.ready[g as usize] == Some(task) && !n.in_trade[g as usize])
+                        .collect()
+                };
+                trade.phase = Phase::Waiting { pause: false };
+                match ready.len() {
+                    0 => {}
+                    1 => {
+                        let g = ready[0];
+                        trade.phase = Phase::Bargaining {
+                            gatherer: g,
+                            offer: 0,
+                        };
+                        n.in_trade[g as usize] = true;
+                        n.ready[g as usize] = None;
+                        self.offer(h, sink);
+                        return;
+                    }
+                    _ => {
+                        self.auction(h, ready, sink);
+                        return;
+                    }
+                }
+            }
+            Phase::Bargaining { .. } => {
+                trade.last_round = now;
+                self.offer(h, sink);
+                return;
+            }
+        }
+        self.sched
+            .schedule(Key::Round(h), now + TICKS_PER_UNIT)
+            .expect("rounds are in the future");
+    }
+
+    /// The next offer of a bargain; after three refusals the hunter waits again.
+    fn offer(&mut self, h: AgentId, sink: &mut dyn Sink<Event>) {
+        let now = self.world.now;
+        let n = self.negotiation.as_ref().expect("negotiating");
+        let trade = n.trades[h as usize].clone().expect("a trade");
+        let Phase::Bargaining {
+            gatherer: g,
+            offer: k,
+        } = trade.phase
+        else {
+            unreachable!("offers are made while bargaining")
+        };
+        let share = n.economics.offer(&trade.prices, k);
+        sink.record(
+            now,
+            &Event::Offer {
+                hunter: h,
+                gatherer: g,
+                task: trade.task,
+                share,
+            },
+        );
+        let d = self.tour(g, Some(trade.task));
+        let n = self.negotiation.as_mut().expect("negotiating");
+        if n.economics.gatherer_profits(share, d) {
+            sink.record(
+                now,
+                &Event::Accept {
+                    gatherer: g,
+                    task: trade.task,
+                    share,
+                },
+            );
+            self.agree(h, g, sink);
+            return;
+        }
+        sink.record(
+            now,
+            &Event::Refuse {
+                gatherer: g,
+                task: trade.task,
+            },
+        );
+        let tr = n.trades[h as usize].as_mut().expect("a trade");
+        if k + 1 < 3 {
+            tr.phase = Phase::Bargaining {
+                gatherer: g,
+                offer: k + 1,
+            };
+        } else {
+            tr.phase = Phase::Waiting { pause: true };
+            n.in_trade[g as usize] = false;
+            self.scan_all(sink);
+        }
+        self.sched
+            .schedule(Key::Round(h), now + TICKS_PER_UNIT)
+            .expect("rounds are in the future");
+    }
+
+    /// An auction among several ready gatherers, settled in this round (M8.6).
+    fn auction(&mut self, h: AgentId, ready: Vec<AgentId>, sink: &mut dyn Sink<Event>) {
+        let now = self.world.now;
+        let trade = self.negotiation.as_ref().expect("negotiating").trades[h as usize]
+            .clone()
+            .expect("a trade");
+        let mut bids: Vec<(AgentId, f64)> = Vec::new();
+        for g in ready {
+            let d = self.tour(g, Some(trade.task));
+            let n = self.negotiation.as_ref().expect("negotiating");
+            if let Some(bid) = n.economics.bid(d) {
+                sink.record(
+                    now,
+                    &Event::Bid {
+                        gatherer: g,
+                        task: trade.task,
+                        bid,
+                    },
+                );
+                bids.push((g, bid));
+            }
+        }
+        let best = bids.iter().map(|b| b.1).fold(f64::NEG_INFINITY, f64::max);
+        let tied: Vec<AgentId> = bids.iter().filter(|b| b.1 == best).map(|b| b.0).collect();
+        let n = self.negotiation.as_mut().expect("negotiating");
+        let winner = match tied.len() {
+            0 => None,
+            1 => Some(tied[0]),
+            // Ties at random, from the hunter's own stream (M7.1).
+            k => Some(tied[self.rngs[h as usize].random_range(0..k)]),
+        };
+        match winner {
+            Some(g) if n.economics.hunter_takes(best, trade.c_h) => {
+                sink.record(
+                    now,
+                    &Event::Award {
+                        hunter: h,
+                        gatherer: g,
+                        task: trade.task,
+                        bid: best,
+                    },
+                );
+                self.agree(h, g, sink);
+            }
+            _ => {
+                n.trades[h as usize].as_mut().expect("a trade").phase =
+                    Phase::Waiting { pause: true };
+                self.scan_all(sink);
+                self.sched
+                    .schedule(Key::Round(h), now + TICKS_PER_UNIT)
+                    .expect("rounds are in the future");
+            }
+        }
+    }
+
+    /// An agreement: the task joins the gatherer's queue, and the hunter moves on.
+    fn agree(&mut self, h: AgentId, g: AgentId, sink: &mut dyn Sink<Event>) {
+        let n = self.negotiation.as_mut().expect("negotiating");
+        let trade = n.trades[h as usize].take().expect("a trade");
+        n.posted.retain(|&(t, _)| t != trade.task);
+        n.in_trade[g as usize] = false;
+        for r in n.ready.iter_mut() {
+            if *r == Some(trade.task) {
+                *r = None;
+            }
+        }
+        self.world.queues[g as usize].push(trade.task);
+        self.world.tasks.get_mut(trade.task).hold = Some(Hold {
+            agent: g,
+            status: HoldStatus::Locked,
+        });
+        if self.world.agents[g as usize].is_idle() {
+            self.decide(g, sink);
+            self.advance(g, sink);
+        }
+        self.scan_all(sink);
+        self.sched.cancel(&Key::Round(h));
+        self.post_next(h, sink);
+    }
+
+    /// The hunter gives the task up after waiting too long: it loses the credit, the task is
+    /// undetected again for the others, and this hunter ignores it from now on (M8.6).
+    fn abandon(&mut self, h: AgentId, sink: &mut dyn Sink<Event>) {
+        let now = self.world.now;
+        let n = self.negotiation.as_mut().expect("negotiating");
+        let trade = n.trades[h as usize].take().expect("a trade");
+        n.posted.retain(|&(t, _)| t != trade.task);
+        n.ignored[h as usize].push(trade.task);
+        for r in n.ready.iter_mut() {
+            if *r == Some(trade.task) {
+                *r = None;
+            }
+        }
+        let task = self.world.tasks.get_mut(trade.task);
+        task.seen_by = None;
+        task.detected_at = None;
+        let agent = &mut self.world.agents[h as usize];
+        agent.tasks -= 1;
+        agent.hunted -= 1;
+        self.tasks_detected -= 1;
+        sink.record(
+            now,
+            &Event::Abandon {
+                hunter: h,
+                task: trade.task,
+            },
+        );
+        self.scan_all(sink);
+        self.post_next(h, sink);
+    }
+
+    /// Every free gatherer scans the posted tasks.
+    fn scan_all(&mut self, sink: &mut dyn Sink<Event>) {
+        let gatherers: Vec<AgentId> = self
+            .world
+            .agents
+            .iter()
+            .filter(|a| a.role == Role::Gatherers)
+            .map(|a| a.id)
+            .collect();
+        for g in gatherers {
+            self.scan(g, sink);
+        }
+    }
+
+    /// A free gatherer (no trade in progress, queue not full) signals readiness for the first
+    /// waiting task, oldest first, that keeps its queue profitable (M8.4).
+    fn scan(&mut self, g: AgentId, sink: &mut dyn Sink<Event>) {
+        let n = self.negotiation.as_ref().expect("negotiating");
+        if n.in_trade[g as usize] || self.world.queues[g as usize].len() >= n.economics.queue {
+            self.negotiation.as_mut().expect("negotiating").ready[g as usize] = None;
+            return;
+        }
+        let waiting: Vec<TaskId> = n
+            .posted
+            .iter()
+            .map(|&(t, _)| t)
+            .filter(|&t| n.waiting(t))
+            .collect();
+        let mut choice = None;
+        for t in waiting {
+            let d = self.tour(g, Some(t));
+            if self
+                .negotiation
+                .as_ref()
+                .expect("negotiating")
+                .economics
+                .ready(d)
+            {
+                choice = Some(t);
+                break;
+            }
+        }
+        let n = self.negotiation.as_mut().expect("negotiating");
+        if n.ready[g as usize] != choice {
+            n.ready[g as usize] = choice;
+            if let Some(t) = choice {
+                sink.record(
+                    self.world.now,
+                    &Event::Ready {
+                        gatherer: g,
+                        task: t,
+                    },
+                );
+            }
+        }
+    }
+
+    /// The length of gatherer `g`'s tour over its queue (and `extra`), nearest first, on its
+    /// task map.
+    fn tour(&mut self, g: AgentId, extra: Option<TaskId>) -> f64 {
+        let kind = self.world.task_map(g);
+        let from = self.world.agents[g as usize].pos;
+        let mut stops: Vec<CellIndex> = self.world.queues[g as usize]
+            .iter()
+            .map(|&t| self.world.tasks.get(t).cell)
+            .collect();
+        stops.extend(extra.map(|t| self.world.tasks.get(t).cell));
+        let maps = self.world.maps();
+        let cache = &mut self.cache;
+        nearest_first_tour(from, &stops, |a, b| cache.distance(&maps, kind, a, b))
     }
 
     fn outcome(&self, end: Tick) -> RunOutcome {

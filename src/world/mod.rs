@@ -12,6 +12,7 @@ pub mod cache;
 pub mod decision;
 pub mod engine;
 pub mod measures;
+pub mod negotiation;
 pub mod paths;
 pub mod sensing;
 pub mod tasks;
@@ -27,7 +28,7 @@ use crate::model::{DistanceKind, Grid, Moves, PlanOn, Role};
 use agents::{Agent, AgentId, JobTarget, Team};
 use board::Board;
 use cache::{MapKind, Maps};
-use tasks::Tasks;
+use tasks::{TaskId, Tasks};
 
 pub use engine::{run_mission, Mission};
 pub use measures::{AgentOutcome, RunOutcome};
@@ -49,6 +50,8 @@ pub struct World {
     pub respawn: bool,
     /// m, the number of tasks.
     pub task_count: u32,
+    /// Per agent: tasks assigned to it by negotiation (MODEL M8.4), visited nearest first.
+    pub queues: Vec<Vec<TaskId>>,
 }
 
 impl World {

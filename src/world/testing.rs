@@ -109,6 +109,7 @@ pub fn world(
                 pos: grid.index(*p).expect("start on the grid"),
                 job: None,
                 in_flight: None,
+                trading: false,
                 flight: None,
                 idle_since: None,
                 idle_ticks: 0,
@@ -127,7 +128,8 @@ pub fn world(
         });
         first += starts.len() as u32;
     }
-    let cache = PathCache::new(&grid, Moves::Four, DistanceKind::Path, agents.len());
+    let agents_n = agents.len();
+    let cache = PathCache::new(&grid, Moves::Four, DistanceKind::Path, agents_n);
     let world = World {
         moves: Moves::Four,
         metric: DistanceKind::Path,
@@ -139,6 +141,7 @@ pub fn world(
         decay: None,
         respawn: false,
         task_count: 0,
+        queues: vec![Vec::new(); agents_n],
         grid: Arc::new(grid),
     };
     (world, cache)

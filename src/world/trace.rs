@@ -95,6 +95,43 @@ pub enum Event {
     Bump { agent: u32, cell: Xy },
     /// A known cell decayed back to unknown (MODEL M3.5).
     Decay { cell: Xy },
+    /// Negotiation (MODEL M8.4): a hunter stopped because its sensing saw new tasks.
+    Stop { agent: u32 },
+    /// A hunter posted a task with its prices p1, p2, p3.
+    Post {
+        hunter: u32,
+        task: u32,
+        prices: [f64; 3],
+    },
+    /// A gatherer signalled readiness for a posted task.
+    Ready { gatherer: u32, task: u32 },
+    /// A hunter offered a gatherer the share `share` of I_ex.
+    Offer {
+        hunter: u32,
+        gatherer: u32,
+        task: u32,
+        share: f64,
+    },
+    /// The gatherer accepted the offer: the task joins its queue.
+    Accept {
+        gatherer: u32,
+        task: u32,
+        share: f64,
+    },
+    /// The gatherer refused the offer.
+    Refuse { gatherer: u32, task: u32 },
+    /// A gatherer's bid in an auction (the share it leaves the hunter).
+    Bid { gatherer: u32, task: u32, bid: f64 },
+    /// The hunter took the highest bid: the task joins the winner's queue.
+    Award {
+        hunter: u32,
+        gatherer: u32,
+        task: u32,
+        bid: f64,
+    },
+    /// The hunter gave the task up (it could not price it, or waited too long); the task is
+    /// undetected again for the other hunters.
+    Abandon { hunter: u32, task: u32 },
 }
 
 impl Event {
@@ -114,6 +151,15 @@ impl Event {
             | Event::Gather { agent, .. }
             | Event::Bump { agent, .. } => Some(*agent),
             Event::Detect { hunter, .. } => Some(*hunter),
+            Event::Stop { agent } => Some(*agent),
+            Event::Post { hunter, .. }
+            | Event::Offer { hunter, .. }
+            | Event::Award { hunter, .. }
+            | Event::Abandon { hunter, .. } => Some(*hunter),
+            Event::Ready { gatherer, .. }
+            | Event::Accept { gatherer, .. }
+            | Event::Refuse { gatherer, .. }
+            | Event::Bid { gatherer, .. } => Some(*gatherer),
             Event::Task { .. } | Event::Spawn { .. } | Event::Decay { .. } => None,
         }
     }
@@ -137,6 +183,15 @@ impl Event {
             Event::Gather { .. } => "Gather",
             Event::Bump { .. } => "Bump",
             Event::Decay { .. } => "Decay",
+            Event::Stop { .. } => "Stop",
+            Event::Post { .. } => "Post",
+            Event::Ready { .. } => "Ready",
+            Event::Offer { .. } => "Offer",
+            Event::Accept { .. } => "Accept",
+            Event::Refuse { .. } => "Refuse",
+            Event::Bid { .. } => "Bid",
+            Event::Award { .. } => "Award",
+            Event::Abandon { .. } => "Abandon",
         }
     }
 }

@@ -1,0 +1,247 @@
+//! The negotiation benchmark's protocol (MODEL M8.4, M8.6; the authors' earlier planner, the
+//! paper's ref. 9): what hunters and gatherers trade, and the state of every trade.
+//!
+//! The economics are pure functions here; the engine drives the protocol (posting, rounds one
+//! time unit apart, readiness scans, agreements, abandons) and records its events.
+//!
+//! Choices where M8.4 is silent (see `docs/engine.md`): a gatherer's `d` is the length of the
+//! tour from its cell over its queue and the candidate task, visiting the nearest first; after
+//! three refused offers, or an auction whose best bid the hunter cannot take, the next round is
+//! a waiting round (it counts as waiting and starts no trade), so every failed trade costs the
+//! hunter waiting time and the waiting limit ends any trade that can never succeed.
+
+use std::collections::VecDeque;
+
+use crate::kernel::Tick;
+use crate::model::NegotiationSpec;
+
+use super::agents::AgentId;
+use super::tasks::TaskId;
+
+/// The settings the protocol uses (incomes, waiting limit and queue capacity are shared, M8.6).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Economics {
+    /// I_h, I_g, I_ex.
+    pub incomes: [f64; 3],
+    /// α_h, β_h.
+    pub hunter_margins: (f64, f64),
+    /// α_g, β_g.
+    pub gatherer_margins: (f64, f64),
+    /// t_h in ticks.
+    pub wait: Tick,
+    /// q_g.
+    pub queue: usize,
+}
+
+impl Economics {
+    pub fn new(hunters: &NegotiationSpec, gatherers: &NegotiationSpec) -> Economics {
+        Economics {
+            incomes: hunters.incomes,
+            hunter_margins: hunters.margins,
+            gatherer_margins: gatherers.margins,
+            wait: crate::model::time_to_ticks(hunters.wait),
+            queue: hunters.queue as usize,
+        }
+    }
+
+    fn i_h(&self) -> f64 {
+        self.incomes[0]
+    }
+    fn i_g(&self) -> f64 {
+        self.incomes[1]
+    }
+    fn i_ex(&self) -> f64 {
+        self.incomes[2]
+    }
+
+    /// The hunter's profit test for keeping the share `p` of I_ex after travelling `c_h`:
+    /// `β_h p I_ex + α_h I_h − c_h > 0`.
+    pub fn hunter_profits(&self, p: f64, c_h: f64) -> bool {
+        let (alpha, beta) = self.hunter_margins;
+        beta * p * self.i_ex() + alpha * self.i_h() - c_h > 0.0
+    }
+
+    /// The hunter's prices `[p1, p2, p3]` (M8.4): p1 the smallest p ∈ {0, 0.01, …, 1} it
+    /// profits from, p3 = 0.99, p2 halfway; `None` if no p qualifies (the task is abandoned).
+    pub fn prices(&self, c_h: f64) -> Option<[f64; 3]> {
+        let p1 = (0..=100)
+            .map(|i| i as f64 / 100.0)
+            .find(|&p| self.hunter_profits(p, c_h))?;
+        let p3 = 0.99;
+        Some([p1, (p1 + p3) / 2.0, p3])
+    }
+
+    /// The share of I_ex offered to the gatherer by offer `k` (0, 1, 2): `(1 − p_k) I_ex`.
+    pub fn offer(&self, prices: &[f64; 3], k: usize) -> f64 {
+        (1.0 - prices[k]) * self.i_ex()
+    }
+
+    /// The gatherer's test for a share `s` with a tour of length `d`: `β_g s + α_g I_g − d > 0`.
+    pub fn gatherer_profits(&self, s: f64, d: f64) -> bool {
+        let (alpha, beta) = self.gatherer_margins;
+        beta * s + alpha * self.i_g() - d > 0.0
+    }
+
+    /// Whether a gatherer with a tour of length `d` is ready for a task: its test with the
+    /// whole income, `s = I_ex`.
+    pub fn ready(&self, d: f64) -> bool {
+        self.gatherer_profits(self.i_ex(), d)
+    }
+
+    /// A gatherer's bid in an auction: the largest share it can leave the hunter,
+    /// `(1 − i/100) I_ex` for the smallest i whose share `(i/100) I_ex` passes its test.
+    pub fn bid(&self, d: f64) -> Option<f64> {
+        (0..=100)
+            .find(|&i| self.gatherer_profits(i as f64 / 100.0 * self.i_ex(), d))
+            .map(|i| (1.0 - i as f64 / 100.0) * self.i_ex())
+    }
+
+    /// Whether the hunter takes a bid (the share it keeps, in income).
+    pub fn hunter_takes(&self, bid: f64, c_h: f64) -> bool {
+        self.hunter_profits(bid / self.i_ex(), c_h)
+    }
+}
+
+/// Where a hunter's trade of one task stands.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Phase {
+    /// Waiting for a ready gatherer; `pause` makes the next round a pure waiting round.
+    Waiting { pause: bool },
+    /// Offers to one gatherer: `offer` is the next one to make (0, 1, 2).
+    Bargaining { gatherer: AgentId, offer: usize },
+}
+
+/// A hunter's trade of one posted task.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trade {
+    pub task: TaskId,
+    pub prices: [f64; 3],
+    /// Distance travelled since the previous detection (shared by tasks seen together).
+    pub c_h: f64,
+    pub phase: Phase,
+    /// Time spent waiting (not bargaining), over all the task's waiting spells.
+    pub waited: Tick,
+    pub last_round: Tick,
+}
+
+/// The protocol's state for every agent.
+#[derive(Debug, Clone)]
+pub struct Protocol {
+    pub economics: Economics,
+    /// Per agent (hunters): the trade in progress.
+    pub trades: Vec<Option<Trade>>,
+    /// Per agent (hunters): tasks seen and not yet posted, each with its c_h.
+    pub backlog: Vec<VecDeque<(TaskId, f64)>>,
+    /// Per agent (hunters): tasks it abandoned and ignores from then on.
+    pub ignored: Vec<Vec<TaskId>>,
+    /// Per agent (hunters): its travelled distance at its previous detection.
+    pub detected_at_distance: Vec<f64>,
+    /// Posted tasks, oldest first, with their hunters.
+    pub posted: Vec<(TaskId, AgentId)>,
+    /// Per agent (gatherers): the task it has signalled readiness for.
+    pub ready: Vec<Option<TaskId>>,
+    /// Per agent (gatherers): in a bargain now.
+    pub in_trade: Vec<bool>,
+}
+
+impl Protocol {
+    pub fn new(economics: Economics, agents: usize) -> Protocol {
+        Protocol {
+            economics,
+            trades: vec![None; agents],
+            backlog: vec![VecDeque::new(); agents],
+            ignored: vec![Vec::new(); agents],
+            detected_at_distance: vec![0.0; agents],
+            posted: Vec::new(),
+            ready: vec![None; agents],
+            in_trade: vec![false; agents],
+        }
+    }
+
+    /// Whether hunter `h` ignores task `t` (it abandoned it, M8.6).
+    pub fn ignores(&self, h: AgentId, t: TaskId) -> bool {
+        self.ignored[h as usize].contains(&t)
+    }
+
+    /// Whether task `t` is posted and waiting (open to readiness).
+    pub fn waiting(&self, t: TaskId) -> bool {
+        self.posted.iter().any(|&(task, h)| {
+            task == t
+                && self.trades[h as usize]
+                    .as_ref()
+                    .is_some_and(|tr| tr.task == t && matches!(tr.phase, Phase::Waiting { .. }))
+        })
+    }
+}
+
+/// The length of a tour from `start` over `stops`, always to the nearest next (ties to the
+/// first listed), with the distance function `d`.
+pub fn nearest_first_tour(start: u32, stops: &[u32], mut d: impl FnMut(u32, u32) -> f64) -> f64 {
+    let mut left: Vec<u32> = stops.to_vec();
+    let (mut here, mut total) = (start, 0.0);
+    while !left.is_empty() {
+        let (i, len) = left.iter().enumerate().map(|(i, &s)| (i, d(here, s))).fold(
+            (0, f64::INFINITY),
+            |best, c| if c.1 < best.1 { c } else { best },
+        );
+        total += len;
+        here = left.remove(i);
+    }
+    total
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn economics() -> Economics {
+        Economics {
+            incomes: [140.0, 140.0, 140.0],
+            hunter_margins: (0.1, 0.1),
+            gatherer_margins: (0.45, 0.45),
+            wait: 50_000,
+            queue: 1,
+        }
+    }
+
+    #[test]
+    fn m8_4_prices_are_the_smallest_profitable_share_then_halfway_then_0_99() {
+        let e = economics();
+        // β_h p I_ex + α_h I_h − c_h = 14 p + 14 − c_h > 0: c_h = 20 needs p > 0.43: p1 = 0.43.
+        let [p1, p2, p3] = e.prices(20.0).unwrap();
+        assert!((p1 - 0.43).abs() < 1e-12 && (p2 - 0.71).abs() < 1e-12 && p3 == 0.99);
+        // c_h = 5: even p = 0 profits.
+        assert_eq!(e.prices(5.0).unwrap()[0], 0.0);
+        // c_h = 28: 14 p + 14 > 28 needs p > 1: abandoned.
+        assert_eq!(e.prices(28.0), None);
+        // The offers give the gatherer (1 − p) I_ex, most generous first.
+        let prices = e.prices(20.0).unwrap();
+        assert!((e.offer(&prices, 0) - 79.8).abs() < 1e-9);
+        assert!(e.offer(&prices, 1) < e.offer(&prices, 0));
+    }
+
+    #[test]
+    fn m8_4_gatherers_test_their_share_against_their_tour() {
+        let e = economics();
+        // 0.45 s + 63 − d > 0.
+        assert!(e.gatherer_profits(10.0, 67.0) && !e.gatherer_profits(10.0, 67.5));
+        assert!(
+            e.ready(125.9) && !e.ready(126.0),
+            "ready: with the whole income, 63 + 63 > d"
+        );
+        // Bid: smallest i with 0.45 · 1.4 i + 63 − d > 0; d = 70 needs i > 11.1: i = 12,
+        // leaving the hunter 0.88 · 140.
+        assert!((e.bid(70.0).unwrap() - 123.2).abs() < 1e-9);
+        assert_eq!(e.bid(126.0), None);
+        // The hunter takes a bid it profits from: keeping 123.2 after c_h = 20: 12.32 + 14 > 20.
+        assert!(e.hunter_takes(123.2, 20.0) && !e.hunter_takes(50.0, 20.0));
+    }
+
+    #[test]
+    fn tours_visit_the_nearest_stop_first() {
+        // On a line: from 0 over {10, 3}: 3 first (3), then 10 (7): 10.
+        let d = |a: u32, b: u32| (a as f64 - b as f64).abs();
+        assert_eq!(nearest_first_tour(0, &[10, 3], d), 10.0);
+        assert_eq!(nearest_first_tour(5, &[], d), 0.0);
+    }
+}
