@@ -294,7 +294,20 @@ impl Mission {
 
     /// Runs the mission to its end and returns its measures.
     pub fn run(&mut self, sink: &mut dyn Sink<Event>) -> RunOutcome {
+        self.run_observed(sink, |_| {})
+    }
+
+    /// Runs the mission like [`Mission::run`], showing the world to `observe` after time 0's
+    /// placements and after every scheduled event has been handled (with all the trace events
+    /// it caused already in `sink`). Replays and pictures use it to see the board as it was;
+    /// the observer cannot change the mission.
+    pub fn run_observed(
+        &mut self,
+        sink: &mut dyn Sink<Event>,
+        mut observe: impl FnMut(&World),
+    ) -> RunOutcome {
         self.start(sink);
+        observe(&self.world);
         if self.checking {
             self.check_invariants()
                 .unwrap_or_else(|e| panic!("after time 0: {e}"));
@@ -337,6 +350,7 @@ impl Mission {
                 self.check_invariants()
                     .unwrap_or_else(|e| panic!("after event {} at tick {at}: {e}", self.events));
             }
+            observe(&self.world);
         }
         let end = if all_gathered(self) {
             self.world.now
