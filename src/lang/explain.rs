@@ -86,6 +86,14 @@ impl Writer<'_> {
             "respawn off"
         };
         self.setting(2, &ParamPath::TasksRespawn, respawn.to_string());
+        if !s.tasks.place.is_empty() {
+            let cells: Vec<String> = s.tasks.place.iter().map(|c| c.to_string()).collect();
+            self.setting(
+                2,
+                &ParamPath::TasksPlace,
+                format!("place {}", cells.join(" ")),
+            );
+        }
         self.line(1, "}");
         self.out.push('\n');
         self.line(1, "knowledge {");

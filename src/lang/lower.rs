@@ -35,6 +35,7 @@ pub(crate) fn setting_shape(block: &str, name: &str) -> Option<(usize, &'static 
         ("scenario", "seed" | "horizon" | "runs") => (1, "a number"),
         ("tasks", "count") => (1, "a number"),
         ("tasks", "respawn") => (1, "`on` or `off`"),
+        ("tasks", "place") => (usize::MAX, "a point `(x, y)`"),
         ("knowledge", "decay") => (1, "a number"),
         ("knowledge", "distance") => (1, "`path` or `euclidean`"),
         ("map", "moves") => (1, "`4` or `8`"),
@@ -56,7 +57,7 @@ fn home_of(name: &str) -> Option<&'static str> {
         "seed" | "horizon" => "the `scenario` block",
         "runs" => "the `scenario` or `experiment` block",
         "count" => "the `tasks` block or a team block",
-        "respawn" => "the `tasks` block",
+        "respawn" | "place" => "the `tasks` block",
         "decay" | "distance" => "the `knowledge` block",
         "moves" | "size" => "the `map` block",
         "start" | "speed" | "sensor" | "margins" | "weight" | "coordination" | "plan"
@@ -589,7 +590,7 @@ impl<'a> Lowerer<'a> {
 
     fn settings_block(&mut self, b: &SettingsBlock) {
         let (block, known): (&str, &[&str]) = match b.frame.keyword.node.as_str() {
-            "tasks" => ("tasks", &["count", "respawn"]),
+            "tasks" => ("tasks", &["count", "respawn", "place"]),
             _ => ("knowledge", &["decay", "distance"]),
         };
         let mut seen = Seen::new();
@@ -602,10 +603,21 @@ impl<'a> Lowerer<'a> {
                         let path = match name.as_str() {
                             "count" => ParamPath::TasksCount,
                             "respawn" => ParamPath::TasksRespawn,
+                            "place" => ParamPath::TasksPlace,
                             "decay" => ParamPath::KnowledgeDecay,
                             _ => ParamPath::KnowledgeDistance,
                         };
-                        self.apply(path, &value, span);
+                        if self.apply(path.clone(), &value, span) && path == ParamPath::TasksPlace {
+                            for (k, v) in st.values.iter().enumerate() {
+                                if matches!(v.kind, ValueKind::Point(_)) {
+                                    self.origin(Subject::TaskCell(k), v.span);
+                                } else if let ValueKind::List(items) = &v.kind {
+                                    for (j, item) in items.iter().enumerate() {
+                                        self.origin(Subject::TaskCell(j), item.span);
+                                    }
+                                }
+                            }
+                        }
                     }
                 }
                 SettingsStmt::Misplaced(m) => self.misplaced(m, block),

@@ -214,12 +214,16 @@ pub enum MapOp {
     Ascii { grid: Arc<Grid> },
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TaskSpec {
     /// m, the number of tasks (always present in the perpetual mode).
     pub count: u32,
     /// The perpetual mode (MODEL M3.4).
     pub respawn: bool,
+    /// Cells of the first tasks, placed as written instead of at random (tasks 0, 1, …);
+    /// the other `count − place.len()` tasks and every respawn are drawn by M3.1/M3.4.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub place: Vec<Point>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -482,6 +486,8 @@ pub enum Subject {
     MapOpPoint(usize, usize),
     /// The k-th cell of a team's `start`.
     StartCell(Role, usize),
+    /// The k-th cell of `tasks { place … }`.
+    TaskCell(usize),
     /// A team block as a whole.
     Team(Role),
     /// The map block as a whole.

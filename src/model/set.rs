@@ -86,6 +86,7 @@ pub fn apply(s: &mut Scenario, path: &ParamPath, value: &Value) -> Result<(), Di
             )? as u32;
         }
         ParamPath::TasksRespawn => s.tasks.respawn = switch(value, &name)?,
+        ParamPath::TasksPlace => s.tasks.place = task_cells(value, &name)?,
         ParamPath::KnowledgeDecay => s.knowledge.decay = decay(value, &name)?,
         ParamPath::KnowledgeDistance => {
             s.knowledge.distance = match word(value, &name, &["path", "euclidean"])? {
@@ -687,6 +688,21 @@ fn margin(v: f64, name: &str, which: &str) -> Result<f64, Diagnostic> {
         ));
     }
     within(v, name, 0.0, MAX_RADIUS, "cells")
+}
+
+fn task_cells(v: &Value, name: &str) -> Result<Vec<Point>, Diagnostic> {
+    let help = "one cell `(x, y)` per placed task, e.g. `place (3, 4) (10, 2)`";
+    match v {
+        Value::Point(x, y) => Ok(vec![Point::new(*x, *y)]),
+        Value::List(items) if !items.is_empty() => items
+            .iter()
+            .map(|item| match item {
+                Value::Point(x, y) => Ok(Point::new(*x, *y)),
+                other => Err(kind_error(name, "cells `(x, y)`", other, help)),
+            })
+            .collect(),
+        other => Err(kind_error(name, "cells `(x, y)`", other, help)),
+    }
 }
 
 fn start(v: &Value, name: &str) -> Result<Start, Diagnostic> {

@@ -166,17 +166,25 @@ fn share_after(
 fn record_origin(s: &mut Scenario, path: &ParamPath, value: &Value, location: &Location) {
     s.origins
         .set(Subject::Param(path.clone()), location.clone());
+    let cells = |value: &Value| match value {
+        Value::List(items) => items.len(),
+        _ => 1,
+    };
     if let ParamPath::Team(role, TeamParam::Start) = path {
         s.origins
             .spans
             .retain(|k, _| !matches!(k, Subject::StartCell(r, _) if r == role));
-        let n = match value {
-            Value::List(items) => items.len(),
-            _ => 1,
-        };
-        for k in 0..n {
+        for k in 0..cells(value) {
             s.origins
                 .set(Subject::StartCell(*role, k), location.clone());
+        }
+    }
+    if *path == ParamPath::TasksPlace {
+        s.origins
+            .spans
+            .retain(|k, _| !matches!(k, Subject::TaskCell(_)));
+        for k in 0..cells(value) {
+            s.origins.set(Subject::TaskCell(k), location.clone());
         }
     }
 }

@@ -37,6 +37,7 @@ pub fn blank_scenario(name: &str) -> Scenario {
         tasks: TaskSpec {
             count: defaults::TASKS,
             respawn: defaults::RESPAWN,
+            place: Vec::new(),
         },
         knowledge: KnowledgeSpec {
             decay: None,
@@ -381,25 +382,41 @@ fn check_starts(s: &Scenario, facts: &GridFacts, out: &mut Vec<Diagnostic>) {
             }
         }
     }
-    if on_border as usize > facts.border_free {
+    // Placed tasks keep their cells: `border` and `random` starts are drawn from the rest.
+    let mut placed: Vec<Point> = s
+        .tasks
+        .place
+        .iter()
+        .copied()
+        .filter(|p| grid.contains(*p) && grid.is_free_at(*p))
+        .collect();
+    placed.sort();
+    placed.dedup();
+    let placed_on_border = placed
+        .iter()
+        .filter(|p| p.x == 0 || p.y == 0 || p.x == w as i64 - 1 || p.y == h as i64 - 1)
+        .count();
+    let border_free = facts.border_free.saturating_sub(placed_on_border);
+    let free_for_starts = facts.free.saturating_sub(placed.len());
+    if on_border as usize > border_free {
         let role = first_border_team.expect("some team starts on the border");
         out.push(
             Diagnostic::error(
                 "hgs::start",
-                format!("{on_border} agents start on the border, but the map's border has only {} free cells", facts.border_free),
+                format!("{on_border} agents start on the border, but the map's border has only {border_free} free cells"),
             )
             .or_located(locate(&s.origins, &team_subjects(role, TeamParam::Start)))
             .with_label("`start border` (the default)")
             .with_help("border starts take distinct free cells with x ∈ {0, W−1} or y ∈ {0, H−1} (MODEL M9.2): free some border cells, or write `start random` or `start (x, y)`"),
         );
-    } else if (on_border + anywhere) as usize > facts.free {
+    } else if (on_border + anywhere) as usize > free_for_starts {
         out.push(
             Diagnostic::error(
                 "hgs::start",
                 format!(
                     "{} agents need distinct start cells, but the map has only {} free cells",
                     on_border + anywhere,
-                    facts.free
+                    free_for_starts
                 ),
             )
             .or_located(locate(&s.origins, &[Subject::Map]))
@@ -421,6 +438,76 @@ fn check_starts(s: &Scenario, facts: &GridFacts, out: &mut Vec<Diagnostic>) {
             .with_label(format!("at most {room} tasks fit"))
             .with_help("tasks go on distinct free cells that are not start cells (MODEL M3.1): use fewer tasks or a larger map"),
         );
+    }
+    check_placed_tasks(s, &fixed, out);
+}
+
+/// `tasks { place … }`: each cell on the map, free, no agent's fixed start and not placed
+/// twice, and no more cells than tasks (MODEL M3.1 holds for placed tasks too).
+fn check_placed_tasks(s: &Scenario, fixed_starts: &[Point], out: &mut Vec<Diagnostic>) {
+    let grid = &s.grid;
+    let (w, h) = (grid.width(), grid.height());
+    let place = &s.tasks.place;
+    let subjects = |k: usize| vec![Subject::TaskCell(k), Subject::Param(ParamPath::TasksPlace)];
+    if place.len() as u64 > s.tasks.count as u64 {
+        out.push(
+            Diagnostic::error(
+                "hgs::tasks",
+                format!(
+                    "`place` gives {} cells but there are only {} tasks",
+                    place.len(),
+                    s.tasks.count
+                ),
+            )
+            .or_located(locate(&s.origins, &[Subject::Param(ParamPath::TasksPlace)]))
+            .with_label(format!("{} cells", place.len()))
+            .with_help(format!(
+                "placed cells are those of the first tasks: raise `count` to at least {}, or place fewer",
+                place.len()
+            )),
+        );
+    }
+    for (k, p) in place.iter().enumerate() {
+        let at = locate(&s.origins, &subjects(k));
+        let problem = if !grid.contains(*p) {
+            Some((
+                format!("the task cell {p} is outside the {w} × {h} map"),
+                "outside the map",
+                format!(
+                    "cells run from (0, 0) to ({}, {}) (MODEL M1.1)",
+                    w - 1,
+                    h - 1
+                ),
+            ))
+        } else if !grid.is_free_at(*p) {
+            Some((
+                format!("the task cell {p} is an obstacle"),
+                "on an obstacle",
+                "tasks lie on free cells (MODEL M3.1): move the task, or free the cell with `free A to B`".to_string(),
+            ))
+        } else if fixed_starts.contains(p) {
+            Some((
+                format!("the task cell {p} is an agent's start cell"),
+                "a start cell",
+                "tasks lie on cells that are no agent's start cell (MODEL M3.1): move the task or the start".to_string(),
+            ))
+        } else if place[..k].contains(p) {
+            Some((
+                format!("the task cell {p} is placed twice"),
+                "placed before",
+                "each task has a cell of its own (MODEL M3.1): remove the repeat".to_string(),
+            ))
+        } else {
+            None
+        };
+        if let Some((message, label, help)) = problem {
+            out.push(
+                Diagnostic::error("hgs::tasks", message)
+                    .or_located(at)
+                    .with_label(label)
+                    .with_help(help),
+            );
+        }
     }
 }
 

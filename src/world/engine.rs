@@ -83,6 +83,8 @@ pub struct Mission {
     checking: bool,
     /// The negotiation benchmark's protocol, when both teams negotiate (MODEL M8.4).
     negotiation: Option<Protocol>,
+    /// Cells of the tasks placed by the scenario (`tasks { place … }`), in task order.
+    placed: Vec<CellIndex>,
 }
 
 /// Runs run `run` of a scenario with the given strategies (one per agent, in agent order) and
@@ -159,6 +161,12 @@ impl Mission {
             area_series: Vec::new(),
             observed: Vec::new(),
             checking: false,
+            placed: scenario
+                .tasks
+                .place
+                .iter()
+                .map(|&p| grid.index(p).expect("validated task cell"))
+                .collect(),
             negotiation: match (
                 scenario.hunters.as_ref().map(|t| &t.strategy),
                 scenario.gatherers.as_ref().map(|t| &t.strategy),
@@ -376,7 +384,7 @@ impl Mission {
     fn start(&mut self, sink: &mut dyn Sink<Event>) {
         let grid = Arc::clone(&self.world.grid);
         let mut start_rng = rng::stream(self.seed, Stream::Starts);
-        let starts = place_agents(&grid, &self.world.teams, &mut start_rng);
+        let starts = place_agents(&grid, &self.world.teams, &self.placed, &mut start_rng);
         for (team_index, team) in self.world.teams.iter().enumerate() {
             for (k, a) in team.members().enumerate() {
                 self.world.agents.push(Agent {
@@ -408,11 +416,23 @@ impl Mission {
                 },
             );
         }
-        // M3.1: m tasks on distinct free cells that are no agent's start cell.
+        // M3.1: m tasks on distinct free cells that are no agent's start cell; the placed
+        // ones first, as written, then the rest drawn from the tasks stream.
+        for &cell in &self.placed {
+            let id = self.world.tasks.place(cell, 0);
+            sink.record(
+                0,
+                &Event::Task {
+                    task: id,
+                    cell: Xy::of(&grid, cell),
+                },
+            );
+        }
         let mut candidates: Vec<CellIndex> = (0..grid.len() as CellIndex)
-            .filter(|&c| grid.is_free(c) && !starts.contains(&c))
+            .filter(|&c| grid.is_free(c) && !starts.contains(&c) && !self.placed.contains(&c))
             .collect();
-        let m = (self.world.task_count as usize).min(candidates.len());
+        let drawn = (self.world.task_count as usize).saturating_sub(self.placed.len());
+        let m = drawn.min(candidates.len());
         for i in 0..m {
             let j = self.task_rng.random_range(i..candidates.len());
             candidates.swap(i, j);
@@ -1550,10 +1570,16 @@ fn step_cells(grid: &Grid, from: CellIndex, to: CellIndex, diagonal: bool) -> Ve
 
 /// MODEL M3.1, M9.2: fixed starts as given; `border` and `random` starts distinct across all
 /// teams and from fixed starts, drawn in agent order from the starts stream.
-fn place_agents(grid: &Grid, teams: &[Team], rng: &mut StreamRng) -> Vec<CellIndex> {
+/// Cells in `reserved` (placed tasks) are never drawn.
+fn place_agents(
+    grid: &Grid,
+    teams: &[Team],
+    reserved: &[CellIndex],
+    rng: &mut StreamRng,
+) -> Vec<CellIndex> {
     let total: u32 = teams.iter().map(|t| t.count).sum();
     let mut starts = vec![CellIndex::MAX; total as usize];
-    let mut used = BTreeSet::new();
+    let mut used: BTreeSet<CellIndex> = reserved.iter().copied().collect();
     for team in teams {
         if let Start::Cells(cells) = &team.spec.start {
             for (k, a) in team.members().enumerate() {

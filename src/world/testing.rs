@@ -49,6 +49,7 @@ pub fn scenario(
         tasks: TaskSpec {
             count: tasks,
             respawn: defaults::RESPAWN,
+            place: Vec::new(),
         },
         knowledge: KnowledgeSpec {
             decay: None,
