@@ -748,3 +748,168 @@ fn partitioning_hunters_keep_to_their_own_sides() {
     assert!(east.windows(2).all(|w| w[1] > w[0]), "east: {east:?}");
     insta::assert_snapshot!("partition", g.text);
 }
+
+// ----- the negotiation benchmark (MODEL M8.4, M8.6) --------------------------------------
+//
+// The three scenarios share incomes I_h = 10, I_g = 20, I_ex = 10 and the hunter's margins
+// α_h = 0, β_h = 1; each test recomputes the rule's numbers from the trace's own positions.
+
+const I_EX: f64 = 10.0;
+
+/// The hunter's p1 for a way `c_h` (α_h = 0, β_h = 1): the smallest p of 0, 0.01, … with
+/// `p I_ex − c_h > 0`.
+fn p1(c_h: f64) -> f64 {
+    (0..=100)
+        .map(|i| i as f64 / 100.0)
+        .find(|p| p * I_EX - c_h > 0.0)
+        .expect("priced")
+}
+
+impl Golden {
+    /// The distance the agent walked before event `i` (unit steps on a 4-connected row).
+    fn walked_before(&self, i: usize, agent: u32) -> f64 {
+        let mut at = None;
+        let mut walked = 0.0;
+        for (_, e) in &self.events[..i] {
+            match e {
+                Event::Place { agent: a, cell, .. } if *a == agent => at = Some(*cell),
+                Event::Arrive { agent: a, cell } if *a == agent => {
+                    walked += self.true_distance(at.expect("placed"), *cell);
+                    at = Some(*cell);
+                }
+                _ => {}
+            }
+        }
+        walked
+    }
+
+    /// Gatherer `g`'s tour before event `i`: from its cell over `stops`, nearest first.
+    fn tour_before(&self, i: usize, g: u32, stops: &[u32]) -> f64 {
+        let mut at = self.position_before(i, g);
+        let mut left: Vec<Xy> = stops.iter().map(|&t| self.task_cell(t)).collect();
+        let mut d = 0.0;
+        while !left.is_empty() {
+            let (k, step) = left
+                .iter()
+                .enumerate()
+                .map(|(k, &c)| (k, self.true_distance(at, c)))
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .unwrap();
+            d += step;
+            at = left.remove(k);
+        }
+        d
+    }
+}
+
+#[test]
+fn a_bargain_succeeds_on_the_second_offer_when_the_gatherers_tour_shrinks() {
+    let g = golden("negotiation-bargain");
+    let k_gatherer = 0.5 * 20.0; // α_g I_g
+    let post = g.first("the post of task 1", |e| {
+        matches!(e, Event::Post { task: 1, .. })
+    });
+    let Event::Post { prices, .. } = g.events[post].1 else {
+        unreachable!()
+    };
+    // c_h: the way since the hunter's previous post (of task 0).
+    let previous = g.first("the post of task 0", |e| {
+        matches!(e, Event::Post { task: 0, .. })
+    });
+    let c_h = g.walked_before(post, 0) - g.walked_before(previous, 0);
+    assert_eq!(c_h, 9.0);
+    assert_eq!(prices[0], p1(c_h));
+    assert_eq!(prices[2], 0.99);
+    let offers = g.find(|e| matches!(e, Event::Offer { task: 1, .. }));
+    assert_eq!(offers.len(), 2, "{}", g.text);
+    for (k, &i) in offers.iter().enumerate() {
+        let Event::Offer { share, .. } = g.events[i].1 else {
+            unreachable!()
+        };
+        assert!((share - (1.0 - prices[k]) * I_EX).abs() < 1e-12);
+        // Task 0 is still in the queue: the tour visits both, nearest first.
+        let d = g.tour_before(i, 1, &[0, 1]);
+        let accepts = share + k_gatherer - d > 0.0;
+        let answer = &g.events[i + 1].1;
+        assert_eq!(
+            matches!(answer, Event::Accept { task: 1, .. }),
+            accepts,
+            "offer {k}: share {share}, tour {d}: {answer:?}"
+        );
+        assert_eq!(accepts, k == 1, "refused first, accepted second");
+        if k == 1 {
+            assert_eq!(
+                g.tick(i) - g.tick(offers[0]),
+                1000,
+                "one offer per time unit"
+            );
+        }
+    }
+    let gathered: Vec<u32> = g
+        .events
+        .iter()
+        .filter_map(|(_, e)| match e {
+            Event::Gather { agent: 1, task } => Some(*task),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(gathered, [0, 1], "queued tasks are gathered nearest first");
+    insta::assert_snapshot!("negotiation-bargain", g.text);
+}
+
+#[test]
+fn an_auction_is_won_by_the_highest_bid() {
+    let g = golden("negotiation-auction");
+    let k_gatherer = 0.25 * 20.0;
+    let bids = g.find(|e| matches!(e, Event::Bid { .. }));
+    assert_eq!(bids.len(), 2, "{}", g.text);
+    let mut best = (u32::MAX, f64::NEG_INFINITY);
+    for &i in &bids {
+        let Event::Bid { gatherer, bid, .. } = g.events[i].1 else {
+            unreachable!()
+        };
+        let d = g.tour_before(i, gatherer, &[0]);
+        let smallest_i = (0..=100)
+            .find(|&i| i as f64 / 100.0 * I_EX + k_gatherer - d > 0.0)
+            .expect("a bid");
+        assert!((bid - (1.0 - smallest_i as f64 / 100.0) * I_EX).abs() < 1e-12);
+        if bid > best.1 {
+            best = (gatherer, bid);
+        }
+    }
+    let award = g.first("the award", |e| matches!(e, Event::Award { .. }));
+    let Event::Award { gatherer, bid, .. } = g.events[award].1 else {
+        unreachable!()
+    };
+    assert_eq!((gatherer, bid), best);
+    assert_eq!(gatherer, 2, "the farther gatherer bid first and lost");
+    g.first("the winner's gather", |e| {
+        matches!(e, Event::Gather { agent: 2, task: 0 })
+    });
+    insta::assert_snapshot!("negotiation-auction", g.text);
+}
+
+#[test]
+fn a_task_is_abandoned_after_the_waiting_limit_and_its_credit_lost() {
+    let g = golden("negotiation-abandon");
+    let wait = 3_000;
+    let post = g.first("the post", |e| matches!(e, Event::Post { task: 0, .. }));
+    let abandon = g.first("the abandon", |e| {
+        matches!(e, Event::Abandon { hunter: 0, task: 0 })
+    });
+    // Rounds one unit apart from one unit after the post; the first round that has waited
+    // longer than t_h abandons.
+    assert_eq!(g.tick(abandon) - g.tick(post), wait + 1000);
+    assert!(g.find(|e| matches!(e, Event::Ready { .. })).is_empty());
+    assert_eq!(g.find(|e| matches!(e, Event::Post { .. })).len(), 1);
+    assert!(g.find(|e| matches!(e, Event::Gather { .. })).is_empty());
+    // The hunter explored on after abandoning.
+    assert!(g
+        .find(|e| matches!(e, Event::Arrive { agent: 0, .. }))
+        .iter()
+        .any(|&i| i > abandon));
+    let outcome = runner::run_one(&g.scenario, 0, &mut hgsim::kernel::NullSink).unwrap();
+    assert_eq!(outcome.tasks_detected, 0, "the credit is lost");
+    assert_eq!(outcome.agents[0].tasks, 0);
+    insta::assert_snapshot!("negotiation-abandon", g.text);
+}
