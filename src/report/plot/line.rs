@@ -101,7 +101,7 @@ pub fn line_svg(chart: &LineChart) -> Result<String, PlotError> {
             .max()
             .unwrap_or(0);
         let legend_w = (widest + SWATCH + 16).clamp(120, 250);
-        let (plot, legend) = body.split_horizontally(bw as i32 - legend_w);
+        let (plot, legend_area) = body.split_horizontally(bw as i32 - legend_w);
 
         let (x, any_x) = draw::span(data.iter().flat_map(|(p, _)| p.iter().map(|q| q.0)));
         let (y, _) = draw::span(
@@ -149,29 +149,73 @@ pub fn line_svg(chart: &LineChart) -> Result<String, PlotError> {
             }
         }
 
-        // The legend: swatch (band, line, marker) and the wrapped name, top-aligned with the
-        // plot.
-        let (lx, ly) = legend.get_base_pixel();
-        let mut y = ly + 16;
-        let lh = draw::line_height(draw::LABEL_FONT);
-        for (i, name) in names.iter().enumerate() {
-            let col = colour::series(i);
-            let cy = y + lh / 2;
-            root.draw(&Rectangle::new(
-                [(lx + 4, cy - 6), (lx + 28, cy + 6)],
-                col.mix(0.18).filled(),
-            ))?;
-            root.draw(&PathElement::new(
-                vec![(lx + 4, cy), (lx + 28, cy)],
-                col.stroke_width(2),
-            ))?;
-            marker(root, i, (lx + 16, cy), col)?;
-            let lines = draw::wrap(name, legend_w - SWATCH - 8, draw::LABEL_FONT);
-            draw::text_lines(root, &lines, (lx + SWATCH, y), draw::LABEL_FONT, HPos::Left)?;
-            y += lines.len() as i32 * lh + 8;
-        }
+        legend(root, &legend_area, legend_w, &names)?;
         Ok(())
     })
+}
+
+/// Draws the legend top-aligned with the plot: per series a swatch (band, line, marker) and
+/// its name. Names are wrapped when everything fits; otherwise each takes one smaller line,
+/// cut with "…"; if even that overflows, the last line says how many series are not listed
+/// (the chart's data, and so the JSON summary, still has them all).
+fn legend(root: &Root<'_>, area: &Root<'_>, width: i32, names: &[String]) -> Result<(), DrawErr> {
+    let (lx, ly) = area.get_base_pixel();
+    let (_, ah) = area.dim_in_pixel();
+    let avail = ah as i32 - 24;
+    let text_w = width - SWATCH - 8;
+    let wrapped: Vec<Vec<String>> = names
+        .iter()
+        .map(|n| draw::wrap(n, text_w, draw::LABEL_FONT))
+        .collect();
+    let lh = draw::line_height(draw::LABEL_FONT);
+    let full: i32 = wrapped.iter().map(|l| l.len() as i32 * lh + 8).sum();
+    let (font, rows, shown): (f64, Vec<Vec<String>>, usize) = if full <= avail {
+        (draw::LABEL_FONT, wrapped, names.len())
+    } else {
+        let row = draw::line_height(draw::SMALL_FONT) + 8;
+        let fit = (avail / row).max(1) as usize;
+        let shown = if names.len() <= fit {
+            names.len()
+        } else {
+            fit - 1
+        };
+        let rows = names[..shown]
+            .iter()
+            .map(|n| {
+                let mut lines = draw::wrap(n, text_w, draw::SMALL_FONT);
+                if lines.len() > 1 {
+                    let mut first = lines[0].clone();
+                    first.pop();
+                    first.push('…');
+                    lines = vec![first];
+                }
+                lines
+            })
+            .collect();
+        (draw::SMALL_FONT, rows, shown)
+    };
+    let lh = draw::line_height(font);
+    let mut y = ly + 16;
+    for (i, lines) in rows.iter().enumerate() {
+        let col = colour::series(i);
+        let cy = y + lh / 2;
+        root.draw(&Rectangle::new(
+            [(lx + 4, cy - 6), (lx + 28, cy + 6)],
+            col.mix(0.18).filled(),
+        ))?;
+        root.draw(&PathElement::new(
+            vec![(lx + 4, cy), (lx + 28, cy)],
+            col.stroke_width(2),
+        ))?;
+        marker(root, i, (lx + 16, cy), col)?;
+        draw::text_lines(root, lines, (lx + SWATCH, y), font, HPos::Left)?;
+        y += lines.len() as i32 * lh + 8;
+    }
+    if shown < names.len() {
+        let more = format!("… and {} more series", names.len() - shown);
+        draw::text_lines(root, &[more], (lx + 4, y), font, HPos::Left)?;
+    }
+    Ok(())
 }
 
 /// Splits a series' drawable points (sorted by x) into runs that no skipped point separates.

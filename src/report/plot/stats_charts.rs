@@ -1,8 +1,8 @@
 //! Categorical charts: bars with interval whiskers and box plots, one category per slot.
 //!
-//! The category labels, wrapped to their slot, stand under the x axis and are the legend
-//! (each bar or box is its own category; a separate key would repeat them). A category
-//! without a value keeps its slot and says "no value".
+//! The category labels, wrapped to their slot (at most four lines), stand under the x axis and
+//! are the legend (each bar or box is its own category; a separate key would repeat them). A
+//! category without a value keeps its slot and says "no value".
 
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, VPos};
@@ -12,6 +12,9 @@ use super::{colour, BarChart, BoxChart, BoxStats, PlotError};
 
 /// Half the width of a bar or box, in slots.
 const HALF: f64 = 0.32;
+/// Most lines a category label takes under the axis; a longer label ends in "…" (the chart's
+/// data keep it whole).
+const MAX_LABEL_LINES: usize = 4;
 /// Half the width of a whisker cap, in slots.
 const CAP: f64 = 0.12;
 
@@ -33,7 +36,16 @@ fn categorical(
     let slot = ((aw as i32 - y_area as i32 - 24) / n as i32).max(8);
     let wrapped: Vec<Vec<String>> = labels
         .iter()
-        .map(|l| draw::wrap(&draw::clean(l), slot - 6, draw::LABEL_FONT))
+        .map(|l| {
+            let mut lines = draw::wrap(&draw::clean(l), slot - 6, draw::LABEL_FONT);
+            if lines.len() > MAX_LABEL_LINES {
+                lines.truncate(MAX_LABEL_LINES);
+                let last = &mut lines[MAX_LABEL_LINES - 1];
+                last.pop();
+                last.push('…');
+            }
+            lines
+        })
         .collect();
     let rows = wrapped.iter().map(Vec::len).max().unwrap_or(1) as i32;
     let lh = draw::line_height(draw::LABEL_FONT);
