@@ -813,3 +813,33 @@ fn a_136_by_136_heat_map_stays_small_and_fast() {
     // Generous: a debug build on a slow machine; release takes milliseconds.
     assert!(took.as_secs_f64() < 5.0, "{took:?}");
 }
+
+#[test]
+fn extreme_magnitudes_do_not_panic() {
+    for (a, b) in [
+        (-f64::MAX, f64::MAX),
+        (0.0, 5e-324),
+        (1e300, 1e300 * (1.0 + 1e-15)),
+        (-1e-320, 1e-320),
+    ] {
+        let line = line_chart(vec![Series {
+            name: "extreme".into(),
+            points: vec![Band::new(a, a, a, b), Band::new(b, b, a, b)],
+        }]);
+        parse(&line_svg(&line).unwrap());
+        parse(&bar_svg(&bar_chart(vec![bar("a", a, a, b), bar("b", b, a, b)])).unwrap());
+        let boxes = box_chart(vec![BoxStats::from_values("ab", &[a, b]).unwrap()]);
+        parse(&box_svg(&boxes).unwrap());
+        let map = heat(
+            vec![0.0, 1.0],
+            vec![0.0, 1.0],
+            vec![vec![Some(a), Some(b)], vec![Some(b), Some(a)]],
+        );
+        parse(&heat_svg(&map).unwrap());
+        // Extreme axes: edges that overflow are an error, not a panic.
+        let wide = heat(vec![a, b], vec![0.0], vec![vec![Some(1.0), Some(2.0)]]);
+        if let Ok(svg) = heat_svg(&wide) {
+            parse(&svg);
+        }
+    }
+}

@@ -200,7 +200,12 @@ pub fn nice_levels(min: f64, max: f64, n: usize) -> Vec<f64> {
         return Vec::new();
     }
     // Start one decade below the step that would give about n levels, then widen.
-    let mut e = (range / (n as f64 + 1.0)).log10().floor() as i32 - 1;
+    let decade = (range / (n as f64 + 1.0)).log10().floor();
+    if !decade.is_finite() {
+        // A subnormal range: no level would be distinct from the ends.
+        return Vec::new();
+    }
+    let mut e = decade.clamp(-400.0, 400.0) as i32 - 1;
     loop {
         for m in [1.0, 2.0, 2.5, 5.0] {
             let step = m * 10f64.powi(e);

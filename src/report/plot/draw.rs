@@ -286,15 +286,28 @@ pub(super) fn axes<'a, 's>(
         .x_desc(x_desc)
         .y_desc(y_desc)
         .x_label_formatter(&x_fmt)
-        .y_label_formatter(&y_fmt)
-        .y_labels(8);
-    if x_ticks {
+        .y_label_formatter(&y_fmt);
+    if tickable(y) {
+        mesh.y_labels(8);
+    } else {
+        mesh.y_labels(0).disable_y_mesh();
+    }
+    if x_ticks && tickable(x) {
         mesh.x_labels(8);
     } else {
         mesh.x_labels(0).disable_x_mesh();
     }
     mesh.draw()?;
     Ok(chart)
+}
+
+/// Whether plotters can place ticks on an axis over `range`. Its tick search never ends when
+/// the width overflows, is subnormal, or is below the values' float resolution; such an axis
+/// is drawn without ticks (the values are in the JSON summary all the same).
+pub(super) fn tickable((lo, hi): (f64, f64)) -> bool {
+    let width = hi - lo;
+    let magnitude = lo.abs().max(hi.abs());
+    width.is_finite() && (1e-280..=1e280).contains(&width) && width >= magnitude * 1e-12
 }
 
 /// Says "no data" in the middle of a chart's plotting area.
@@ -344,6 +357,15 @@ mod tests {
         assert_eq!(span([-5.0]), ((-5.5, -4.5), true));
         assert_eq!(span([f64::NAN, f64::INFINITY]), ((0.0, 1.0), false));
         assert_eq!(span([-f64::MAX, f64::MAX]), ((-f64::MAX, f64::MAX), true));
+    }
+
+    #[test]
+    fn axes_too_wide_or_too_narrow_for_ticks_are_recognised() {
+        assert!(tickable((0.0, 1.0)));
+        assert!(tickable((-1e9, 1e9)));
+        assert!(!tickable((-f64::MAX, f64::MAX)));
+        assert!(!tickable((0.0, 5e-324)));
+        assert!(!tickable((1e300, 1e300 * (1.0 + 1e-15))));
     }
 
     #[test]

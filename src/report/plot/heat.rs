@@ -244,7 +244,7 @@ pub fn heat_svg(map: &HeatMap) -> Result<String, PlotError> {
         bar.configure_mesh()
             .disable_mesh()
             .x_labels(0)
-            .y_labels(8)
+            .y_labels(if draw::tickable((zlo, zhi)) { 8 } else { 0 })
             .axis_style(BLACK)
             .label_style(("sans-serif", draw::LABEL_FONT))
             .axis_desc_style(("sans-serif", draw::DESC_FONT))
