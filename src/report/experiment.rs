@@ -1,0 +1,633 @@
+//! The results of an experiment (LANGUAGE L4.4): one CSV row per run, a JSON summary per
+//! point with the tests' results, and the plots — built from the plan and the finished runs
+//! alone, with no I/O, so an unsharded run and a merge of shards give the same bytes.
+//!
+//! Rows are ordered by unit (point, then run) whatever order they finished in. Every number
+//! and every piece of text a plot shows is also in the summary (`plots[].chart`).
+
+use std::collections::BTreeMap;
+
+use serde::Serialize;
+
+use crate::experiment::journal::Row;
+use crate::experiment::plan::{Kind, Plan, Unit};
+use crate::experiment::stats::{self, Summary, TTest};
+use crate::model::{Alternative, Measure, ParamPath, TestMargin, TestSpec};
+use crate::world::RunOutcome;
+
+use super::plot::{self, Band, Bar, BarChart, BoxChart, BoxStats, HeatMap, LineChart, Series};
+use super::Report;
+
+/// Columns of the measures in `runs.csv`, after the point's columns, `run` and `seed`.
+pub const MEASURE_COLUMNS: [&str; 9] = [
+    "eta_total",
+    "cost_total",
+    "tasks_gathered",
+    "tasks_detected",
+    "area_explored",
+    "gather_delay",
+    "idle_time",
+    "events",
+    "end_time",
+];
+
+/// One point's results.
+#[derive(Debug, Clone, Serialize)]
+pub struct PointSummary {
+    pub index: usize,
+    pub label: String,
+    /// The settings of the point, `[path, value]` in order.
+    pub settings: Vec<[String; 2]>,
+    /// Why the point was not run (it breaks a rule), if it was not.
+    pub skipped: Option<String>,
+    /// The point's report: every measure's summary, per team and agent, fairness tests.
+    /// Absent for a skipped point.
+    pub report: Option<Report>,
+}
+
+/// A test of the experiment block, with its result or why it could not be made.
+#[derive(Debug, Clone, Serialize)]
+pub struct TestSummary {
+    /// The test as written, e.g. `paired "eg" > "benchmark" by 15% on eta_total`.
+    pub test: String,
+    pub a: String,
+    pub b: String,
+    pub measure: String,
+    pub result: Option<TTest>,
+    pub verdict: String,
+}
+
+/// A plot: its file under the output directory and everything it shows.
+#[derive(Debug, Clone, Serialize)]
+pub struct PlotSummary {
+    pub file: String,
+    pub measure: String,
+    pub chart: Chart,
+}
+
+/// The data of a plot.
+#[derive(Debug, Clone, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Chart {
+    Line(LineChart),
+    Bar(BarChart),
+    Box(BoxChart),
+    Heat(HeatMap),
+}
+
+/// The summary of an experiment (`summary.json`).
+#[derive(Debug, Clone, Serialize)]
+pub struct ExperimentSummary {
+    pub scenario: String,
+    pub version: String,
+    /// `sweep` or `variants`.
+    pub kind: String,
+    pub seed: u64,
+    pub runs: u32,
+    pub alpha: f64,
+    /// The varied parameters and their values, for a sweep.
+    pub varies: Vec<VarySummary>,
+    pub points: Vec<PointSummary>,
+    pub tests: Vec<TestSummary>,
+    pub plots: Vec<PlotSummary>,
+}
+
+/// A `vary` line.
+#[derive(Debug, Clone, Serialize)]
+pub struct VarySummary {
+    pub path: String,
+    pub values: Vec<String>,
+}
+
+/// Everything an experiment writes, as text.
+#[derive(Debug, Clone)]
+pub struct Results {
+    pub summary: ExperimentSummary,
+    pub csv: String,
+    /// `(file under the output directory, SVG)`.
+    pub svgs: Vec<(String, String)>,
+}
+
+impl Results {
+    /// The results of `plan` from its finished runs; `rows` must hold every unit of the plan.
+    pub fn new(plan: &Plan, rows: &BTreeMap<Unit, Row>) -> Result<Results, String> {
+        let outcomes = outcomes_by_point(plan, rows)?;
+        let points: Vec<PointSummary> = plan
+            .points
+            .iter()
+            .map(|p| PointSummary {
+                index: p.index,
+                label: p.label.clone(),
+                settings: p
+                    .sets
+                    .iter()
+                    .map(|(path, v)| [path.to_string(), v.to_string()])
+                    .collect(),
+                skipped: p.scenario.as_ref().err().cloned(),
+                report: p.scenario.as_ref().ok().map(|s| {
+                    let mut r = Report::new(s, &outcomes[p.index]);
+                    // The runs are in runs.csv; the summary keeps the statistics.
+                    r.per_run.clear();
+                    r
+                }),
+            })
+            .collect();
+        let tests = plan
+            .experiment
+            .tests
+            .iter()
+            .map(|t| test_summary(plan, &outcomes, t))
+            .collect();
+        let mut plots = Vec::new();
+        let mut svgs = Vec::new();
+        for measure in plan.plotted() {
+            for (file, chart) in charts(plan, &outcomes, measure) {
+                let svg = match &chart {
+                    Chart::Line(c) => plot::line_svg(c),
+                    Chart::Bar(c) => plot::bar_svg(c),
+                    Chart::Box(c) => plot::box_svg(c),
+                    Chart::Heat(c) => plot::heat_svg(c),
+                }
+                .map_err(|e| format!("cannot draw {file}: {e}"))?;
+                svgs.push((file.clone(), svg));
+                plots.push(PlotSummary {
+                    file,
+                    measure: measure.name().to_string(),
+                    chart,
+                });
+            }
+        }
+        if plan.kind == Kind::Variants {
+            for p in &plan.points {
+                let Ok(scenario) = &p.scenario else { continue };
+                for (team, c) in agents_charts(plan, scenario, &p.label, &outcomes[p.index]) {
+                    let file = format!("plots/agents-{}-{team}.svg", slug(&p.label));
+                    let svg = plot::box_svg(&c).map_err(|e| format!("cannot draw {file}: {e}"))?;
+                    svgs.push((file.clone(), svg));
+                    plots.push(PlotSummary {
+                        file,
+                        measure: "eta".to_string(),
+                        chart: Chart::Box(c),
+                    });
+                }
+            }
+        }
+        let summary = ExperimentSummary {
+            scenario: plan.base.name.clone(),
+            version: env!("CARGO_PKG_VERSION").to_string(),
+            kind: match plan.kind {
+                Kind::Sweep => "sweep",
+                Kind::Variants => "variants",
+            }
+            .to_string(),
+            seed: plan.base.seed,
+            runs: plan.runs,
+            alpha: plan.experiment.alpha,
+            varies: plan
+                .experiment
+                .varies
+                .iter()
+                .map(|v| VarySummary {
+                    path: v.path.to_string(),
+                    values: v.values.iter().map(|x| x.to_string()).collect(),
+                })
+                .collect(),
+            points,
+            tests,
+            plots,
+        };
+        Ok(Results {
+            csv: runs_csv(plan, &outcomes),
+            summary,
+            svgs,
+        })
+    }
+
+    /// `summary.json`, pretty-printed.
+    pub fn summary_json(&self) -> String {
+        let mut s = serde_json::to_string_pretty(&self.summary).expect("summaries serialise");
+        s.push('\n');
+        s
+    }
+
+    /// The lines printed at the end of an experiment: each test's verdict, and the points
+    /// that were skipped.
+    pub fn verdicts(&self) -> Vec<String> {
+        let mut v: Vec<String> = self
+            .summary
+            .tests
+            .iter()
+            .map(|t| format!("{}: {}", t.test, t.verdict))
+            .collect();
+        for p in &self.summary.points {
+            if let Some(reason) = &p.skipped {
+                v.push(format!("skipped {}: {reason}", p.label));
+            }
+        }
+        v
+    }
+}
+
+/// Each point's outcomes in run order (empty for skipped points).
+fn outcomes_by_point(
+    plan: &Plan,
+    rows: &BTreeMap<Unit, Row>,
+) -> Result<Vec<Vec<RunOutcome>>, String> {
+    let mut out: Vec<Vec<RunOutcome>> = vec![Vec::new(); plan.points.len()];
+    for unit in plan.units() {
+        let row = rows.get(&unit).ok_or_else(|| {
+            format!(
+                "run {} of point {} ({}) is missing",
+                unit.run, unit.point, plan.points[unit.point].label
+            )
+        })?;
+        out[unit.point].push(row.outcome.clone());
+    }
+    Ok(out)
+}
+
+/// The value of a measure in one run.
+pub fn measure_of(o: &RunOutcome, m: Measure) -> Option<f64> {
+    o.measure(m)
+}
+
+fn runs_csv(plan: &Plan, outcomes: &[Vec<RunOutcome>]) -> String {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut header = vec!["point".to_string()];
+    match plan.kind {
+        Kind::Variants => header.push("variant".into()),
+        Kind::Sweep => header.extend(plan.experiment.varies.iter().map(|v| v.path.to_string())),
+    }
+    header.push("run".into());
+    header.push("seed".into());
+    header.extend(MEASURE_COLUMNS.iter().map(|s| s.to_string()));
+    w.write_record(&header).expect("in memory");
+    let opt = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
+    for p in &plan.points {
+        for o in &outcomes[p.index] {
+            let mut row = vec![p.index.to_string()];
+            match plan.kind {
+                Kind::Variants => row.push(p.label.clone()),
+                Kind::Sweep => row.extend(p.sets.iter().map(|(_, v)| v.to_string())),
+            }
+            row.push(o.run.to_string());
+            row.push(o.seed.to_string());
+            row.push(opt(o.eta_total));
+            row.push(o.cost_total.to_string());
+            row.push(o.tasks_gathered.to_string());
+            row.push(o.tasks_detected.to_string());
+            row.push(o.area_explored.to_string());
+            row.push(opt(o.gather_delay));
+            row.push(o.idle_time.to_string());
+            row.push(o.events.to_string());
+            row.push(o.end_time.to_string());
+            w.write_record(&row).expect("in memory");
+        }
+    }
+    String::from_utf8(w.into_inner().expect("in memory")).expect("utf-8")
+}
+
+/// The test as the user reads it.
+fn describe_test(t: &TestSpec) -> String {
+    let op = match t.alternative {
+        Alternative::Greater => ">",
+        Alternative::Less => "<",
+        Alternative::TwoSided => "!=",
+    };
+    let by = match t.margin {
+        TestMargin::Absolute(0.0) => String::new(),
+        TestMargin::Absolute(d) => format!(" by {d}"),
+        TestMargin::FractionOfBaseline(f) => {
+            format!(" by {}%", crate::model::param::format_percent(f))
+        }
+    };
+    format!(
+        "paired \"{}\" {op} \"{}\"{by} on {}",
+        t.a,
+        t.b,
+        t.measure.name()
+    )
+}
+
+fn test_summary(plan: &Plan, outcomes: &[Vec<RunOutcome>], t: &TestSpec) -> TestSummary {
+    let find = |name: &str| plan.points.iter().find(|p| p.label == name);
+    let values = |name: &str| -> Result<Vec<Option<f64>>, String> {
+        let p = find(name).ok_or_else(|| format!("no variant \"{name}\""))?;
+        if let Err(reason) = &p.scenario {
+            return Err(format!("variant \"{name}\" was skipped: {reason}"));
+        }
+        Ok(outcomes[p.index]
+            .iter()
+            .map(|o| measure_of(o, t.measure))
+            .collect())
+    };
+    let test = describe_test(t);
+    let result = values(&t.a).and_then(|a| {
+        let b = values(&t.b)?;
+        stats::paired_t_test(&a, &b, t.alternative, t.margin, plan.experiment.alpha)
+            .map_err(|e| format!("no test: {e}"))
+    });
+    match result {
+        Ok(r) => TestSummary {
+            verdict: r.verdict(t.measure.name(), &t.a, &t.b),
+            test,
+            a: t.a.clone(),
+            b: t.b.clone(),
+            measure: t.measure.name().to_string(),
+            result: Some(r),
+        },
+        Err(reason) => TestSummary {
+            verdict: reason,
+            test,
+            a: t.a.clone(),
+            b: t.b.clone(),
+            measure: t.measure.name().to_string(),
+            result: None,
+        },
+    }
+}
+
+/// A measure's axis label, with its unit.
+pub fn measure_label(m: Measure) -> &'static str {
+    match m {
+        Measure::EtaTotal => "η_t (tasks per unit of weighted distance)",
+        Measure::CostTotal => "C_t (weighted distance, cells)",
+        Measure::TasksGathered => "γ_t (tasks gathered)",
+        Measure::TasksDetected => "tasks detected",
+        Measure::AreaExplored => "area explored (fraction of free cells)",
+        Measure::GatherDelay => "detection to gathering (time units)",
+        Measure::IdleTime => "idle time per agent (time units)",
+        Measure::Events => "events per mission",
+    }
+}
+
+/// A parameter's axis label, with its symbol and unit where it has them.
+pub fn param_label(p: &ParamPath) -> String {
+    use crate::model::TeamParam as T;
+    let text = p.to_string();
+    let extra = match p {
+        ParamPath::Horizon => Some("τ, time units"),
+        ParamPath::KnowledgeDecay => Some("time units"),
+        ParamPath::Team(_, T::Coordination) => Some("μ"),
+        ParamPath::Team(_, T::Weight) => Some("ρ"),
+        ParamPath::Team(_, T::MarginsCertain) => Some("R_c, cells"),
+        ParamPath::Team(_, T::MarginsUncertain) => Some("R_u, cells"),
+        ParamPath::Team(_, T::Speed) => Some("cells per time unit"),
+        ParamPath::Team(_, T::Sensor) => Some("radius, cells"),
+        ParamPath::Team(_, T::Count) => Some("agents"),
+        ParamPath::TasksCount => Some("tasks"),
+        _ => None,
+    };
+    match extra {
+        Some(e) => format!("{text} ({e})"),
+        None => text,
+    }
+}
+
+/// The numeric value of a sweep value, if it has one.
+fn numeric(v: &crate::model::Value) -> Option<f64> {
+    match v {
+        crate::model::Value::Number(x) | crate::model::Value::Percent(x) => Some(*x),
+        _ => None,
+    }
+}
+
+fn summary_of(outcomes: &[RunOutcome], m: Measure) -> Summary {
+    Summary::of(
+        &outcomes
+            .iter()
+            .map(|o| measure_of(o, m))
+            .collect::<Vec<_>>(),
+    )
+    .expect("finite measures")
+}
+
+fn band(x: f64, s: &Summary) -> Option<Band> {
+    s.mean.map(|_| Band::from_summary(x, s))
+}
+
+/// The plots of one measure: a line chart with interval bands for one varied parameter (one
+/// line per value of the others when a second one is not numeric), a heat map with contours
+/// for two numeric ones, bars and boxes for variants.
+fn charts(plan: &Plan, outcomes: &[Vec<RunOutcome>], m: Measure) -> Vec<(String, Chart)> {
+    let name = m.name();
+    let y_label = measure_label(m).to_string();
+    let title_of = |what: &str| format!("{} — {what}", plan.base.name);
+    match plan.kind {
+        Kind::Variants => {
+            let run = |p: &&crate::experiment::plan::Point| p.scenario.is_ok();
+            let bars = plan
+                .points
+                .iter()
+                .filter(run)
+                .map(|p| Bar::from_summary(p.label.clone(), &summary_of(&outcomes[p.index], m)))
+                .collect();
+            let boxes = plan
+                .points
+                .iter()
+                .filter(run)
+                .filter_map(|p| {
+                    let values: Vec<f64> = outcomes[p.index]
+                        .iter()
+                        .filter_map(|o| measure_of(o, m))
+                        .collect();
+                    BoxStats::from_values(&p.label, &values)
+                })
+                .collect();
+            vec![
+                (
+                    format!("plots/{name}.svg"),
+                    Chart::Bar(BarChart {
+                        title: title_of(&format!("mean {name} with 95% interval per variant")),
+                        x_label: "variant".into(),
+                        y_label: y_label.clone(),
+                        bars,
+                    }),
+                ),
+                (
+                    format!("plots/{name}-box.svg"),
+                    Chart::Box(BoxChart {
+                        title: title_of(&format!("{name} over runs per variant")),
+                        x_label: "variant".into(),
+                        y_label,
+                        boxes,
+                    }),
+                ),
+            ]
+        }
+        Kind::Sweep => {
+            let varies = &plan.experiment.varies;
+            let all_numeric = |k: usize| varies[k].values.iter().all(|v| numeric(v).is_some());
+            if varies.len() == 2 && all_numeric(0) && all_numeric(1) {
+                let xs: Vec<f64> = varies[1].values.iter().filter_map(numeric).collect();
+                let ys: Vec<f64> = varies[0].values.iter().filter_map(numeric).collect();
+                let mut values = vec![vec![None; xs.len()]; ys.len()];
+                for p in &plan.points {
+                    if p.scenario.is_ok() {
+                        let (iy, ix) = (p.index / xs.len(), p.index % xs.len());
+                        values[iy][ix] = summary_of(&outcomes[p.index], m).mean;
+                    }
+                }
+                let chart = HeatMap::new(
+                    title_of(&format!("mean {name}")),
+                    param_label(&varies[1].path),
+                    param_label(&varies[0].path),
+                    y_label,
+                    xs,
+                    ys,
+                    values,
+                );
+                return vec![(format!("plots/{name}.svg"), Chart::Heat(chart))];
+            }
+            // The x axis is the last numeric `vary` line (else the last line, as categories);
+            // every combination of the other lines is one series.
+            let x_line = (0..varies.len())
+                .rev()
+                .find(|&k| all_numeric(k))
+                .unwrap_or(varies.len() - 1);
+            let numeric_x = all_numeric(x_line);
+            let mut series: BTreeMap<Vec<usize>, Series> = BTreeMap::new();
+            let mut order: Vec<Vec<usize>> = Vec::new();
+            for p in &plan.points {
+                let idx = point_indices(plan, p.index);
+                let key: Vec<usize> = idx
+                    .iter()
+                    .enumerate()
+                    .filter(|(k, _)| *k != x_line)
+                    .map(|(_, i)| *i)
+                    .collect();
+                let label = if varies.len() == 1 {
+                    name.to_string()
+                } else {
+                    varies
+                        .iter()
+                        .enumerate()
+                        .filter(|(k, _)| *k != x_line)
+                        .map(|(k, v)| format!("{} = {}", v.path, v.values[idx[k]]))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                };
+                let entry = series.entry(key.clone()).or_insert_with(|| {
+                    order.push(key.clone());
+                    Series {
+                        name: label,
+                        points: Vec::new(),
+                    }
+                });
+                if p.scenario.is_ok() {
+                    let xi = idx[x_line];
+                    let x = if numeric_x {
+                        numeric(&varies[x_line].values[xi]).expect("numeric")
+                    } else {
+                        xi as f64
+                    };
+                    if let Some(b) = band(x, &summary_of(&outcomes[p.index], m)) {
+                        entry.points.push(b);
+                    }
+                }
+            }
+            let series: Vec<Series> = order
+                .into_iter()
+                .map(|k| series.remove(&k).expect("a series"))
+                .collect();
+            if !numeric_x && series.len() == 1 {
+                let bars = series[0]
+                    .points
+                    .iter()
+                    .map(|b| Bar {
+                        label: varies[x_line].values[b.x as usize].to_string(),
+                        mean: b.mean,
+                        lo: b.lo,
+                        hi: b.hi,
+                    })
+                    .collect();
+                return vec![(
+                    format!("plots/{name}.svg"),
+                    Chart::Bar(BarChart {
+                        title: title_of(&format!("mean {name} with 95% interval")),
+                        x_label: param_label(&varies[x_line].path),
+                        y_label,
+                        bars,
+                    }),
+                )];
+            }
+            vec![(
+                format!("plots/{name}.svg"),
+                Chart::Line(LineChart {
+                    title: title_of(&format!("mean {name} with 95% interval")),
+                    x_label: param_label(&varies[x_line].path),
+                    y_label,
+                    series,
+                }),
+            )]
+        }
+    }
+}
+
+/// The value index of each `vary` line at point `k` (the last line varying fastest).
+fn point_indices(plan: &Plan, mut k: usize) -> Vec<usize> {
+    let varies = &plan.experiment.varies;
+    let mut idx = vec![0; varies.len()];
+    for (slot, v) in idx.iter_mut().zip(varies).rev() {
+        let n = v.values.len().max(1);
+        *slot = k % n;
+        k /= n;
+    }
+    idx
+}
+
+/// A file-name-safe form of a label: lower-case letters, digits and dashes.
+fn slug(label: &str) -> String {
+    let mut out = String::new();
+    for c in label.chars() {
+        if c.is_ascii_alphanumeric() {
+            out.push(c.to_ascii_lowercase());
+        } else if !out.ends_with('-') {
+            out.push('-');
+        }
+    }
+    let out = out.trim_matches('-').to_string();
+    if out.is_empty() {
+        "variant".into()
+    } else {
+        out
+    }
+}
+
+/// Each agent's η over the runs of one variant, one chart per team: the fairness picture
+/// (the paper's Figure 5).
+fn agents_charts(
+    plan: &Plan,
+    scenario: &crate::model::Scenario,
+    label: &str,
+    outcomes: &[RunOutcome],
+) -> Vec<(&'static str, BoxChart)> {
+    let mut charts = Vec::new();
+    let mut first = 0usize;
+    for team in scenario.teams() {
+        let boxes = (0..team.count as usize)
+            .filter_map(|k| {
+                let values: Vec<f64> = outcomes
+                    .iter()
+                    .filter_map(|o| o.agents[first + k].eta)
+                    .collect();
+                BoxStats::from_values(format!("{} {k}", team.role.name()), &values)
+            })
+            .collect();
+        first += team.count as usize;
+        charts.push((
+            team.role.name(),
+            BoxChart {
+                title: format!(
+                    "{} — η of each of the {} over the runs (variant \"{label}\")",
+                    plan.base.name,
+                    team.role.name()
+                ),
+                x_label: "agent".into(),
+                y_label: "η (tasks per unit of distance)".into(),
+                boxes,
+            },
+        ));
+    }
+    charts
+}
