@@ -84,6 +84,36 @@ enum Command {
         #[arg(long)]
         fingerprint: bool,
     },
+    /// Run a scenario's experiment block: sweeps or variants, statistics and plots (L4.4).
+    Experiment {
+        /// A scenario file (`.hgs`) with an `experiment { … }` block.
+        file: PathBuf,
+        /// Output directory (default: `<file stem>-results`).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Override the runs per point or variant.
+        #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+        runs: Option<u32>,
+        #[command(flatten)]
+        scenario: ScenarioFlags,
+        /// Worker threads (0: one per core).
+        #[arg(long, default_value_t = 0)]
+        jobs: usize,
+        /// Run only shard I of N (from 1), e.g. `--shard 2/4`; `hgsim merge` joins them.
+        #[arg(long, value_name = "I/N")]
+        shard: Option<String>,
+        /// Continue in an existing output directory, skipping the runs already done.
+        #[arg(long)]
+        resume: bool,
+        /// No progress bar.
+        #[arg(long, short)]
+        quiet: bool,
+    },
+    /// Merge the shards of an experiment's output directory into its results (L4.6).
+    Merge {
+        /// The experiment's output directory.
+        dir: PathBuf,
+    },
     /// Print facts about a map: size, free cells, connected regions, a distance.
     Map {
         /// A MovingAI `.map` file or a `.hgs` scenario.
@@ -184,6 +214,37 @@ fn main() -> ExitCode {
                 )
             }
         }
+        Command::Experiment {
+            file,
+            out,
+            runs,
+            scenario,
+            jobs,
+            shard,
+            resume,
+            quiet,
+        } => {
+            let shard = match shard.as_deref().map(str::parse).transpose() {
+                Ok(s) => s.unwrap_or(hgsim::experiment::shard::Shard::WHOLE),
+                Err(e) => {
+                    let _ = writeln!(io.stderr, "error: --shard {e}");
+                    return ExitCode::from(1);
+                }
+            };
+            app::experiment::execute(
+                &app::experiment::ExperimentOptions {
+                    file,
+                    overrides: overrides(scenario, runs),
+                    out,
+                    jobs,
+                    shard,
+                    resume,
+                    progress: !quiet && std::io::stderr().is_terminal(),
+                },
+                &mut io,
+            )
+        }
+        Command::Merge { dir } => app::merge::execute(&app::merge::MergeOptions { dir }, &mut io),
         Command::Map {
             file,
             moves,

@@ -6,8 +6,10 @@
 use std::io::Write;
 
 pub mod check;
+pub mod experiment;
 pub mod load;
 pub mod map;
+pub mod merge;
 pub mod output;
 pub mod run;
 pub mod trace;

@@ -1,0 +1,484 @@
+//! `hgsim experiment` (LANGUAGE L4.4): runs an experiment block's points or variants, or one
+//! shard of them, into an output directory that survives interruption.
+//!
+//! The directory holds
+//! - `manifest.json`: what is being run (the scenario file, the command line's settings, a
+//!   fingerprint of both, the number of shards), so that a resume, another shard or a merge
+//!   can refuse results of a different experiment;
+//! - `shards/I-of-N.jsonl`: each shard's journal of finished runs (append-only, see
+//!   [`crate::experiment::journal`]);
+//! - once every run is in: `runs.csv`, `summary.json` and `plots/*.svg`, built from the
+//!   journals alone ([`crate::report::experiment::Results`]) and written whole together.
+//!   An unsharded run writes them itself; a sharded one leaves that to `hgsim merge`.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::time::Duration;
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::experiment::journal::{self, Journal, Row};
+use crate::experiment::plan::{Plan, Unit};
+use crate::experiment::runner;
+use crate::experiment::shard::Shard;
+use crate::kernel::NullSink;
+use crate::report::experiment::Results;
+
+use super::load::{self, Overrides};
+use super::output::Pending;
+use super::{Exit, Io};
+
+/// Validated options of `hgsim experiment`.
+#[derive(Debug, Clone)]
+pub struct ExperimentOptions {
+    pub file: PathBuf,
+    /// `--seed`, `--runs` (runs per point) and `--set`.
+    pub overrides: Overrides,
+    /// The output directory; `None` uses `<file stem>-results` beside the working directory.
+    pub out: Option<PathBuf>,
+    /// Worker threads; 0 uses every core.
+    pub jobs: usize,
+    pub shard: Shard,
+    /// Continue in an existing output directory, skipping the runs already there.
+    pub resume: bool,
+    /// Draw a progress bar on standard error (a terminal, and not `--quiet`).
+    pub progress: bool,
+}
+
+/// The format of `manifest.json`.
+pub const MANIFEST_FORMAT: u32 = 1;
+
+/// What an output directory holds the results of.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Manifest {
+    pub format: u32,
+    pub hgsim: String,
+    pub scenario: String,
+    /// The scenario file, absolute.
+    pub file: PathBuf,
+    /// The command line's `--seed`, `--runs` and `--set`, so a merge can rebuild the plan.
+    pub seed: Option<u64>,
+    pub runs: Option<u32>,
+    pub sets: Vec<String>,
+    /// A hash of the version, the file's bytes, the settings above and the map.
+    pub fingerprint: String,
+    pub points: usize,
+    pub runs_per_point: u32,
+    pub units: u64,
+    pub shards: u32,
+}
+
+impl Manifest {
+    pub fn overrides(&self) -> Overrides {
+        Overrides {
+            seed: self.seed,
+            runs: self.runs,
+            sets: self.sets.clone(),
+        }
+    }
+}
+
+/// The default output directory of a scenario file: `<stem>-results`.
+pub fn default_out(file: &Path) -> PathBuf {
+    let stem = file
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "experiment".into());
+    PathBuf::from(format!("{stem}-results"))
+}
+
+/// The journal of a shard inside an output directory.
+pub fn journal_path(dir: &Path, shard: Shard) -> PathBuf {
+    dir.join("shards").join(format!("{}.jsonl", shard.file_stem()))
+}
+
+/// A scenario file and its settings, loaded, planned and fingerprinted.
+pub struct Prepared {
+    pub plan: Plan,
+    pub manifest: Manifest,
+}
+
+/// Loads `file` with `overrides` and plans its experiment, for `shards` shards. Prints the
+/// diagnostics of an invalid file.
+pub fn prepare(
+    file: &Path,
+    overrides: &Overrides,
+    shards: u32,
+    io: &mut Io,
+) -> Result<Prepared, Exit> {
+    let scenario = load::scenario(file, overrides, io)?;
+    let plan = match Plan::new(&scenario, overrides.runs) {
+        Ok(p) => p,
+        Err(e) => {
+            let _ = writeln!(io.stderr, "error: {}: {e}", file.display());
+            return Err(Exit::Invalid);
+        }
+    };
+    let absolute = std::fs::canonicalize(file).unwrap_or_else(|_| file.to_path_buf());
+    let bytes = std::fs::read(file).map_err(|e| {
+        let _ = writeln!(io.stderr, "error: cannot read {}: {e}", file.display());
+        Exit::Failed
+    })?;
+    let grid: String = plan
+        .base
+        .grid
+        .cells()
+        .iter()
+        .map(|&free| if free { '.' } else { '@' })
+        .collect();
+    let mut lines = vec![
+        env!("CARGO_PKG_VERSION").to_string(),
+        String::from_utf8_lossy(&bytes).into_owned(),
+        format!("{:?} {:?}", overrides.seed, overrides.runs),
+        grid,
+    ];
+    lines.extend(overrides.sets.iter().cloned());
+    let fingerprint = crate::report::trace::fingerprint(lines.iter().map(String::as_str));
+    let manifest = Manifest {
+        format: MANIFEST_FORMAT,
+        hgsim: env!("CARGO_PKG_VERSION").to_string(),
+        scenario: plan.base.name.clone(),
+        file: absolute,
+        seed: overrides.seed,
+        runs: overrides.runs,
+        sets: overrides.sets.clone(),
+        fingerprint,
+        points: plan.points.len(),
+        runs_per_point: plan.runs,
+        units: plan.units().count() as u64,
+        shards,
+    };
+    Ok(Prepared { plan, manifest })
+}
+
+/// Reads `DIR/manifest.json`, if there is one.
+pub fn read_manifest(dir: &Path) -> Result<Option<Manifest>, String> {
+    let path = dir.join("manifest.json");
+    match std::fs::read(&path) {
+        Ok(bytes) => serde_json::from_slice(&bytes)
+            .map(Some)
+            .map_err(|e| format!("{} is not an hgsim manifest: {e}", path.display())),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
+        Err(e) => Err(format!("cannot read {}: {e}", path.display())),
+    }
+}
+
+fn manifest_text(m: &Manifest) -> String {
+    let mut s = serde_json::to_string_pretty(m).expect("manifests serialise");
+    s.push('\n');
+    s
+}
+
+/// Whether two manifests describe the same experiment and split.
+fn same_experiment(a: &Manifest, b: &Manifest) -> bool {
+    a.fingerprint == b.fingerprint && a.shards == b.shards && a.format == b.format
+}
+
+pub fn execute(options: &ExperimentOptions, io: &mut Io) -> Exit {
+    let prepared = match prepare(
+        &options.file,
+        &options.overrides,
+        options.shard.count,
+        io,
+    ) {
+        Ok(p) => p,
+        Err(exit) => return exit,
+    };
+    let dir = options
+        .out
+        .clone()
+        .unwrap_or_else(|| default_out(&options.file));
+    if let Err((exit, message)) = claim_dir(&dir, &prepared.manifest, options) {
+        let _ = writeln!(io.stderr, "error: {message}");
+        return exit;
+    }
+    let shard = options.shard;
+    let journal_file = journal_path(&dir, shard);
+    let (journal, contents) = match Journal::open(&journal_file) {
+        Ok(j) => j,
+        Err(e) => {
+            let _ = writeln!(io.stderr, "error: {e}");
+            return Exit::Failed;
+        }
+    };
+    let mine = shard.units(&prepared.plan);
+    if let Some(stray) = contents
+        .rows
+        .keys()
+        .find(|u| !prepared.plan.contains(**u) || mine.binary_search(u).is_err())
+    {
+        let _ = writeln!(
+            io.stderr,
+            "error: {} holds run {} of point {}, which is not part of shard {shard}: \
+             the journal belongs to another experiment; remove it or use another --out",
+            journal_file.display(),
+            stray.run,
+            stray.point
+        );
+        return Exit::Failed;
+    }
+    let todo: Vec<Unit> = mine
+        .iter()
+        .copied()
+        .filter(|u| !contents.rows.contains_key(u))
+        .collect();
+    if contents.torn {
+        let _ = writeln!(
+            io.stderr,
+            "note: {}: dropped a torn last line (an interrupted write); its run is redone",
+            journal_file.display()
+        );
+    }
+    if !contents.rows.is_empty() {
+        let _ = writeln!(
+            io.stderr,
+            "resuming shard {shard}: {} of {} runs already done",
+            contents.rows.len(),
+            mine.len()
+        );
+    }
+    if let Err(message) = run_units(&prepared.plan, &todo, journal, options) {
+        let _ = writeln!(io.stderr, "error: {message}");
+        return Exit::Failed;
+    }
+    if shard.count > 1 {
+        let _ = writeln!(
+            io.stdout,
+            "shard {shard} done: {} runs in {}; when every shard is done: hgsim merge {}",
+            mine.len(),
+            journal_file.display(),
+            dir.display()
+        );
+        return Exit::Ok;
+    }
+    let rows = match journal::read(&journal_file) {
+        Ok(c) => c.rows,
+        Err(e) => {
+            let _ = writeln!(io.stderr, "error: {e}");
+            return Exit::Failed;
+        }
+    };
+    finish(&dir, &prepared.plan, &rows, io)
+}
+
+/// Makes `dir` this experiment's output directory, or says why it cannot be.
+fn claim_dir(
+    dir: &Path,
+    manifest: &Manifest,
+    options: &ExperimentOptions,
+) -> Result<(), (Exit, String)> {
+    let failed = |e: std::io::Error, what: &Path| {
+        (
+            Exit::Failed,
+            format!("cannot create {}: {e}", what.display()),
+        )
+    };
+    if dir.exists() && !dir.is_dir() {
+        return Err((
+            Exit::Invalid,
+            format!(
+                "--out {} is a file, not a directory: choose another --out",
+                dir.display()
+            ),
+        ));
+    }
+    let existing = read_manifest(dir).map_err(|e| (Exit::Failed, e))?;
+    match &existing {
+        Some(m) if !same_experiment(m, manifest) => {
+            let what = if m.fingerprint == manifest.fingerprint && m.shards == 1 {
+                "the same experiment run unsharded".to_string()
+            } else if m.fingerprint == manifest.fingerprint {
+                format!("the same experiment split into {} shards", m.shards)
+            } else {
+                format!(
+                    "the results of another experiment (scenario \"{}\" from {})",
+                    m.scenario,
+                    m.file.display()
+                )
+            };
+            return Err((
+                Exit::Invalid,
+                format!(
+                    "{} holds {what}; nothing was changed: choose another --out, or remove it",
+                    dir.display()
+                ),
+            ));
+        }
+        Some(_) => {
+            let journal = journal_path(dir, options.shard);
+            if !options.resume && journal.exists() {
+                return Err((
+                    Exit::Invalid,
+                    format!(
+                        "{} already holds results of shard {} of this experiment; nothing was \
+                         overwritten: add --resume to continue it, or choose another --out",
+                        dir.display(),
+                        options.shard
+                    ),
+                ));
+            }
+        }
+        None => {
+            let non_empty = std::fs::read_dir(dir)
+                .map(|mut d| d.next().is_some())
+                .unwrap_or(false);
+            if non_empty {
+                return Err((
+                    Exit::Invalid,
+                    format!(
+                        "{} is not empty and holds no hgsim experiment; nothing was \
+                         overwritten: choose a new or empty --out",
+                        dir.display()
+                    ),
+                ));
+            }
+        }
+    }
+    let shards = dir.join("shards");
+    std::fs::create_dir_all(&shards).map_err(|e| failed(e, &shards))?;
+    if existing.is_none() {
+        super::output::write_whole(&dir.join("manifest.json"), manifest_text(manifest).as_bytes())
+            .map_err(|e| failed(e, &dir.join("manifest.json")))?;
+    }
+    Ok(())
+}
+
+/// Runs `todo` in parallel, appending each finished run to the journal at once.
+fn run_units(
+    plan: &Plan,
+    todo: &[Unit],
+    journal: Journal,
+    options: &ExperimentOptions,
+) -> Result<(), String> {
+    let bar = progress_bar(todo.len() as u64, options.progress);
+    let journal = Mutex::new(journal);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(options.jobs)
+        .build()
+        .map_err(|e| format!("cannot start {} worker threads: {e}", options.jobs))?;
+    let result = pool.install(|| {
+        todo.par_iter().try_for_each(|&unit| -> Result<(), String> {
+            let scenario = plan.points[unit.point]
+                .scenario
+                .as_ref()
+                .expect("units are of points that run");
+            let outcome = runner::run_one(scenario, unit.run, &mut NullSink)?;
+            let row = Row {
+                point: unit.point,
+                run: unit.run,
+                outcome,
+            };
+            journal
+                .lock()
+                .expect("no writer panics")
+                .append(&row)
+                .map_err(|e| e.to_string())?;
+            if let Some(b) = &bar {
+                b.inc(1);
+            }
+            Ok(())
+        })
+    });
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    result
+}
+
+fn progress_bar(len: u64, visible: bool) -> Option<indicatif::ProgressBar> {
+    if !visible || len == 0 {
+        return None;
+    }
+    let bar = indicatif::ProgressBar::with_draw_target(
+        Some(len),
+        indicatif::ProgressDrawTarget::stderr(),
+    );
+    let style = indicatif::ProgressStyle::with_template(
+        "{bar:40} {pos}/{len} runs · {elapsed} elapsed · about {eta} left",
+    )
+    .expect("a valid template");
+    bar.set_style(style);
+    bar.enable_steady_tick(Duration::from_millis(500));
+    Some(bar)
+}
+
+/// Writes the results of a complete experiment into `dir` (whole files, together), and
+/// prints the points, the tests' verdicts and what was written.
+pub fn finish(dir: &Path, plan: &Plan, rows: &BTreeMap<Unit, Row>, io: &mut Io) -> Exit {
+    let results = match Results::new(plan, rows) {
+        Ok(r) => r,
+        Err(e) => {
+            let _ = writeln!(io.stderr, "error: {e}");
+            return Exit::Failed;
+        }
+    };
+    let mut files: Vec<(PathBuf, Vec<u8>)> = vec![
+        (dir.join("runs.csv"), results.csv.clone().into_bytes()),
+        (
+            dir.join("summary.json"),
+            results.summary_json().into_bytes(),
+        ),
+    ];
+    for (name, svg) in &results.svgs {
+        files.push((dir.join(name), svg.clone().into_bytes()));
+    }
+    let mut pending = Vec::new();
+    for (path, bytes) in &files {
+        let reserved = path
+            .parent()
+            .map_or(Ok(()), std::fs::create_dir_all)
+            .and_then(|()| Pending::create(path))
+            .and_then(|mut p| p.write(bytes).map(|()| p));
+        match reserved {
+            Ok(p) => pending.push(p),
+            Err(e) => {
+                let _ = writeln!(io.stderr, "error: cannot write {}: {e}", path.display());
+                return Exit::Failed;
+            }
+        }
+    }
+    for p in pending {
+        let path = p.path().to_path_buf();
+        if let Err(e) = p.commit() {
+            let _ = writeln!(io.stderr, "error: cannot write {}: {e}", path.display());
+            return Exit::Failed;
+        }
+    }
+    print_points(&results, io);
+    for line in results.verdicts() {
+        let _ = writeln!(io.stdout, "{line}");
+    }
+    let _ = writeln!(
+        io.stdout,
+        "wrote {} (runs.csv, summary.json, {} plot{})",
+        dir.display(),
+        results.svgs.len(),
+        if results.svgs.len() == 1 { "" } else { "s" }
+    );
+    Exit::Ok
+}
+
+/// One line per point: its label and the mean η_t with its interval.
+fn print_points(results: &Results, io: &mut Io) {
+    let s = &results.summary;
+    let _ = writeln!(
+        io.stdout,
+        "experiment \"{}\": {} {}, {} runs each",
+        s.scenario,
+        s.points.len(),
+        if s.kind == "sweep" { "points" } else { "variants" },
+        s.runs
+    );
+    for p in &s.points {
+        let Some(r) = &p.report else { continue };
+        let eta = &r.eta_total;
+        let text = match (eta.mean, eta.ci95) {
+            (Some(m), Some((lo, hi))) => format!("η_t {m:.5} [{lo:.5}, {hi:.5}]"),
+            (Some(m), None) => format!("η_t {m:.5}"),
+            _ => "η_t —".to_string(),
+        };
+        let _ = writeln!(io.stdout, "  {}: {text}", p.label);
+    }
+}
