@@ -4,6 +4,7 @@
 //! statistic in it can be recomputed from the report. It renders as text for people, or as
 //! JSON, RON and CSV for programs.
 
+pub mod replay;
 pub mod trace;
 
 use std::fmt::Write as _;

@@ -125,6 +125,16 @@ impl Board {
         self.last_seen[c as usize]
     }
 
+    /// Every cell's known state, in cell-index order (for replays, which compare whole boards).
+    pub fn known_cells(&self) -> &[Known] {
+        &self.known
+    }
+
+    /// Every cell's last-seen time, in cell-index order (0 for cells never seen).
+    pub fn last_seen_cells(&self) -> &[Tick] {
+        &self.last_seen
+    }
+
     /// The current frontiers (MODEL M2.3), in no particular order.
     #[inline]
     pub fn frontiers(&self) -> &[CellIndex] {
