@@ -4,7 +4,9 @@
 //! statistic in it can be recomputed from the report. It renders as text for people, or as
 //! JSON, RON and CSV for programs.
 
+pub mod html;
 pub mod replay;
+pub mod svg;
 pub mod trace;
 
 use std::fmt::Write as _;

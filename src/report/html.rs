@@ -1,0 +1,632 @@
+//! `hgsim replay`'s page: one self-contained HTML file (the template `replay.html`, its
+//! script and styles inline, no network) with a [`Recording`] embedded as compact JSON.
+//!
+//! The JSON is columnar and delta-encoded, so that the paper's standard mission (100 × 100,
+//! horizon 1000, some 8 000 events) stays within a few megabytes: per step its time as a
+//! difference, and flat arrays of board cells, agent and task changes with a count per step.
+//! The page rebuilds states exactly as [`Recording::snapshot`] does (the format is described
+//! at [`data`]; the tests decode it in Rust too). Everything is written in a fixed order with
+//! fixed number formats: the same recording gives the same bytes.
+
+use std::fmt::Write as _;
+
+use crate::model::{Moves, Role, TICKS_PER_UNIT};
+use crate::world::board::{HoldStatus, Known};
+use crate::world::trace::{Event, JobRef, Margin, Xy};
+
+use super::replay::{Recording, TaskStatus};
+use super::svg::{colours, escape, short, team_colour, TRAIL_TICKS};
+
+const TEMPLATE: &str = include_str!("replay.html");
+
+/// The format name the page checks.
+pub const FORMAT: &str = "hgsim-replay/1";
+
+/// The page replaying `rec`.
+pub fn page(rec: &Recording) -> String {
+    let title = format!(
+        "hgsim replay — {} — run {} (seed {})",
+        rec.scenario, rec.run, rec.scenario_seed
+    );
+    let data = data(rec);
+    // The template has each marker exactly once (a test checks it).
+    TEMPLATE
+        .replacen("__HGSIM_TITLE__", &escape(&title), 1)
+        .replacen("__HGSIM_DATA__", &data, 1)
+}
+
+/// A JSON string, safe inside a `<script>` element: `<` never appears raw, so neither does
+/// `</script>`.
+fn string(s: &str) -> String {
+    serde_json::to_string(s)
+        .expect("strings serialize")
+        .replace('<', "\\u003c")
+}
+
+/// A number rounded to four significant digits for display (gains, candidate distances);
+/// `short` never writes an exponent, so this is a JSON number.
+fn rounded(x: f64) -> String {
+    if x.is_finite() {
+        short(x)
+    } else {
+        "null".into()
+    }
+}
+
+/// A job as one integer: a frontier cell `c` is `2c`, task `t` is `2t + 1`.
+fn job_code(rec: &Recording, job: JobRef) -> i64 {
+    match job {
+        JobRef::Frontier(xy) => 2 * xy.index(rec.width()) as i64,
+        JobRef::Task(t) => 2 * t as i64 + 1,
+    }
+}
+
+fn margin_code(m: Margin) -> i32 {
+    match m {
+        Margin::Cpm => 1,
+        Margin::Upm => 0,
+    }
+}
+
+fn join<T: std::fmt::Display>(out: &mut String, items: impl IntoIterator<Item = T>) {
+    out.push('[');
+    for (k, x) in items.into_iter().enumerate() {
+        if k > 0 {
+            out.push(',');
+        }
+        let _ = write!(out, "{x}");
+    }
+    out.push(']');
+}
+
+/// The recording as the page reads it. Fields (times in ticks, cells as indices `y·W + x`):
+/// - `width`, `height`, `moves`, `tpu` (ticks per time unit), `horizon`, `end`, `decay`
+///   (or null); `grid`: run lengths of free and obstacle cells in index order, free first.
+/// - `teams` (`name`, `strategy`, `weight`, `rc`, `ru`, `first`, `count`), `agents` (`id`,
+///   `team`, `index`, `label`), `taskCells` (each task's cell by id).
+/// - Per step `k`: `dt[k]`, its time minus the previous step's; `cn[k]` board cells in `cc`,
+///   each `3·δ + s` with `δ` the cell minus the step's previous cell (0 before the first) and
+///   `s` 0 = decayed to unknown, 1 = seen free, 2 = seen obstacle (seen: last seen now);
+///   `an[k]` agent changes in `ac`, 7 numbers each: agent, cell, distance, tasks, hunted, job
+///   (-1 none, `2c` frontier `c`, `2t + 1` task `t`), status (1 locked/CPM, 0 pending/UPM);
+///   `kn[k]` task changes in `kc`, 2 numbers each: task, status (0 undetected, 1 detected,
+///   2 gathered); `ev[k]`, the step's trace events in words.
+/// - `dc`: decisions, each `[step, agent, job (-1: idle), margin (1 CPM, 0 UPM, -1), distance,
+///   gain, took_from (-1), weighed, [job, margin, distance, gain, …]]` with the kept candidates.
+pub fn data(rec: &Recording) -> String {
+    let mut out = String::with_capacity(1 << 20);
+    let _ = write!(
+        out,
+        "{{\"format\":{},\"scenario\":{},\"run\":{},\"seed\":{},\"runSeed\":\"{}\",\"width\":{},\"height\":{},\"moves\":{},\"tpu\":{},\"horizon\":{},\"end\":{},\"decay\":{},\"trail\":{},\"fade\":{}",
+        string(FORMAT),
+        string(&rec.scenario),
+        rec.run,
+        rec.scenario_seed,
+        rec.seed,
+        rec.width(),
+        rec.height(),
+        match rec.moves {
+            Moves::Four => 4,
+            Moves::Eight => 8,
+        },
+        TICKS_PER_UNIT,
+        rec.horizon,
+        rec.end,
+        rec.decay.map_or("null".to_string(), |d| d.to_string()),
+        TRAIL_TICKS,
+        colours::FADE
+    );
+    let _ = write!(
+        out,
+        ",\"colours\":{{\"unknown\":\"{}\",\"hidden\":\"{}\",\"free\":\"{}\",\"obstacle\":\"{}\",\"frontier\":\"{}\",\"task\":\"{}\",\"gathered\":\"{}\",\"ink\":\"{}\"}}",
+        colours::UNKNOWN,
+        colours::HIDDEN_OBSTACLE,
+        colours::FREE,
+        colours::OBSTACLE,
+        colours::FRONTIER,
+        colours::TASK,
+        colours::GATHERED,
+        colours::INK
+    );
+    out.push_str(",\"teams\":[");
+    for (k, t) in rec.teams.iter().enumerate() {
+        if k > 0 {
+            out.push(',');
+        }
+        let _ = write!(
+            out,
+            "{{\"name\":{},\"role\":{},\"strategy\":{},\"colour\":\"{}\",\"weight\":{},\"rc\":{},\"ru\":{},\"first\":{},\"count\":{}}}",
+            string(t.role.name()),
+            string(match t.role {
+                Role::Hunters => "hunter",
+                Role::Gatherers => "gatherer",
+                Role::Generalists => "generalist",
+            }),
+            string(&t.strategy),
+            team_colour(t.role),
+            t.weight,
+            t.certain,
+            t.uncertain,
+            t.first,
+            t.count
+        );
+    }
+    out.push_str("],\"agents\":[");
+    for (k, a) in rec.agents.iter().enumerate() {
+        if k > 0 {
+            out.push(',');
+        }
+        let _ = write!(
+            out,
+            "{{\"id\":{},\"team\":{},\"index\":{},\"label\":{}}}",
+            a.id,
+            a.team,
+            a.index,
+            string(&a.label())
+        );
+    }
+    out.push(']');
+    // The true map as run lengths, free cells first.
+    let mut runs = Vec::new();
+    let mut free = true;
+    let mut n = 0u32;
+    for &cell_free in rec.grid.cells() {
+        if cell_free == free {
+            n += 1;
+        } else {
+            runs.push(n);
+            free = cell_free;
+            n = 1;
+        }
+    }
+    runs.push(n);
+    out.push_str(",\"grid\":");
+    join(&mut out, runs);
+    out.push_str(",\"taskCells\":");
+    join(&mut out, rec.task_cells.iter());
+    out.push_str(",\"dt\":");
+    let mut prev = 0;
+    join(
+        &mut out,
+        rec.steps.iter().map(|s| {
+            let d = s.at - prev;
+            prev = s.at;
+            d
+        }),
+    );
+    out.push_str(",\"cn\":");
+    join(&mut out, rec.steps.iter().map(|s| s.cells.len()));
+    out.push_str(",\"cc\":");
+    join(
+        &mut out,
+        rec.steps.iter().flat_map(|s| {
+            let mut prev = 0;
+            s.cells.iter().map(move |&(c, k)| {
+                let code = 3 * (c - prev) as u64
+                    + match k {
+                        Known::Unknown => 0,
+                        Known::Free => 1,
+                        Known::Obstacle => 2,
+                    };
+                prev = c;
+                code
+            })
+        }),
+    );
+    out.push_str(",\"an\":");
+    join(&mut out, rec.steps.iter().map(|s| s.agents.len()));
+    out.push_str(",\"ac\":[");
+    let mut first = true;
+    for s in &rec.steps {
+        for (a, st) in &s.agents {
+            if !first {
+                out.push(',');
+            }
+            first = false;
+            let (job, status) = match st.job {
+                None => (-1i64, 0),
+                Some(j) => (
+                    match j.target {
+                        crate::world::agents::JobTarget::Frontier(c) => 2 * c as i64,
+                        crate::world::agents::JobTarget::Task(t) => 2 * t as i64 + 1,
+                    },
+                    match j.status {
+                        HoldStatus::Locked => 1,
+                        HoldStatus::Pending => 0,
+                    },
+                ),
+            };
+            // Distances exactly (Rust's shortest round-trip form), so that the page's end
+            // equals the run's report.
+            let _ = write!(
+                out,
+                "{a},{},{},{},{},{job},{status}",
+                st.pos, st.distance, st.tasks, st.hunted
+            );
+        }
+    }
+    out.push(']');
+    out.push_str(",\"kn\":");
+    join(&mut out, rec.steps.iter().map(|s| s.tasks.len()));
+    out.push_str(",\"kc\":");
+    join(
+        &mut out,
+        rec.steps.iter().flat_map(|s| {
+            s.tasks.iter().flat_map(|&(t, status)| {
+                [
+                    t,
+                    match status {
+                        TaskStatus::Undetected => 0,
+                        TaskStatus::Detected => 1,
+                        TaskStatus::Gathered => 2,
+                    },
+                ]
+            })
+        }),
+    );
+    out.push_str(",\"ev\":[");
+    for (k, s) in rec.steps.iter().enumerate() {
+        if k > 0 {
+            out.push(',');
+        }
+        let words: Vec<String> = s.events.iter().map(|e| describe(rec, e)).collect();
+        out.push_str(&string(&words.join("; ")));
+    }
+    out.push_str("],\"dc\":[");
+    let mut first = true;
+    for (k, s) in rec.steps.iter().enumerate() {
+        for d in &s.decisions {
+            if !first {
+                out.push(',');
+            }
+            first = false;
+            let _ = write!(
+                out,
+                "[{k},{},{},{},{},{},{},{},[",
+                d.agent,
+                d.job.map_or(-1, |j| job_code(rec, j)),
+                d.margin.map_or(-1, margin_code),
+                rounded(d.distance),
+                rounded(d.gain),
+                d.took_from.map_or(-1, i64::from),
+                d.weighed
+            );
+            for (i, c) in d.best.iter().enumerate() {
+                if i > 0 {
+                    out.push(',');
+                }
+                let _ = write!(
+                    out,
+                    "{},{},{},{}",
+                    job_code(rec, c.job),
+                    margin_code(c.margin),
+                    rounded(c.distance),
+                    rounded(c.gain)
+                );
+            }
+            out.push_str("]]");
+        }
+    }
+    out.push_str("]}");
+    out
+}
+
+fn cell(xy: Xy) -> String {
+    format!("({}, {})", xy.0, xy.1)
+}
+
+fn job(j: JobRef) -> String {
+    match j {
+        JobRef::Frontier(xy) => format!("frontier {}", cell(xy)),
+        JobRef::Task(t) => format!("task {t}"),
+    }
+}
+
+fn margin(m: Margin) -> &'static str {
+    match m {
+        Margin::Cpm => "CPM",
+        Margin::Upm => "UPM",
+    }
+}
+
+/// One trace event in words, with agents by their labels.
+pub fn describe(rec: &Recording, e: &Event) -> String {
+    let who = |a: u32| {
+        rec.agents
+            .get(a as usize)
+            .map_or_else(|| format!("agent {a}"), |i| i.label())
+    };
+    match e {
+        Event::Place { agent, cell: c, .. } => format!("{} placed at {}", who(*agent), cell(*c)),
+        Event::Task { task, cell: c } => format!("task {task} placed at {}", cell(*c)),
+        Event::Spawn { task, cell: c } => format!("task {task} spawns at {}", cell(*c)),
+        Event::Detect { hunter, tasks } => {
+            let list: Vec<String> = tasks.iter().map(|t| t.to_string()).collect();
+            let s = if tasks.len() == 1 { "" } else { "s" };
+            format!("{} detects task{s} {}", who(*hunter), list.join(", "))
+        }
+        Event::Decide {
+            agent,
+            job: j,
+            margin: m,
+            took_from,
+            ..
+        } => {
+            let from = took_from.map_or(String::new(), |f| format!(", taking it from {}", who(f)));
+            format!("{} takes {} ({}){from}", who(*agent), job(*j), margin(*m))
+        }
+        Event::Flight {
+            agent,
+            dx,
+            dy,
+            steps,
+        } => format!("{} flies {steps} steps towards ({dx}, {dy})", who(*agent)),
+        Event::Idle { agent } => format!("{} is idle", who(*agent)),
+        Event::Wake { agent } => format!("{} wakes", who(*agent)),
+        Event::Arrive { agent, cell: c } => format!("{} arrives at {}", who(*agent), cell(*c)),
+        Event::Lock { agent, job: j } => format!("{} locks {}", who(*agent), job(*j)),
+        Event::Lost { agent, job: j } => format!("{} lost {}", who(*agent), job(*j)),
+        Event::Done { agent, job: j } => format!("{} is done with {}", who(*agent), job(*j)),
+        Event::Release { agent, job: j } => format!("{} releases {}", who(*agent), job(*j)),
+        Event::Gather { agent, task } => format!("{} gathers task {task}", who(*agent)),
+        Event::Bump { agent, cell: c } => format!("{} bumps into {}", who(*agent), cell(*c)),
+        Event::Decay { cell: c } => format!("{} decays", cell(*c)),
+        Event::Stop { agent } => format!("{} stops to trade", who(*agent)),
+        Event::Post { hunter, task, .. } => format!("{} posts task {task}", who(*hunter)),
+        Event::Ready { gatherer, task } => format!("{} is ready for task {task}", who(*gatherer)),
+        Event::Offer {
+            hunter,
+            gatherer,
+            task,
+            share,
+        } => format!(
+            "{} offers {} {} for task {task}",
+            who(*hunter),
+            who(*gatherer),
+            short(*share)
+        ),
+        Event::Accept { gatherer, task, .. } => {
+            format!("{} accepts task {task}", who(*gatherer))
+        }
+        Event::Refuse { gatherer, task } => format!("{} refuses task {task}", who(*gatherer)),
+        Event::Bid {
+            gatherer,
+            task,
+            bid,
+        } => {
+            format!("{} bids {} for task {task}", who(*gatherer), short(*bid))
+        }
+        Event::Award {
+            hunter,
+            gatherer,
+            task,
+            ..
+        } => format!("{} awards task {task} to {}", who(*hunter), who(*gatherer)),
+        Event::Abandon { hunter, task } => format!("{} abandons task {task}", who(*hunter)),
+    }
+}
+
+/// A short description of a page for the command's message: its size in kB or MB.
+pub fn size_words(bytes: usize) -> String {
+    if bytes >= 1 << 20 {
+        format!("{:.1} MB", bytes as f64 / (1 << 20) as f64)
+    } else {
+        format!("{} kB", bytes.div_ceil(1024))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::diagnostic::SourceFile;
+    use crate::model::Scenario;
+    use crate::report::replay::{AgentState, Snapshot};
+    use crate::world::agents::{Job, JobTarget};
+    use serde_json::Value;
+
+    fn scenario(text: &str) -> Scenario {
+        crate::lang::check_source(SourceFile::new("t.hgs", text), std::path::Path::new("."))
+            .scenario
+            .expect("valid")
+    }
+
+    const BUSY: &str = r#"scenario "busy </script><b>" {
+        seed 11 horizon 120 runs 1
+        map { size 20 x 14 moves 8 wall (7, 0) to (7, 9) }
+        tasks { count 4 respawn }
+        knowledge { decay 25 }
+        hunters { count 2 sensor 3 margins 4 .. 30 }
+        gatherers { count 2 margins 5 .. 30 }
+    }"#;
+
+    fn embedded(page: &str) -> Value {
+        let open = r#"<script type="application/json" id="replay-data">"#;
+        let start = page.find(open).expect("data element") + open.len();
+        let end = start + page[start..].find("</script>").expect("its end");
+        serde_json::from_str(&page[start..end]).expect("the data is JSON")
+    }
+
+    fn ints(v: &Value) -> Vec<i64> {
+        v.as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_i64().unwrap())
+            .collect()
+    }
+
+    /// Decodes the page's data the way its script does, and returns the state after each step.
+    fn decode(d: &Value, rec: &Recording) -> Vec<Snapshot> {
+        let (w, h) = (
+            d["width"].as_u64().unwrap() as u32,
+            d["height"].as_u64().unwrap() as u32,
+        );
+        let dt = ints(&d["dt"]);
+        let (cn, cc) = (ints(&d["cn"]), ints(&d["cc"]));
+        let (an, ac) = (&d["an"], d["ac"].as_array().unwrap());
+        let (kn, kc) = (ints(&d["kn"]), ints(&d["kc"]));
+        let mut snap = Snapshot {
+            step: 0,
+            at: 0,
+            width: w,
+            height: h,
+            known: vec![Known::Unknown; (w * h) as usize],
+            last_seen: vec![0; (w * h) as usize],
+            agents: Vec::new(),
+            tasks: Vec::new(),
+        };
+        let (mut ci, mut ai, mut ki) = (0, 0, 0);
+        let mut out = Vec::new();
+        let mut t = 0;
+        for k in 0..dt.len() {
+            t += dt[k] as u64;
+            snap.step = k;
+            snap.at = t;
+            let mut prev = 0;
+            for _ in 0..cn[k] {
+                let code = cc[ci];
+                ci += 1;
+                prev += code / 3;
+                let c = prev as usize;
+                snap.known[c] = [Known::Unknown, Known::Free, Known::Obstacle][(code % 3) as usize];
+                if code % 3 != 0 {
+                    snap.last_seen[c] = t;
+                }
+            }
+            for _ in 0..an[k].as_u64().unwrap() {
+                let f = |i: usize| &ac[ai + i];
+                let a = f(0).as_u64().unwrap() as usize;
+                let job = f(5).as_i64().unwrap();
+                let status = if f(6).as_i64().unwrap() == 1 {
+                    HoldStatus::Locked
+                } else {
+                    HoldStatus::Pending
+                };
+                let job = (job >= 0).then(|| {
+                    let (target, cell) = if job % 2 == 0 {
+                        (JobTarget::Frontier(job as u32 / 2), job as u32 / 2)
+                    } else {
+                        let t = (job as u32 - 1) / 2;
+                        (JobTarget::Task(t), rec.task_cells[t as usize])
+                    };
+                    Job {
+                        target,
+                        cell,
+                        status,
+                    }
+                });
+                let state = AgentState {
+                    pos: f(1).as_u64().unwrap() as u32,
+                    distance: f(2).as_f64().unwrap(),
+                    tasks: f(3).as_u64().unwrap() as u32,
+                    hunted: f(4).as_u64().unwrap() as u32,
+                    job,
+                };
+                if a < snap.agents.len() {
+                    snap.agents[a] = state;
+                } else {
+                    snap.agents.push(state);
+                }
+                ai += 7;
+            }
+            for _ in 0..kn[k] {
+                let (task, status) = (kc[ki] as usize, kc[ki + 1]);
+                let status = [
+                    TaskStatus::Undetected,
+                    TaskStatus::Detected,
+                    TaskStatus::Gathered,
+                ][status as usize];
+                if task < snap.tasks.len() {
+                    snap.tasks[task] = status;
+                } else {
+                    snap.tasks.push(status);
+                }
+                ki += 2;
+            }
+            out.push(snap.clone());
+        }
+        out
+    }
+
+    #[test]
+    fn the_pages_data_rebuilds_every_state_of_the_recording() {
+        let rec = Recording::record(&scenario(BUSY), 0).unwrap();
+        let page = page(&rec);
+        let d = embedded(&page);
+        assert_eq!(d["format"], FORMAT);
+        assert_eq!(d["end"].as_u64().unwrap(), rec.end);
+        // The true map, from its run lengths.
+        let mut cells = Vec::new();
+        let mut free = true;
+        for n in ints(&d["grid"]) {
+            cells.extend(std::iter::repeat_n(free, n as usize));
+            free = !free;
+        }
+        assert_eq!(cells, rec.grid.cells());
+        let states = decode(&d, &rec);
+        assert_eq!(states.len(), rec.steps.len());
+        for (k, s) in states.iter().enumerate() {
+            assert_eq!(*s, rec.snapshot(k), "step {k}");
+        }
+        // Decisions point at real steps and agents; their candidates come in fours.
+        for dc in d["dc"].as_array().unwrap() {
+            let dc = dc.as_array().unwrap();
+            assert!((dc[0].as_u64().unwrap() as usize) < rec.steps.len());
+            assert!((dc[1].as_u64().unwrap() as usize) < rec.agents.len());
+            assert_eq!(dc[8].as_array().unwrap().len() % 4, 0);
+        }
+        assert_eq!(d["ev"].as_array().unwrap().len(), rec.steps.len());
+    }
+
+    #[test]
+    fn the_page_is_self_contained_and_its_name_cannot_close_the_script() {
+        let rec = Recording::record(&scenario(BUSY), 0).unwrap();
+        let page = page(&rec);
+        assert_eq!(TEMPLATE.matches("__HGSIM_DATA__").count(), 1);
+        assert_eq!(TEMPLATE.matches("__HGSIM_TITLE__").count(), 1);
+        assert!(!page.contains("__HGSIM_"));
+        // Nothing is fetched: no URLs, no external scripts, styles, images or fonts.
+        for needle in [
+            "http:", "https:", "src=", "<link", "@import", "url(", "fetch(",
+        ] {
+            assert!(!page.contains(needle), "the page contains {needle}");
+        }
+        // Only the two script elements of the template end a script.
+        assert_eq!(page.matches("</script>").count(), 2);
+        assert!(page.contains("busy \\u003c/script>\\u003cb>"));
+        assert!(page.contains("<title>hgsim replay — busy &lt;/script&gt;&lt;b&gt;"));
+        assert_eq!(embedded(&page)["scenario"], "busy </script><b>");
+    }
+
+    #[test]
+    fn the_same_run_gives_the_same_bytes() {
+        let s = scenario(BUSY);
+        let a = page(&Recording::record(&s, 0).unwrap());
+        let b = page(&Recording::record(&s, 0).unwrap());
+        assert!(a == b);
+    }
+
+    #[test]
+    fn events_are_described_with_agent_labels() {
+        let rec = Recording::record(&scenario(BUSY), 0).unwrap();
+        let e = Event::Decide {
+            agent: 2,
+            job: JobRef::Task(3),
+            margin: Margin::Upm,
+            distance: 4.0,
+            gain: 0.5,
+            took_from: Some(3),
+            candidates: None,
+        };
+        assert_eq!(
+            describe(&rec, &e),
+            "G0 takes task 3 (UPM), taking it from G1"
+        );
+        let e = Event::Arrive {
+            agent: 1,
+            cell: Xy(3, 4),
+        };
+        assert_eq!(describe(&rec, &e), "H1 arrives at (3, 4)");
+        assert_eq!(size_words(1536), "2 kB");
+        assert_eq!(size_words(3 << 20), "3.0 MB");
+    }
+}
