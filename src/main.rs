@@ -84,6 +84,35 @@ enum Command {
         #[arg(long)]
         fingerprint: bool,
     },
+    /// Write a self-contained HTML page that replays one run (LANGUAGE L4.6).
+    Replay {
+        /// A scenario file (`.hgs`).
+        file: PathBuf,
+        /// Which run (from 0).
+        #[arg(long, default_value_t = 0)]
+        run: u32,
+        #[command(flatten)]
+        scenario: ScenarioFlags,
+        /// The HTML file to write (whole or not at all).
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Draw one run at one time as an SVG picture (LANGUAGE L4.6).
+    Render {
+        /// A scenario file (`.hgs`).
+        file: PathBuf,
+        /// Which run (from 0).
+        #[arg(long, default_value_t = 0)]
+        run: u32,
+        /// The time to show, in time units (default: the mission's end).
+        #[arg(long, allow_hyphen_values = true)]
+        at: Option<f64>,
+        #[command(flatten)]
+        scenario: ScenarioFlags,
+        /// The SVG file to write (whole or not at all).
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Print facts about a map: size, free cells, connected regions, a distance.
     Map {
         /// A MovingAI `.map` file or a `.hgs` scenario.
@@ -184,6 +213,36 @@ fn main() -> ExitCode {
                 )
             }
         }
+        Command::Replay {
+            file,
+            run,
+            scenario,
+            out,
+        } => app::replay::execute(
+            &app::replay::ReplayOptions {
+                file,
+                overrides: overrides(scenario, None),
+                run,
+                out,
+            },
+            &mut io,
+        ),
+        Command::Render {
+            file,
+            run,
+            at,
+            scenario,
+            out,
+        } => app::render::execute(
+            &app::render::RenderOptions {
+                file,
+                overrides: overrides(scenario, None),
+                run,
+                at,
+                out,
+            },
+            &mut io,
+        ),
         Command::Map {
             file,
             moves,

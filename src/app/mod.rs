@@ -9,6 +9,8 @@ pub mod check;
 pub mod load;
 pub mod map;
 pub mod output;
+pub mod render;
+pub mod replay;
 pub mod run;
 pub mod trace;
 

@@ -1,0 +1,136 @@
+//! `hgsim render` (LANGUAGE L4.6): an SVG picture of one run at one time.
+
+use std::path::PathBuf;
+
+use crate::kernel::Tick;
+use crate::model::time_to_ticks;
+use crate::report::replay::Recording;
+use crate::report::svg::{self, time_units};
+
+use super::load::{self, Overrides};
+use super::output::Pending;
+use super::{Exit, Io};
+
+/// Validated options of `hgsim render`.
+#[derive(Debug, Clone)]
+pub struct RenderOptions {
+    pub file: PathBuf,
+    pub overrides: Overrides,
+    pub run: u32,
+    /// The time shown, in time units; the mission's end when absent.
+    pub at: Option<f64>,
+    pub out: PathBuf,
+}
+
+/// Checks the scenario, the run number and the output path, then records the run: the steps
+/// `hgsim render` and `hgsim replay` share. Every failure has been reported when it returns
+/// `Err`; nothing has been written.
+pub(crate) fn record(
+    file: &std::path::Path,
+    overrides: &Overrides,
+    run: u32,
+    out: &std::path::Path,
+    what: &str,
+    check: impl FnOnce(&crate::model::Scenario, &mut Io) -> Result<(), Exit>,
+    io: &mut Io,
+) -> Result<(Recording, Pending), Exit> {
+    let scenario = load::scenario(file, overrides, io)?;
+    if run >= scenario.runs {
+        let _ = writeln!(
+            io.stderr,
+            "error: --run {run} is beyond the scenario's {} run(s) (runs are numbered from 0)",
+            scenario.runs
+        );
+        return Err(Exit::Invalid);
+    }
+    check(&scenario, io)?;
+    // Reserve the output before the work: an unwritable path fails at once, and the file
+    // appears whole or not at all (LANGUAGE L4.7).
+    let pending = match Pending::create(out) {
+        Ok(p) => p,
+        Err(e) => {
+            let _ = writeln!(
+                io.stderr,
+                "error: cannot write the {what} to {}: {e}",
+                out.display()
+            );
+            return Err(Exit::Failed);
+        }
+    };
+    match Recording::record(&scenario, run) {
+        Ok(rec) => Ok((rec, pending)),
+        Err(e) => {
+            let _ = writeln!(io.stderr, "error: {e}");
+            Err(Exit::Failed)
+        }
+    }
+}
+
+/// Writes and commits a reserved output.
+pub(crate) fn finish(mut pending: Pending, contents: &[u8], what: &str, io: &mut Io) -> Exit {
+    let path = pending.path().to_path_buf();
+    if let Err(e) = pending.write(contents).and_then(|()| pending.commit()) {
+        let _ = writeln!(
+            io.stderr,
+            "error: cannot write the {what} to {}: {e}",
+            path.display()
+        );
+        return Exit::Failed;
+    }
+    Exit::Ok
+}
+
+pub fn execute(options: &RenderOptions, io: &mut Io) -> Exit {
+    let mut at: Option<Tick> = None;
+    let check = |scenario: &crate::model::Scenario, io: &mut Io| {
+        if let Some(t) = options.at {
+            if !t.is_finite() || t < 0.0 {
+                let _ = writeln!(
+                    io.stderr,
+                    "error: --at {t} is not a time: give a number of time units from 0 to the horizon ({})",
+                    time_units(scenario.horizon_ticks())
+                );
+                return Err(Exit::Invalid);
+            }
+            let ticks = time_to_ticks(t);
+            if ticks > scenario.horizon_ticks() {
+                let _ = writeln!(
+                    io.stderr,
+                    "error: --at {t} is beyond the horizon of scenario \"{}\" ({} time units)",
+                    scenario.name,
+                    time_units(scenario.horizon_ticks())
+                );
+                return Err(Exit::Invalid);
+            }
+            at = Some(ticks);
+        }
+        Ok(())
+    };
+    let (rec, pending) = match record(
+        &options.file,
+        &options.overrides,
+        options.run,
+        &options.out,
+        "picture",
+        check,
+        io,
+    ) {
+        Ok(r) => r,
+        Err(exit) => return exit,
+    };
+    let t = at.unwrap_or(rec.end);
+    let snap = rec.snapshot_at(t);
+    let picture = svg::render(&rec, &snap);
+    let exit = finish(pending, picture.as_bytes(), "picture", io);
+    if exit == Exit::Ok {
+        let _ = writeln!(
+            io.stdout,
+            "wrote run {} of \"{}\" at t = {} to {}",
+            rec.run,
+            rec.scenario,
+            time_units(t),
+            options.out.display()
+        );
+    }
+    exit
+}
