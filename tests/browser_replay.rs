@@ -318,3 +318,80 @@ fn frames_of_the_papers_standard_mission_draw_well_within_16_ms() {
     );
     assert!(median < 16.0, "median frame {median} ms");
 }
+
+#[test]
+fn keys_buttons_and_the_slider_step_seek_and_play_and_an_agent_shows_its_decision() {
+    let Some(chrome) = chromium() else { return };
+    let (dir, page) = replay(SMALL, "0");
+    // A copy of the page with a script that uses its controls as a person would (DOM events)
+    // and notes what the page then shows.
+    let driver = r##"<script>
+(function () {
+  const s = document.getElementById("hgsim-state");
+  const notes = [];
+  const note = (what) => notes.push(what + "=" + s.getAttribute("data-step") + "@" + s.getAttribute("data-time"));
+  const key = (k, shift) => document.dispatchEvent(new KeyboardEvent("keydown", { key: k, shiftKey: !!shift, bubbles: true }));
+  note("start");
+  key("ArrowRight"); note("right");
+  key("ArrowRight"); note("right2");
+  key("ArrowLeft"); note("left");
+  key("End"); note("end");
+  key("ArrowLeft", true); note("shiftleft");
+  key("Home"); note("home");
+  document.getElementById("b-fwd").click(); note("fwd");
+  document.getElementById("b-end").click(); note("bend");
+  document.getElementById("b-back").click(); note("bback");
+  const slider = document.getElementById("slider");
+  slider.value = "60000"; slider.dispatchEvent(new Event("input")); note("slider");
+  key(" "); notes.push("playing=" + s.getAttribute("data-playing"));
+  key(" "); notes.push("paused=" + s.getAttribute("data-playing"));
+  document.querySelector("#agents tbody tr:nth-child(3)").click();
+  notes.push("decision=" + document.getElementById("decision").textContent.replace(/[=;]/g, " "));
+  s.setAttribute("data-script", notes.join(";"));
+})();
+</script></body>"##;
+    let html = std::fs::read_to_string(&page).unwrap();
+    let driven = dir.path().join("driven.html");
+    std::fs::write(&driven, html.replacen("</body>", driver, 1)).unwrap();
+    let b = browse(
+        &chrome,
+        &["--virtual-time-budget=2000", "--dump-dom"],
+        &file_url(&driven),
+    );
+    assert_no_console_messages(&b);
+    let s = state(&b.stdout);
+    assert_eq!(s.get("data-errors"), None);
+    let notes: std::collections::BTreeMap<&str, &str> = s["data-script"]
+        .split(';')
+        .map(|n| n.split_once('=').unwrap())
+        .collect();
+    let at = |what: &str| -> (u64, f64) {
+        let (step, time) = notes[what].split_once('@').unwrap();
+        (step.parse().unwrap(), time.parse().unwrap())
+    };
+    let report: Value = serde_json::from_slice(
+        &hgsim(&["run", SMALL, "--runs", "1", "--format", "json"]).stdout,
+    )
+    .unwrap();
+    let events = report["per_run"][0]["events"].as_u64().unwrap();
+    assert_eq!(at("start"), (0, 0.0));
+    assert_eq!(at("right").0, 1, "→ is one event forward");
+    assert_eq!(at("right2").0, 2);
+    assert_eq!(at("left"), at("right"), "← is one event back");
+    assert_eq!(at("end"), (events, 120.0), "End is the mission's end");
+    assert_eq!(at("shiftleft").1, 110.0, "shift ← is 10 time units back");
+    assert_eq!(at("home"), (0, 0.0));
+    assert_eq!(at("fwd").0, 1, "the forward button");
+    assert_eq!(at("bend").0, events, "the end button");
+    assert_eq!(at("bback").0, events - 1, "the back button");
+    let (step, time) = at("slider");
+    assert_eq!(time, 60.0, "the slider seeks");
+    assert!(step > 1 && step < events);
+    assert_eq!(notes["playing"], "1", "space plays");
+    assert_eq!(notes["paused"], "0", "space pauses");
+    let decision = notes["decision"];
+    assert!(
+        decision.contains("G0 took task") && decision.contains("expected gain"),
+        "the third agent, G0, explains its last decision: {decision}"
+    );
+}
