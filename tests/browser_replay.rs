@@ -369,10 +369,9 @@ fn keys_buttons_and_the_slider_step_seek_and_play_and_an_agent_shows_its_decisio
         let (step, time) = notes[what].split_once('@').unwrap();
         (step.parse().unwrap(), time.parse().unwrap())
     };
-    let report: Value = serde_json::from_slice(
-        &hgsim(&["run", SMALL, "--runs", "1", "--format", "json"]).stdout,
-    )
-    .unwrap();
+    let report: Value =
+        serde_json::from_slice(&hgsim(&["run", SMALL, "--runs", "1", "--format", "json"]).stdout)
+            .unwrap();
     let events = report["per_run"][0]["events"].as_u64().unwrap();
     assert_eq!(at("start"), (0, 0.0));
     assert_eq!(at("right").0, 1, "→ is one event forward");
