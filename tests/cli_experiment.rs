@@ -125,7 +125,11 @@ fn a_sweep_writes_rows_summaries_and_plots_that_agree_with_hgsim_run() {
     assert_eq!(point4.len(), 4);
     for (k, row) in point4.iter().enumerate() {
         let expected = &report["per_run"][k];
-        assert_eq!(row[4], expected["seed"].to_string(), "common random numbers");
+        assert_eq!(
+            row[4],
+            expected["seed"].to_string(),
+            "common random numbers"
+        );
         let eta: f64 = row[eta_col].parse().unwrap();
         assert_eq!(eta, expected["eta_total"].as_f64().unwrap());
     }
@@ -160,7 +164,9 @@ fn a_sweep_writes_rows_summaries_and_plots_that_agree_with_hgsim_run() {
     let cell = &plots[0]["chart"]["values"][1][1];
     assert_eq!(
         cell.as_f64().unwrap(),
-        s["points"][4]["report"]["eta_total"]["mean"].as_f64().unwrap()
+        s["points"][4]["report"]["eta_total"]["mean"]
+            .as_f64()
+            .unwrap()
     );
     for p in plots {
         let svg = std::fs::read_to_string(dir.join(p["file"].as_str().unwrap())).unwrap();
@@ -190,7 +196,10 @@ fn merged_shards_equal_the_unsharded_run_byte_for_byte() {
         let out = run_into(SWEEP, &sharded, &["--shard", &shard, "--jobs", "1"]);
         assert!(text(&out.stdout).contains("hgsim merge"));
     }
-    assert!(!sharded.join("runs.csv").exists(), "shards do not merge themselves");
+    assert!(
+        !sharded.join("runs.csv").exists(),
+        "shards do not merge themselves"
+    );
     let merged = hgsim()
         .args(["merge", sharded.to_str().unwrap()])
         .output()
@@ -205,10 +214,8 @@ fn merged_shards_equal_the_unsharded_run_byte_for_byte() {
     assert_eq!(text(&merged.stdout), {
         // The merge prints what the unsharded run printed.
         let again = tmp.path().join("again");
-        text(&run_into(SWEEP, &again, &[]).stdout).replace(
-            again.to_str().unwrap(),
-            sharded.to_str().unwrap(),
-        )
+        text(&run_into(SWEEP, &again, &[]).stdout)
+            .replace(again.to_str().unwrap(), sharded.to_str().unwrap())
     });
 }
 
@@ -317,10 +324,17 @@ fn a_run_killed_at_random_moments_resumes_to_the_uninterrupted_results() {
             vec!["--runs", "30"]
         };
         run_into(SWEEP, &dir, &resume);
-        assert_eq!(results(&whole), results(&dir), "killed at {fraction} of the run");
+        assert_eq!(
+            results(&whole),
+            results(&dir),
+            "killed at {fraction} of the run"
+        );
         assert_eq!(journal_units(&dir).len(), total, "none lost, none doubled");
     }
-    assert!(interrupted >= 2, "the kills should interrupt the runs ({interrupted} did)");
+    assert!(
+        interrupted >= 2,
+        "the kills should interrupt the runs ({interrupted} did)"
+    );
 }
 
 #[test]
@@ -368,7 +382,10 @@ fn variants_are_compared_by_paired_tests_with_verdicts() {
     assert!(files.contains(&"plots/eta_total.svg"), "{files:?}");
     assert!(files.contains(&"plots/eta_total-box.svg"), "{files:?}");
     assert!(files.contains(&"plots/agents-eg-hunters.svg"), "{files:?}");
-    assert!(files.contains(&"plots/agents-walk-gatherers.svg"), "{files:?}");
+    assert!(
+        files.contains(&"plots/agents-walk-gatherers.svg"),
+        "{files:?}"
+    );
     for f in files {
         roxmltree::Document::parse(&std::fs::read_to_string(dir.join(f)).unwrap()).unwrap();
     }
@@ -411,12 +428,19 @@ fn bad_input_gets_a_clear_message_and_changes_nothing() {
     let out = experiment(&[unknown.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(1));
     let err = text(&out.stderr);
-    assert!(err.contains("effectiveness") && err.contains("unknown.hgs:2:"), "{err}");
+    assert!(
+        err.contains("effectiveness") && err.contains("unknown.hgs:2:"),
+        "{err}"
+    );
 
     for bad in ["0/0", "3/2", "x"] {
         let out = experiment(&[SWEEP, "--shard", bad, "--out", "unused"]);
         assert_eq!(out.status.code(), Some(1), "--shard {bad}");
-        assert!(text(&out.stderr).contains("--shard"), "{}", text(&out.stderr));
+        assert!(
+            text(&out.stderr).contains("--shard"),
+            "{}",
+            text(&out.stderr)
+        );
     }
     assert!(!Path::new("unused").exists());
 

@@ -91,7 +91,8 @@ pub fn default_out(file: &Path) -> PathBuf {
 
 /// The journal of a shard inside an output directory.
 pub fn journal_path(dir: &Path, shard: Shard) -> PathBuf {
-    dir.join("shards").join(format!("{}.jsonl", shard.file_stem()))
+    dir.join("shards")
+        .join(format!("{}.jsonl", shard.file_stem()))
 }
 
 /// A scenario file and its settings, loaded, planned and fingerprinted.
@@ -177,12 +178,7 @@ fn same_experiment(a: &Manifest, b: &Manifest) -> bool {
 }
 
 pub fn execute(options: &ExperimentOptions, io: &mut Io) -> Exit {
-    let prepared = match prepare(
-        &options.file,
-        &options.overrides,
-        options.shard.count,
-        io,
-    ) {
+    let prepared = match prepare(&options.file, &options.overrides, options.shard.count, io) {
         Ok(p) => p,
         Err(exit) => return exit,
     };
@@ -339,8 +335,11 @@ fn claim_dir(
     let shards = dir.join("shards");
     std::fs::create_dir_all(&shards).map_err(|e| failed(e, &shards))?;
     if existing.is_none() {
-        super::output::write_whole(&dir.join("manifest.json"), manifest_text(manifest).as_bytes())
-            .map_err(|e| failed(e, &dir.join("manifest.json")))?;
+        super::output::write_whole(
+            &dir.join("manifest.json"),
+            manifest_text(manifest).as_bytes(),
+        )
+        .map_err(|e| failed(e, &dir.join("manifest.json")))?;
     }
     Ok(())
 }
@@ -468,7 +467,11 @@ fn print_points(results: &Results, io: &mut Io) {
         "experiment \"{}\": {} {}, {} runs each",
         s.scenario,
         s.points.len(),
-        if s.kind == "sweep" { "points" } else { "variants" },
+        if s.kind == "sweep" {
+            "points"
+        } else {
+            "variants"
+        },
         s.runs
     );
     for p in &s.points {

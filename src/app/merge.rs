@@ -39,12 +39,7 @@ pub fn execute(options: &MergeOptions, io: &mut Io) -> Exit {
             return Exit::Failed;
         }
     };
-    let prepared = match prepare(
-        &manifest.file,
-        &manifest.overrides(),
-        manifest.shards,
-        io,
-    ) {
+    let prepared = match prepare(&manifest.file, &manifest.overrides(), manifest.shards, io) {
         Ok(p) => p,
         Err(_) => {
             let _ = writeln!(

@@ -11,6 +11,8 @@ pub mod load;
 pub mod map;
 pub mod merge;
 pub mod output;
+pub mod render;
+pub mod replay;
 pub mod run;
 pub mod trace;
 

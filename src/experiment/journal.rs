@@ -85,16 +85,16 @@ pub fn read(path: &Path) -> Result<Contents, JournalError> {
 
 fn parse(path: &Path, bytes: &[u8]) -> Result<Contents, JournalError> {
     let mut contents = Contents::default();
-    let whole_len = bytes
-        .iter()
-        .rposition(|&b| b == b'\n')
-        .map_or(0, |i| i + 1);
+    let whole_len = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
     contents.whole_len = whole_len as u64;
     contents.torn = whole_len < bytes.len();
     // The whole part ends with a newline, so splitting leaves one empty piece at its end.
     let whole = &bytes[..whole_len];
     let lines = whole.split(|&b| b == b'\n');
-    for (k, line) in lines.enumerate().take(whole.iter().filter(|&&b| b == b'\n').count()) {
+    for (k, line) in lines
+        .enumerate()
+        .take(whole.iter().filter(|&&b| b == b'\n').count())
+    {
         let row: Row = serde_json::from_slice(line).map_err(|e| JournalError::Damaged {
             path: path.to_path_buf(),
             line: k + 1,
@@ -269,10 +269,7 @@ mod tests {
         let good = serde_json::to_string(&row(0, 0, 0.5)).unwrap();
         std::fs::write(&p, format!("{good}\n{{\"point\": oops}}\n{good}\n")).unwrap();
         let e = read(&p).unwrap_err();
-        assert!(
-            matches!(e, JournalError::Damaged { line: 2, .. }),
-            "{e}"
-        );
+        assert!(matches!(e, JournalError::Damaged { line: 2, .. }), "{e}");
     }
 
     #[test]
@@ -284,7 +281,14 @@ mod tests {
         assert_eq!(read(&p).unwrap().rows.len(), 1);
         let b = serde_json::to_string(&row(2, 1, 0.75)).unwrap();
         std::fs::write(&p, format!("{a}\n{b}\n")).unwrap();
-        assert!(matches!(read(&p), Err(JournalError::Conflict { point: 2, run: 1, .. })));
+        assert!(matches!(
+            read(&p),
+            Err(JournalError::Conflict {
+                point: 2,
+                run: 1,
+                ..
+            })
+        ));
     }
 
     #[test]

@@ -197,7 +197,10 @@ mod tests {
             ]
         );
         // R_c = 30 > R_u = 20 breaks M4.2: both such points are skipped, with the reason.
-        assert!(p.points[2].scenario.as_ref().is_err_and(|r| r.contains("30")));
+        assert!(p.points[2]
+            .scenario
+            .as_ref()
+            .is_err_and(|r| r.contains("30")));
         let units: Vec<(usize, u32)> = p.units().map(|u| (u.point, u.run)).collect();
         assert_eq!(units, [(0, 0), (0, 1), (1, 0), (1, 1)]);
         assert_eq!(p.number(Unit { point: 1, run: 1 }), 3);
@@ -215,7 +218,14 @@ mod tests {
         assert_eq!(p.points[1].label, "a");
         assert_eq!(p.units().count(), 8);
         assert_eq!(
-            p.points[0].scenario.as_ref().unwrap().gatherers.as_ref().unwrap().coordination,
+            p.points[0]
+                .scenario
+                .as_ref()
+                .unwrap()
+                .gatherers
+                .as_ref()
+                .unwrap()
+                .coordination,
             0.0
         );
     }

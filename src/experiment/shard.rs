@@ -87,7 +87,10 @@ mod tests {
         for bad in ["0/0", "3/2", "0/3", "1", "a/b", "1/0", "-1/2", "1/100001"] {
             assert!(bad.parse::<Shard>().is_err(), "{bad}");
         }
-        assert!("3/2".parse::<Shard>().unwrap_err().contains("does not exist"));
+        assert!("3/2"
+            .parse::<Shard>()
+            .unwrap_err()
+            .contains("does not exist"));
     }
 
     #[test]

@@ -5,7 +5,10 @@
 //! JSON, RON and CSV for programs.
 
 pub mod experiment;
+pub mod html;
 pub mod plot;
+pub mod replay;
+pub mod svg;
 pub mod trace;
 
 use std::fmt::Write as _;
