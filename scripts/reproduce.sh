@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Runs every experiment behind docs/REPRODUCTION.md: the paper's Figures 5, 6 (coarse grids),
+# 8, 9, 10 and 11, and the single-team missions of Section 4.5, into OUT (default results/).
+# Each experiment writes OUT/<name>/{runs.csv,summary.json,plots/}; a second call resumes
+# what an interrupted one left (--resume) and skips what is complete.
+# Usage: scripts/reproduce.sh [OUT] [extra hgsim experiment flags, e.g. --jobs 2]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+out=${1:-results}
+shift || true
+extra=("$@")
+cargo build --release --quiet --bin hgsim
+hgsim=./target/release/hgsim
+mkdir -p "$out"
+
+experiment() { # NAME FILE
+  local name=$1 file=$2
+  if [ -f "$out/$name/summary.json" ]; then
+    echo "== $name: done"
+    return
+  fi
+  local resume=()
+  [ -d "$out/$name" ] && resume=(--resume)
+  echo "== $name: $file"
+  local start=$SECONDS
+  "$hgsim" experiment "$file" --out "$out/$name" -q "${resume[@]}" "${extra[@]}" | tail -n +2
+  echo "   ($((SECONDS - start)) s)"
+}
+
+for map in simple sparse confined; do
+  experiment "fig8-$map" "scenarios/paper/$map.hgs"
+  experiment "fig8-$map-mu-test" "scenarios/paper/figures/fig8-$map-mu-test.hgs"
+  experiment "fig9-$map" "scenarios/paper/figures/fig9-$map.hgs"
+  experiment "fig11-$map" "scenarios/paper/figures/fig11-$map.hgs"
+  if [ ! -f "$out/generalist-$map.json" ]; then
+    echo "== generalist-$map"
+    "$hgsim" run "scenarios/paper/generalist-$map.hgs" --format json --out "$out/generalist-$map.json"
+  fi
+done
+experiment fig5-fairness scenarios/paper/figures/fig5-fairness.hgs
+experiment fig10-exploration scenarios/paper/figures/fig10-exploration.hgs
+experiment fig6a scenarios/paper/figures/fig6a-hunter-margins.hgs
+experiment fig6b scenarios/paper/figures/fig6b-gatherer-margins.hgs
+experiment authors-map1 scenarios/paper/authors-map1.hgs
