@@ -96,9 +96,9 @@ enum Command {
         runs: Option<u32>,
         #[command(flatten)]
         scenario: ScenarioFlags,
-        /// Worker threads (0: one per core).
-        #[arg(long, default_value_t = 0)]
-        jobs: usize,
+        /// Worker threads (0: one per core; with --slurm, per task, default --cpus-per-task).
+        #[arg(long)]
+        jobs: Option<usize>,
         /// Run only shard I of N (from 1), e.g. `--shard 2/4`; `hgsim merge` joins them.
         #[arg(long, value_name = "I/N")]
         shard: Option<String>,
@@ -108,6 +108,25 @@ enum Command {
         /// No progress bar.
         #[arg(long, short)]
         quiet: bool,
+        /// Submit the experiment to Slurm: a job array of shards and a merge job after them.
+        #[arg(long, conflicts_with = "shard")]
+        slurm: bool,
+        /// With --slurm: the number of array tasks (shards); default min(4, runs).
+        #[arg(long, value_name = "N", requires = "slurm")]
+        array: Option<u32>,
+        /// With --slurm: the partition to submit to.
+        #[arg(long, value_name = "P", requires = "slurm")]
+        partition: Option<String>,
+        /// With --slurm: each job's time limit, HH:MM:SS or D-HH:MM:SS.
+        #[arg(long, value_name = "HH:MM:SS", requires = "slurm")]
+        time: Option<String>,
+        /// With --slurm: CPUs per array task (default 1), also its worker threads.
+        #[arg(long, value_name = "C", requires = "slurm")]
+        cpus_per_task: Option<u32>,
+        /// With --slurm: write the manifest and job scripts, print the sbatch commands, submit
+        /// nothing.
+        #[arg(long, requires = "slurm")]
+        dry_run: bool,
     },
     /// Merge the shards of an experiment's output directory into its results (L4.6).
     Merge {
@@ -249,9 +268,57 @@ fn main() -> ExitCode {
             runs,
             scenario,
             jobs,
+            shard: _,
+            resume,
+            quiet,
+            slurm,
+            array,
+            partition,
+            time,
+            cpus_per_task,
+            dry_run,
+        } if slurm => {
+            let binary = match std::env::current_exe() {
+                Ok(p) => p,
+                Err(e) => {
+                    let _ = writeln!(io.stderr, "error: cannot find the hgsim binary's path: {e}");
+                    return ExitCode::from(2);
+                }
+            };
+            let _ = quiet;
+            let flags = app::slurm::SlurmFlags {
+                array,
+                partition,
+                time,
+                cpus_per_task,
+                jobs,
+                dry_run,
+            };
+            match app::slurm::SlurmOptions::new(
+                file,
+                overrides(scenario, runs),
+                out,
+                resume,
+                flags,
+                binary,
+            ) {
+                Ok(options) => app::slurm::execute(&options, &mut io),
+                Err(e) => {
+                    let _ = writeln!(io.stderr, "error: {e}");
+                    Exit::Invalid
+                }
+            }
+        }
+        Command::Experiment {
+            file,
+            out,
+            runs,
+            scenario,
+            jobs,
             shard,
             resume,
             quiet,
+            ..
         } => {
             let shard = match shard.as_deref().map(str::parse).transpose() {
                 Ok(s) => s.unwrap_or(hgsim::experiment::shard::Shard::WHOLE),
@@ -265,7 +332,7 @@ fn main() -> ExitCode {
                     file,
                     overrides: overrides(scenario, runs),
                     out,
-                    jobs,
+                    jobs: jobs.unwrap_or(0),
                     shard,
                     resume,
                     progress: !quiet && std::io::stderr().is_terminal(),

@@ -260,7 +260,7 @@ pub fn execute(options: &ExperimentOptions, io: &mut Io) -> Exit {
 }
 
 /// Makes `dir` this experiment's output directory, or says why it cannot be.
-fn claim_dir(
+pub fn claim_dir(
     dir: &Path,
     manifest: &Manifest,
     options: &ExperimentOptions,

@@ -14,6 +14,7 @@ pub mod output;
 pub mod render;
 pub mod replay;
 pub mod run;
+pub mod slurm;
 pub mod trace;
 
 /// Where a command writes.
