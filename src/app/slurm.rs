@@ -23,6 +23,15 @@
 //! with the `squeue`/`sacct` commands that follow them; `--dry-run` stops before submitting
 //! and prints the commands instead.
 //!
+//! Requeues and failures: a task requeued while it runs (`scontrol requeue A_K`, preemption)
+//! stays part of the array, and the merge job keeps waiting. A task that failed or was
+//! cancelled can be requeued too (`scontrol requeue A_K`) and resumes its shard, but Slurm has
+//! marked the merge job's `afterok:A` as failed by then and never re-checks it (the job pends
+//! as `DependencyNeverSatisfied`): re-arm it with `scontrol update JobId=M
+//! Dependency=afterok:A_0:…:A_(N-1)`, task by task, which Slurm evaluates afresh (printed at
+//! submission; `tests/slurm/e2e.sh` does exactly this). Slurm delays a requeued job's start by
+//! about two minutes; `scontrol update JobId=A_K StartTime=now` starts it at once.
+//!
 //! Choices: the array has `min(4, runs)` tasks unless `--array N` says otherwise (more tasks
 //! than runs would leave tasks with nothing to do, and is refused); every task asks for
 //! `--cpus-per-task` CPUs (default 1) and runs that many worker threads unless `--jobs` is
@@ -544,14 +553,41 @@ pub fn execute(options: &SlurmOptions, io: &mut Io) -> Exit {
         slurm_dir.display()
     );
     let _ = writeln!(io.stdout, "follow them: squeue -j {array},{merge}");
-    let _ = writeln!(io.stdout, "afterwards:  sacct -j {array},{merge}");
     let _ = writeln!(
         io.stdout,
-        "a task that failed or was cancelled: scontrol requeue {array}_K (it resumes its shard); \
-         results in {} when job {merge} is done",
+        "afterwards:  sacct -j {array},{merge}   (where accounting is on); results in {} when \
+         job {merge} is done",
         dir.display()
     );
+    let _ = writeln!(
+        io.stdout,
+        "if a task fails or is cancelled: scontrol requeue {array}_K (it resumes its shard); \
+         the merge job then stays DependencyNeverSatisfied, so re-arm it:"
+    );
+    let _ = writeln!(
+        io.stdout,
+        "  scontrol update JobId={merge} Dependency={}",
+        rearm(&array, tasks)
+    );
+    let _ = writeln!(
+        io.stdout,
+        "  (or run hgsim merge {} once every task is done)",
+        shell_quote(&dir.to_string_lossy())
+    );
     Exit::Ok
+}
+
+/// The dependency that re-arms a merge job after a task failed: `afterok` on each task.
+/// (`afterok:ARRAY` stays failed once any task of the array failed, even after a requeue.)
+pub fn rearm(array: &str, tasks: u32) -> String {
+    if tasks > 64 {
+        return format!(
+            "afterok:{array}_0:{array}_1:…:{array}_{} (every task)",
+            tasks - 1
+        );
+    }
+    let ids: Vec<String> = (0..tasks).map(|k| format!("{array}_{k}")).collect();
+    format!("afterok:{}", ids.join(":"))
 }
 
 /// Writes the scripts whole and together, executable.
