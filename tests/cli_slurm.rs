@@ -309,6 +309,24 @@ fn without_sbatch_on_path_nothing_is_written_or_submitted() {
     assert!(err.contains("nothing was written or submitted"), "{err}");
     assert!(err.contains("--dry-run"), "{err}");
     assert!(!dir.exists());
+    // An invalid file is invalid input first, sbatch or not.
+    let plain = tmp.path().join("plain.hgs");
+    std::fs::write(
+        &plain,
+        r#"scenario "s" { map { size 10 x 10 } hunters { count 1 } gatherers { count 1 } }"#,
+    )
+    .unwrap();
+    let out = hgsim()
+        .env("PATH", &empty)
+        .arg("experiment")
+        .arg(&plain)
+        .args(["--slurm", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
+    assert!(text(&out.stderr).contains("no `experiment { … }` block"));
+    assert!(!dir.exists());
 }
 
 /// A fake `sbatch` that records its arguments and prints job ids, or fails when asked to.

@@ -362,23 +362,6 @@ pub fn execute(options: &SlurmOptions, io: &mut Io) -> Exit {
         let _ = writeln!(io.stderr, "error: {message}");
         exit
     };
-    // Before anything is written: without sbatch nothing could be submitted.
-    let sbatch =
-        if options.dry_run {
-            None
-        } else {
-            match on_path("sbatch") {
-                Some(p) => Some(p),
-                None => return fail(
-                    io,
-                    Exit::Failed,
-                    "`sbatch` is not on PATH, so nothing was written or submitted: run this on \
-                     a Slurm login node (or bring up a local one with scripts/slurm-local.sh up), \
-                     or add --dry-run to write the job scripts only"
-                        .to_string(),
-                ),
-            }
-        };
     let mut prepared = match prepare(&options.file, &options.overrides, 1, io) {
         Ok(p) => p,
         Err(exit) => return exit,
@@ -464,6 +447,23 @@ pub fn execute(options: &SlurmOptions, io: &mut Io) -> Exit {
             }
         }
     }
+    for (path, what) in [
+        (&options.binary, "the hgsim binary"),
+        (&file, "the scenario file"),
+    ] {
+        if let Err(e) = utf8(path, what) {
+            return fail(io, Exit::Invalid, e);
+        }
+    }
+    // Before anything is written: without sbatch nothing could be submitted.
+    let sbatch = on_path("sbatch");
+    if sbatch.is_none() && !options.dry_run {
+        let message = "`sbatch` is not on PATH, so nothing was written or submitted: run this \
+                       on a Slurm login node (or bring up a local one with \
+                       scripts/slurm-local.sh up), or add --dry-run to write the job scripts only";
+        return fail(io, Exit::Failed, message.to_string());
+    }
+    let sbatch = if options.dry_run { None } else { sbatch };
     let claim = ExperimentOptions {
         file: options.file.clone(),
         overrides: options.overrides.clone(),

@@ -44,6 +44,7 @@ cleanup() {
   fi
   scripts/slurm-local.sh down || true
   if [ $rc -eq 0 ]; then rm -rf "$WORK"; else echo "e2e: files kept in $WORK" >&2; fi
+  echo "slurm-e2e: $passed passed, $((rc == 0 ? 0 : 1)) failed"
   exit $rc
 }
 trap cleanup EXIT
@@ -193,5 +194,3 @@ resumed "$ARRAY" 1 "$before" "$dir"
 same_results "$dir"
 passed=$((passed + 1))
 log "3. ok: merged = unsharded, byte for byte"
-
-echo "slurm-e2e: $passed passed, 0 failed"
