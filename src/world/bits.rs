@@ -507,13 +507,15 @@ fn search_window_narrow(
     out.rows.extend(seen.iter().map(|&v| v as u128));
 }
 
-/// Scratch rows for [`reach4_rows`].
+/// Scratch rows for [`reach4_rows`] and [`reach4_rows_set`].
 #[derive(Debug, Clone, Default)]
 pub struct RowScratch {
     frontier: Vec<u64>,
     next: Vec<u64>,
     wide: [Vec<u128>; 3],
     frontier_wide: Vec<u128>,
+    /// Low and high words of passability, frontier, next frontier and seen rows.
+    halves: [Vec<u64>; 8],
 }
 
 impl BitRows {
@@ -623,6 +625,88 @@ pub fn reach4_rows(
         if !any {
             break;
         }
+    }
+}
+
+/// The set of [`reach4_rows`] without its layers: the cells within 4-connected path distance
+/// `r` of `centre` through `passable`, for any radius.
+///
+/// Large margins (R_c > [`MAX_WINDOW_RADIUS`]) make this the hot path: a whole-map search
+/// for every candidate frontier. On grids of at most 128 columns the low and high words of
+/// the rows are kept in separate arrays and no layer is reported, so that one layer is a
+/// loop without branches over rows that the compiler vectorises; the search stops as soon
+/// as a layer adds nothing (the component is exhausted).
+pub fn reach4_rows_set(
+    passable: &BitRows,
+    centre: CellIndex,
+    r: u32,
+    out: &mut BitRows,
+    scratch: &mut RowScratch,
+) {
+    let (w, h) = (passable.width as usize, passable.height as usize);
+    if passable.words != 2 {
+        return reach4_rows(passable, centre, r, out, scratch, |_, _, _, _| {});
+    }
+    out.reset(passable.width, passable.height);
+    let [pl, ph, cl, ch, nl, nh, sl, sh] = &mut scratch.halves;
+    let (lmask, hmask) = match w {
+        0..64 => ((1u64 << w) - 1, 0),
+        64..128 => (u64::MAX, (1u64 << (w - 64)) - 1),
+        _ => (u64::MAX, u64::MAX),
+    };
+    pl.clear();
+    pl.extend(passable.bits.iter().step_by(2).map(|&b| b & lmask));
+    ph.clear();
+    ph.extend(passable.bits.iter().skip(1).step_by(2).map(|&b| b & hmask));
+    // Frontiers have a zero row above and below the grid: row y's neighbours are entries y
+    // and y + 2, without bounds tests.
+    for v in [&mut *cl, &mut *ch, &mut *nl, &mut *nh] {
+        v.clear();
+        v.resize(h + 2, 0);
+    }
+    for v in [&mut *sl, &mut *sh] {
+        v.clear();
+        v.resize(h, 0);
+    }
+    let (cx, cy) = (centre as usize % w, centre as usize / w);
+    if cx < 64 {
+        cl[cy + 1] = 1 << cx;
+        sl[cy] = 1 << cx;
+    } else {
+        ch[cy + 1] = 1 << (cx - 64);
+        sh[cy] = 1 << (cx - 64);
+    }
+    for k in 1..=r as usize {
+        // Layer k lies in rows cy ± k. The ranges only grow, so the rows of an older frontier
+        // left in `nl`/`nh` are all overwritten before they are read.
+        let (lo, hi) = (cy.saturating_sub(k), (cy + k).min(h - 1));
+        let n = hi + 1 - lo;
+        let (fl, fh) = (&cl[lo..lo + n + 2], &ch[lo..lo + n + 2]);
+        let (xl, xh) = (&mut nl[lo + 1..lo + n + 1], &mut nh[lo + 1..lo + n + 1]);
+        let (pl, ph) = (&pl[lo..lo + n], &ph[lo..lo + n]);
+        let (sl, sh) = (&mut sl[lo..lo + n], &mut sh[lo..lo + n]);
+        let mut any = 0u64;
+        for i in 0..n {
+            let (l, hw) = (fl[i + 1], fh[i + 1]);
+            let gl = l << 1 | l >> 1 | hw << 63 | fl[i] | fl[i + 2];
+            let gh = hw << 1 | hw >> 1 | l >> 63 | fh[i] | fh[i + 2];
+            let al = gl & pl[i] & !sl[i];
+            let ah = gh & ph[i] & !sh[i];
+            xl[i] = al;
+            xh[i] = ah;
+            sl[i] |= al;
+            sh[i] |= ah;
+            any |= al | ah;
+        }
+        if any == 0 {
+            break;
+        }
+        std::mem::swap(cl, nl);
+        std::mem::swap(ch, nh);
+    }
+    for (y, (&l, &hw)) in sl.iter().zip(sh.iter()).enumerate() {
+        out.bits[2 * y] = l;
+        out.bits[2 * y + 1] = hw;
     }
 }
 
@@ -737,7 +821,12 @@ impl Reach {
         scratch: &mut Scratch,
         rows: &mut RowScratch,
     ) -> Reach {
-        Reach::compute_layers(passable, centre, r, scratch, rows, |_, _, _, _| {})
+        if r <= MAX_WINDOW_RADIUS {
+            return Reach::compute_layers(passable, centre, r, scratch, rows, |_, _, _, _| {});
+        }
+        let mut out = BitRows::new(1, 1, false);
+        reach4_rows_set(passable, centre, r, &mut out, rows);
+        Reach::Rows(out)
     }
 
     /// [`Reach::compute`], reporting each layer as `layer(k, y, x0, bits)` (bit `i` of `bits`
@@ -1040,6 +1129,50 @@ mod tests {
                         "layer of {c}"
                     );
                 }
+            }
+        }
+    }
+
+    proptest! {
+        /// The layer-free whole-row search gives the cells a plain BFS reaches within r, on
+        /// grids of one, two and three words a row, with obstacles, from the edges, and with
+        /// radii past the window's and past the component's extent (saturation).
+        #[test]
+        fn the_row_set_equals_a_plain_bfs(
+            (w, h) in prop_oneof![(1u32..64, 1u32..40), (64u32..=128, 1u32..40), (129u32..150, 1u32..8)],
+            obstacles in proptest::collection::vec((0u32..150, 0u32..40), 0..400),
+            walls in proptest::collection::vec((0u32..150, 0u32..40, any::<bool>()), 0..4),
+            at in (0u32..150, 0u32..40),
+            r in prop_oneof![0u32..8, 60u32..70, 100u32..300, Just(u32::MAX / 2)],
+        ) {
+            let mut g = crate::model::Grid::new(w as u64, h as u64).unwrap();
+            for (x, y) in obstacles {
+                g.set_free_at(Point::new((x % w) as i64, (y % h) as i64), false);
+            }
+            // Long walls with one gap make detours longer than the Manhattan distance.
+            for (x, y, across) in walls {
+                let (x, y) = (x % w, y % h);
+                if across {
+                    (0..w).filter(|&i| i != x).for_each(|i| g.set_free_at(Point::new(i as i64, y as i64), false));
+                } else {
+                    (0..h).filter(|&j| j != y).for_each(|j| g.set_free_at(Point::new(x as i64, j as i64), false));
+                }
+            }
+            let centre = g.index(Point::new((at.0 % w) as i64, (at.1 % h) as i64)).unwrap();
+            let pass = BitRows::from_fn(w, h, |c| g.is_free(c));
+            let (mut out, mut scratch) = (BitRows::new(1, 1, false), RowScratch::default());
+            // Twice with one scratch: what a search leaves behind must not leak into the next.
+            for _ in 0..2 {
+                reach4_rows_set(&pass, centre, r, &mut out, &mut scratch);
+                let topo = Arc::new(Topology::of(&g, Moves::Four));
+                let mut s = Search::new(&topo);
+                s.run(&g, centre, r as f64, None);
+                for c in 0..g.len() as u32 {
+                    prop_assert_eq!(out.get(c), s.distance(c).is_some(), "cell {} of {}x{} r {}", c, w, h, r);
+                }
+                let mut layered = BitRows::new(1, 1, false);
+                reach4_rows(&pass, centre, r, &mut layered, &mut scratch, |_, _, _, _| {});
+                prop_assert_eq!(&out, &layered);
             }
         }
     }
