@@ -648,7 +648,7 @@ pub fn reach4_rows_set(
         return reach4_rows(passable, centre, r, out, scratch, |_, _, _, _| {});
     }
     out.reset(passable.width, passable.height);
-    let [pl, ph, cl, ch, nl, nh, sl, sh] = &mut scratch.halves;
+    let [pl, ph, sl, sh, tl, th, _, _] = &mut scratch.halves;
     let (lmask, hmask) = match w {
         0..64 => ((1u64 << w) - 1, 0),
         64..128 => (u64::MAX, (1u64 << (w - 64)) - 1),
@@ -658,55 +658,46 @@ pub fn reach4_rows_set(
     pl.extend(passable.bits.iter().step_by(2).map(|&b| b & lmask));
     ph.clear();
     ph.extend(passable.bits.iter().skip(1).step_by(2).map(|&b| b & hmask));
-    // Frontiers have a zero row above and below the grid: row y's neighbours are entries y
-    // and y + 2, without bounds tests.
-    for v in [&mut *cl, &mut *ch, &mut *nl, &mut *nh] {
+    // The set within k steps, and the next one. Each has a zero row above and below the
+    // grid: row y's neighbours are entries y and y + 2, without bounds tests.
+    for v in [&mut *sl, &mut *sh, &mut *tl, &mut *th] {
         v.clear();
         v.resize(h + 2, 0);
     }
-    for v in [&mut *sl, &mut *sh] {
-        v.clear();
-        v.resize(h, 0);
-    }
     let (cx, cy) = (centre as usize % w, centre as usize / w);
     if cx < 64 {
-        cl[cy + 1] = 1 << cx;
-        sl[cy] = 1 << cx;
+        sl[cy + 1] = 1 << cx;
     } else {
-        ch[cy + 1] = 1 << (cx - 64);
-        sh[cy] = 1 << (cx - 64);
+        sh[cy + 1] = 1 << (cx - 64);
     }
     for k in 1..=r as usize {
-        // Layer k lies in rows cy ± k. The ranges only grow, so the rows of an older frontier
-        // left in `nl`/`nh` are all overwritten before they are read.
+        // Within k steps is within one step of the set within k − 1 steps, which lies in rows
+        // cy ± (k − 1): only rows cy ± k change, and both sets are zero outside them.
         let (lo, hi) = (cy.saturating_sub(k), (cy + k).min(h - 1));
         let n = hi + 1 - lo;
-        let (fl, fh) = (&cl[lo..lo + n + 2], &ch[lo..lo + n + 2]);
-        let (xl, xh) = (&mut nl[lo + 1..lo + n + 1], &mut nh[lo + 1..lo + n + 1]);
+        let (fl, fh) = (&sl[lo..lo + n + 2], &sh[lo..lo + n + 2]);
+        let (xl, xh) = (&mut tl[lo + 1..lo + n + 1], &mut th[lo + 1..lo + n + 1]);
         let (pl, ph) = (&pl[lo..lo + n], &ph[lo..lo + n]);
-        let (sl, sh) = (&mut sl[lo..lo + n], &mut sh[lo..lo + n]);
-        let mut any = 0u64;
+        let mut grew = 0u64;
         for i in 0..n {
             let (l, hw) = (fl[i + 1], fh[i + 1]);
-            let gl = l << 1 | l >> 1 | hw << 63 | fl[i] | fl[i + 2];
-            let gh = hw << 1 | hw >> 1 | l >> 63 | fh[i] | fh[i + 2];
-            let al = gl & pl[i] & !sl[i];
-            let ah = gh & ph[i] & !sh[i];
-            xl[i] = al;
-            xh[i] = ah;
-            sl[i] |= al;
-            sh[i] |= ah;
-            any |= al | ah;
+            let gl = (l | l << 1 | l >> 1 | hw << 63 | fl[i] | fl[i + 2]) & pl[i];
+            let gh = (hw | hw << 1 | hw >> 1 | l >> 63 | fh[i] | fh[i + 2]) & ph[i];
+            // The centre is in the set even when it is an obstacle.
+            let (gl, gh) = (gl | l, gh | hw);
+            xl[i] = gl;
+            xh[i] = gh;
+            grew |= (gl ^ l) | (gh ^ hw);
         }
-        if any == 0 {
-            break;
+        std::mem::swap(sl, tl);
+        std::mem::swap(sh, th);
+        if grew == 0 {
+            break; // Nothing new: the set is saturated.
         }
-        std::mem::swap(cl, nl);
-        std::mem::swap(ch, nh);
     }
-    for (y, (&l, &hw)) in sl.iter().zip(sh.iter()).enumerate() {
-        out.bits[2 * y] = l;
-        out.bits[2 * y + 1] = hw;
+    for y in 0..h {
+        out.bits[2 * y] = sl[y + 1];
+        out.bits[2 * y + 1] = sh[y + 1];
     }
 }
 
