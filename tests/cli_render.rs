@@ -3,34 +3,14 @@
 //! same bytes, and bad input (`--at` beyond the horizon, a run beyond the runs, an invalid
 //! scenario, an unwritable `--out`) is an error that leaves nothing behind.
 
-use std::path::Path;
 use std::process::Output;
 
-use assert_cmd::Command;
+mod harness;
+
+use harness::{hgsim, listing, stderr};
 use serde_json::Value;
 
 const SMALL: &str = "tests/data/replay/small.hgs";
-
-fn hgsim(args: &[&str]) -> Output {
-    Command::cargo_bin("hgsim")
-        .unwrap()
-        .args(args)
-        .output()
-        .unwrap()
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
-
-fn listing(dir: &Path) -> Vec<String> {
-    let mut names: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    names.sort();
-    names
-}
 
 fn render(extra: &[&str]) -> (String, Output) {
     let dir = tempfile::tempdir().unwrap();

@@ -3,33 +3,13 @@
 //! input (an invalid scenario, a run beyond the runs, an unwritable `--out`) an error that
 //! leaves nothing behind. `browser_replay.rs` opens the pages.
 
-use std::path::Path;
 use std::process::Output;
 
-use assert_cmd::Command;
+mod harness;
+
+use harness::{hgsim, listing, stderr};
 
 const SMALL: &str = "tests/data/replay/small.hgs";
-
-fn hgsim(args: &[&str]) -> Output {
-    Command::cargo_bin("hgsim")
-        .unwrap()
-        .args(args)
-        .output()
-        .unwrap()
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
-
-fn listing(dir: &Path) -> Vec<String> {
-    let mut names: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    names.sort();
-    names
-}
 
 fn replay(args: &[&str]) -> (Vec<u8>, Output) {
     let dir = tempfile::tempdir().unwrap();
