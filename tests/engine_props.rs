@@ -286,3 +286,54 @@ proptest! {
         prop_assert_eq!(a, b);
     }
 }
+
+/// Found by the property test above: a negotiating hunter that stopped to trade released its
+/// frontier although another hunter had taken it over (M4.4), so a third hunter could choose a
+/// job locked by the second. The engine's own checks (`set_checking`) panic on that.
+#[test]
+fn a_trading_hunter_does_not_free_a_lock_taken_from_it() {
+    let c = Case {
+        width: 19,
+        height: 11,
+        obstacles: vec![(0, 0), (6, 1), (0, 8)],
+        hunters: 3,
+        gatherers: 2,
+        tasks: 4,
+        horizon: 73.014596406694,
+        decay: None,
+        respawn: true,
+        eight: false,
+        euclid: false,
+        speeds: (1.0, 0.5),
+        margins: ((3.460152712343162, 30.280220764185444), (1.0, 1.0)),
+        hunters_plan_true: false,
+        gatherers_plan_board: false,
+        sensor: 1.0,
+        seed: 16127444016752209591,
+        hunter_rule: 4,
+        gatherer_rule: 0,
+        generalists: false,
+    };
+    let (events, _) = run(&scenario(&c), true);
+    // The case is the one that broke: hunter 0 stops to trade after hunter 2 took its frontier.
+    let taken = events.iter().any(|(_, e)| {
+        matches!(
+            e,
+            Event::Decide {
+                agent: 2,
+                took_from: Some(0),
+                ..
+            }
+        )
+    });
+    let lost_then_stop = events.windows(2).any(|w| {
+        matches!(
+            (&w[0].1, &w[1].1),
+            (Event::Lost { agent: 0, .. }, Event::Stop { agent: 0 })
+        )
+    });
+    assert!(
+        taken && lost_then_stop,
+        "the case no longer exercises the takeover"
+    );
+}

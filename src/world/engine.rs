@@ -1122,19 +1122,32 @@ impl Mission {
     }
 
     /// The hunter stops where it is and releases its job; its detection event posts the tasks.
+    /// A job another hunter has taken over since (M4.4) is lost, not released: its hold is the
+    /// other hunter's now, and clearing it would let a third take a locked job.
     fn stop_to_trade(&mut self, h: AgentId, sink: &mut dyn Sink<Event>) {
         let now = self.world.now;
         if let Some(job) = self.world.agents[h as usize].job.take() {
-            self.set_hold(job.target, None);
             self.cache.drop_plan(h);
-            sink.record(
-                now,
-                &Event::Release {
-                    agent: h,
-                    job: self.job_ref(job.target),
-                },
-            );
-            self.wake_hunters = true;
+            let job_ref = self.job_ref(job.target);
+            if self.hold_of(job.target).is_some_and(|hold| hold.agent == h) {
+                self.set_hold(job.target, None);
+                sink.record(
+                    now,
+                    &Event::Release {
+                        agent: h,
+                        job: job_ref,
+                    },
+                );
+                self.wake_hunters = true;
+            } else {
+                sink.record(
+                    now,
+                    &Event::Lost {
+                        agent: h,
+                        job: job_ref,
+                    },
+                );
+            }
         }
         self.world.agents[h as usize].flight = None;
         self.world.agents[h as usize].trading = true;
