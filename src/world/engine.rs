@@ -784,7 +784,6 @@ impl Mission {
 
     /// MODEL M4.7 / M5.1 for an agent without a job.
     fn decide(&mut self, a: AgentId, sink: &mut dyn Sink<Event>) {
-        let now = self.world.now;
         debug_assert!(self.world.agents[a as usize].job.is_none());
         // M4.6: a gatherer standing on a selectable task gathers it without a decision.
         if self.world.team_of(a).gathers() {
@@ -820,14 +819,44 @@ impl Mission {
         };
         match choice {
             Some(choice) => self.take_job(a, choice, candidates, sink),
-            None => {
-                let agent = &mut self.world.agents[a as usize];
-                if agent.idle_since.is_none() {
-                    agent.idle_since = Some(now);
-                }
-                sink.record(now, &Event::Idle { agent: a });
+            None => self.go_idle(a, sink),
+        }
+    }
+
+    /// Agent `a` has nothing to do: it waits, counting idle time from now if it was not idle
+    /// already, until a board change wakes it.
+    fn go_idle(&mut self, a: AgentId, sink: &mut dyn Sink<Event>) {
+        let now = self.world.now;
+        self.world.agents[a as usize].idle_since.get_or_insert(now);
+        sink.record(now, &Event::Idle { agent: a });
+    }
+
+    /// M9.6: whether a step from `pos` meets an obstacle the agent did not know of, in the next
+    /// cell or, for a diagonal, the two cells it passes. Each such cell is observed and
+    /// recorded as a bump.
+    fn bumps(
+        &mut self,
+        a: AgentId,
+        pos: CellIndex,
+        step: paths::Step,
+        sink: &mut dyn Sink<Event>,
+    ) -> bool {
+        let now = self.world.now;
+        let mut bumped = false;
+        for c in step_cells(&self.world.grid, pos, step.to, step.diagonal) {
+            if !self.world.grid.is_free(c) {
+                self.observe_cell(c, now);
+                sink.record(
+                    now,
+                    &Event::Bump {
+                        agent: a,
+                        cell: self.xy(c),
+                    },
+                );
+                bumped = true;
             }
         }
+        bumped
     }
 
     /// A random walker's next flight (MODEL M8.2), or idleness if its rule has none.
@@ -862,8 +891,7 @@ impl Mission {
             }
             None => {
                 agent.flight = None;
-                agent.idle_since.get_or_insert(now);
-                sink.record(now, &Event::Idle { agent: a });
+                self.go_idle(a, sink);
             }
         }
     }
@@ -890,29 +918,12 @@ impl Mission {
                 self.world.agents[a as usize].flight = None;
                 draws += 1;
                 if draws > MAX_DRAWS {
-                    let agent = &mut self.world.agents[a as usize];
-                    agent.idle_since.get_or_insert(now);
-                    sink.record(now, &Event::Idle { agent: a });
-                    return;
+                    return self.go_idle(a, sink);
                 }
                 self.draw_flight(a, sink);
                 continue;
             };
-            let mut bumped = false;
-            for c in step_cells(&self.world.grid, pos, step.to, step.diagonal) {
-                if !self.world.grid.is_free(c) {
-                    self.observe_cell(c, now);
-                    sink.record(
-                        now,
-                        &Event::Bump {
-                            agent: a,
-                            cell: self.xy(c),
-                        },
-                    );
-                    bumped = true;
-                }
-            }
-            if bumped {
+            if self.bumps(a, pos, step, sink) {
                 self.world.agents[a as usize].flight = Some((dx, dy, 0));
                 continue;
             }
@@ -1041,30 +1052,13 @@ impl Mission {
                 releases += 1;
                 if releases > 64 {
                     debug_assert!(false, "agent {a} keeps choosing jobs without a path");
-                    let agent = &mut self.world.agents[a as usize];
-                    agent.idle_since.get_or_insert(now);
-                    sink.record(now, &Event::Idle { agent: a });
-                    return;
+                    return self.go_idle(a, sink);
                 }
                 self.decide(a, sink);
                 continue;
             };
             // M9.6: check the next cell and, for a diagonal, the two cells it passes.
-            let mut bumped = false;
-            for c in step_cells(&self.world.grid, pos, step.to, step.diagonal) {
-                if !self.world.grid.is_free(c) {
-                    self.observe_cell(c, now);
-                    sink.record(
-                        now,
-                        &Event::Bump {
-                            agent: a,
-                            cell: self.xy(c),
-                        },
-                    );
-                    bumped = true;
-                }
-            }
-            if bumped {
+            if self.bumps(a, pos, step, sink) {
                 continue;
             }
             let ticks = self.world.team_of(a).ticks(step);
