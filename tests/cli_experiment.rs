@@ -3,6 +3,8 @@
 //! shards merged equal to one unsharded run byte for byte, interrupted runs resumed equal to
 //! uninterrupted ones, and bad input.
 
+mod harness;
+
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::Output;
@@ -28,22 +30,7 @@ fn text(bytes: &[u8]) -> String {
 /// Every file under `dir` (relative path → bytes), except the shard journals, whose line
 /// order depends on which run finished first.
 fn results(dir: &Path) -> BTreeMap<String, Vec<u8>> {
-    fn walk(root: &Path, dir: &Path, out: &mut BTreeMap<String, Vec<u8>>) {
-        for e in std::fs::read_dir(dir).unwrap() {
-            let p = e.unwrap().path();
-            if p.is_dir() {
-                walk(root, &p, out);
-            } else {
-                let rel = p.strip_prefix(root).unwrap().to_string_lossy().into_owned();
-                if !rel.starts_with("shards") {
-                    out.insert(rel, std::fs::read(&p).unwrap());
-                }
-            }
-        }
-    }
-    let mut out = BTreeMap::new();
-    walk(dir, dir, &mut out);
-    out
+    harness::files_except(dir, &["shards"])
 }
 
 fn run_into(file: &str, dir: &Path, extra: &[&str]) -> Output {
@@ -241,18 +228,9 @@ fn a_merge_names_the_missing_and_incomplete_shards() {
     assert!(!dir.join("runs.csv").exists(), "nothing written");
 }
 
-/// The journal's lines in unit order (what a resumed run must end with).
+/// The units of an unsharded run's journal in order (what a resumed run must end with).
 fn journal_units(dir: &Path) -> Vec<(u64, u64)> {
-    let body = std::fs::read_to_string(dir.join("shards/1-of-1.jsonl")).unwrap();
-    let mut units: Vec<(u64, u64)> = body
-        .lines()
-        .map(|l| {
-            let v: Value = serde_json::from_str(l).unwrap();
-            (v["point"].as_u64().unwrap(), v["run"].as_u64().unwrap())
-        })
-        .collect();
-    units.sort();
-    units
+    harness::journal_units(&dir.join("shards/1-of-1.jsonl"))
 }
 
 #[test]

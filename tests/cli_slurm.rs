@@ -6,6 +6,9 @@
 //! random moments and resumed, and a journal cut at random bytes of its last row.
 //! `tests/slurm/e2e.sh` runs the same on a real one-node cluster.
 
+mod harness;
+
+use harness::journal_units;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command as Process, Output};
@@ -53,23 +56,7 @@ fn sweep_flags() -> Vec<String> {
 /// Every file under `dir` (relative path → bytes) except journals, the manifest and the
 /// Slurm scripts and logs.
 fn results(dir: &Path) -> BTreeMap<String, Vec<u8>> {
-    fn walk(root: &Path, dir: &Path, out: &mut BTreeMap<String, Vec<u8>>) {
-        for e in std::fs::read_dir(dir).unwrap() {
-            let p = e.unwrap().path();
-            if p.is_dir() {
-                walk(root, &p, out);
-            } else {
-                let rel = p.strip_prefix(root).unwrap().to_string_lossy().into_owned();
-                if !rel.starts_with("shards") && !rel.starts_with("slurm") && rel != "manifest.json"
-                {
-                    out.insert(rel, std::fs::read(&p).unwrap());
-                }
-            }
-        }
-    }
-    let mut out = BTreeMap::new();
-    walk(dir, dir, &mut out);
-    out
+    harness::files_except(dir, &["shards", "slurm", "manifest.json"])
 }
 
 /// A copy of the sweep in a directory whose name needs quoting.
@@ -530,19 +517,6 @@ fn merged_equal_to_whole(whole: &Path, dir: &Path) {
     let out = hgsim().arg("merge").arg(dir).output().unwrap();
     assert!(out.status.success(), "{}", text(&out.stderr));
     assert_eq!(results(whole), results(dir));
-}
-
-fn journal_units(path: &Path) -> Vec<(u64, u64)> {
-    let mut units: Vec<(u64, u64)> = std::fs::read_to_string(path)
-        .unwrap()
-        .lines()
-        .map(|l| {
-            let v: Value = serde_json::from_str(l).unwrap();
-            (v["point"].as_u64().unwrap(), v["run"].as_u64().unwrap())
-        })
-        .collect();
-    units.sort();
-    units
 }
 
 #[test]

@@ -30,3 +30,44 @@ pub fn listing(dir: &Path) -> Vec<String> {
     names.sort();
     names
 }
+
+/// Every file under `dir` (relative path → bytes), except those whose relative path starts
+/// with one of `skip` (journals, whose line order depends on which run finished first; Slurm
+/// scripts and logs; …).
+pub fn files_except(dir: &Path, skip: &[&str]) -> std::collections::BTreeMap<String, Vec<u8>> {
+    fn walk(
+        root: &Path,
+        dir: &Path,
+        skip: &[&str],
+        out: &mut std::collections::BTreeMap<String, Vec<u8>>,
+    ) {
+        for e in std::fs::read_dir(dir).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                walk(root, &p, skip, out);
+            } else {
+                let rel = p.strip_prefix(root).unwrap().to_string_lossy().into_owned();
+                if !skip.iter().any(|s| rel.starts_with(s)) {
+                    out.insert(rel, std::fs::read(&p).unwrap());
+                }
+            }
+        }
+    }
+    let mut out = std::collections::BTreeMap::new();
+    walk(dir, dir, skip, &mut out);
+    out
+}
+
+/// The (point, run) units of a journal's lines, sorted: what a resumed shard must end with.
+pub fn journal_units(path: &Path) -> Vec<(u64, u64)> {
+    let mut units: Vec<(u64, u64)> = std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .map(|l| {
+            let v: serde_json::Value = serde_json::from_str(l).unwrap();
+            (v["point"].as_u64().unwrap(), v["run"].as_u64().unwrap())
+        })
+        .collect();
+    units.sort();
+    units
+}
