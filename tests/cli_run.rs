@@ -45,28 +45,31 @@ struct Reference {
     trace: Vec<u8>,
 }
 
+/// The JSON report and trace of six runs of the simple map on `jobs` worker threads.
+fn report_and_trace(jobs: &str) -> Reference {
+    let dir = tempfile::tempdir().unwrap();
+    let trace = dir.path().join("trace.ron");
+    let out = run(&[
+        SIMPLE,
+        "--runs",
+        "6",
+        "--format",
+        "json",
+        "--jobs",
+        jobs,
+        "--trace",
+        trace.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    Reference {
+        report: out.stdout,
+        trace: std::fs::read(&trace).unwrap(),
+    }
+}
+
 fn reference() -> &'static Reference {
     static REFERENCE: OnceLock<Reference> = OnceLock::new();
-    REFERENCE.get_or_init(|| {
-        let dir = tempfile::tempdir().unwrap();
-        let trace = dir.path().join("trace.ron");
-        let out = run(&[
-            SIMPLE,
-            "--runs",
-            "6",
-            "--format",
-            "json",
-            "--jobs",
-            "1",
-            "--trace",
-            trace.to_str().unwrap(),
-        ]);
-        assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
-        Reference {
-            report: out.stdout,
-            trace: std::fs::read(&trace).unwrap(),
-        }
-    })
+    REFERENCE.get_or_init(|| report_and_trace("1"))
 }
 
 fn reference_json() -> Value {
@@ -77,25 +80,11 @@ fn reference_json() -> Value {
 
 #[test]
 fn json_reports_and_traces_are_byte_identical_on_one_thread_and_on_two() {
-    let dir = tempfile::tempdir().unwrap();
-    let trace = dir.path().join("trace.ron");
-    let out = run(&[
-        SIMPLE,
-        "--runs",
-        "6",
-        "--format",
-        "json",
-        "--jobs",
-        "2",
-        "--trace",
-        trace.to_str().unwrap(),
-    ]);
-    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let two = report_and_trace("2");
     let reference = reference();
-    assert!(out.stdout == reference.report, "the JSON reports differ");
-    let trace = std::fs::read(&trace).unwrap();
-    assert!(trace.len() > 10_000, "a real trace");
-    assert!(trace == reference.trace, "the trace files differ");
+    assert!(two.report == reference.report, "the JSON reports differ");
+    assert!(two.trace.len() > 10_000, "a real trace");
+    assert!(two.trace == reference.trace, "the trace files differ");
 }
 
 /// `simple.hgs`, 6 runs, CSV: the report on `jobs` threads.
