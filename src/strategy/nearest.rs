@@ -41,7 +41,9 @@ impl Strategy for Nearest {
     }
 }
 
-fn choice(job: JobTarget, d: f64, rc: f64) -> Choice {
+/// A distance-only choice of `job` at distance `d`: in the CPM within `rc`, gain `1 / d`
+/// (the nearest-first rules of M8.1 and M8.3).
+pub(super) fn choice(job: JobTarget, d: f64, rc: f64) -> Choice {
     Choice {
         job,
         margin: if length_le(d, rc) {

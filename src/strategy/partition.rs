@@ -7,8 +7,6 @@
 
 use crate::world::agents::JobTarget;
 use crate::world::decision::{Choice, DecisionCtx, Strategy};
-use crate::world::paths::length_le;
-use crate::world::trace::Margin;
 
 /// The scene-partitioning rule.
 #[derive(Debug, Default, Clone, Copy)]
@@ -26,16 +24,7 @@ impl Strategy for Partition {
             Some(&best) => best,
             None => *ctx.nearest_frontiers(f64::INFINITY).first()?,
         };
-        Some(Choice {
-            job: JobTarget::Frontier(f),
-            margin: if length_le(d, rc) {
-                Margin::Cpm
-            } else {
-                Margin::Upm
-            },
-            distance: d,
-            gain: 1.0 / d,
-        })
+        Some(super::nearest::choice(JobTarget::Frontier(f), d, rc))
     }
 }
 
@@ -47,6 +36,7 @@ mod tests {
     use crate::strategy::Nearest;
     use crate::world::board::{Hold, HoldStatus, Known};
     use crate::world::testing::{grid, reveal, world};
+    use crate::world::trace::Margin;
     use crate::world::World;
 
     fn p(x: i64, y: i64) -> Point {
