@@ -275,15 +275,13 @@ fn huge_sizes_and_counts_are_bounded() {
         let c = check(text, base);
         assert!(c.error_count() > 0, "{text}");
     }
-    // A big sweep is checked quickly and its skipped points are summed up, not listed.
+    // A big sweep is checked quickly and its skipped points are summed up, not listed: one
+    // warning for the vary line whose values 111 .. 300 never run (R_u = 110).
     let sweep = "scenario \"s\" { map { size 20 x 20 } hunters { count 1 } gatherers { count 1 } }\
                  experiment { vary hunters.margins.certain over 0 .. 300 step 1 vary seed over 1 .. 100 step 1 }";
     let c = check(sweep, base);
     assert!(c.scenario.is_some());
-    assert_eq!(
-        c.warning_count(),
-        hgsim::model::sweep::MAX_POINT_WARNINGS + 1
-    );
+    assert_eq!(c.warning_count(), 1);
 }
 
 #[test]

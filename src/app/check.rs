@@ -1,9 +1,10 @@
 //! `hgsim check FILE… [--explain]` (LANGUAGE L3.1): parses and validates scenario files.
 //!
-//! A valid file gets a one-line summary on standard output (and with `--explain` the scenario
-//! with every default filled in); an invalid one gets every diagnostic on standard error,
-//! then a count line. Warnings are shown for valid files too. All files are checked; the exit
-//! code is 1 if any is invalid.
+//! A valid file gets a one-line summary on standard error (and with `--explain` the scenario
+//! with every default filled in on standard output, so that `check --explain f > g.hgs` gives
+//! a valid file); an invalid one gets every diagnostic on standard error, then a count line.
+//! Warnings are shown for valid files too. All files are checked; the exit code is 1 if any
+//! is invalid.
 
 use std::path::PathBuf;
 
@@ -12,8 +13,14 @@ use crate::diagnostic::{render_all, RenderOptions};
 use crate::lang;
 use crate::model::{Role, Scenario};
 
+/// Options of `hgsim check`, parsed from the command line by clap.
+#[derive(Debug, Clone, clap::Args)]
 pub struct CheckOptions {
+    /// Scenario files (`.hgs`).
+    #[arg(required = true, value_name = "FILE")]
     pub files: Vec<PathBuf>,
+    /// Print each scenario with every default filled in, as a valid `.hgs` file.
+    #[arg(long)]
     pub explain: bool,
 }
 
@@ -31,7 +38,8 @@ pub fn execute(options: &CheckOptions, io: &mut Io) -> Exit {
         }
         match &checked.scenario {
             Some(s) => {
-                let _ = writeln!(io.stdout, "{name}: ok: {}", summary(s));
+                let _ = writeln!(io.stderr, "{name}: ok: {}", summary(s));
+                print_skipped(s, io);
                 if options.explain {
                     let _ = write!(io.stdout, "{}", lang::explain(s));
                 }
@@ -52,6 +60,16 @@ pub fn execute(options: &CheckOptions, io: &mut Io) -> Exit {
         }
     }
     exit
+}
+
+/// With `-v`: every sweep point that will be skipped, with its reason.
+fn print_skipped(s: &Scenario, io: &mut Io) {
+    if !io.verbose {
+        return;
+    }
+    for (point, reason) in crate::model::sweep::skipped_point_list(s) {
+        let _ = writeln!(io.stderr, "  skipped {point}: {reason}");
+    }
 }
 
 fn plural(n: u64, one: &str, many: &str) -> String {
@@ -113,7 +131,10 @@ pub fn summary(s: &Scenario) -> String {
         } else {
             let skipped = crate::model::sweep::skipped_points(s);
             let skipped = if skipped > 0 {
-                format!(" ({skipped} skipped)")
+                format!(
+                    " ({skipped} skipped, where the varied settings break a rule together; \
+                     -v lists them)"
+                )
             } else {
                 String::new()
             };
@@ -138,6 +159,8 @@ mod tests {
                 stdout: &mut out,
                 stderr: &mut err,
                 color: false,
+                terminal: false,
+                verbose: false,
             };
             let options = CheckOptions {
                 files: files.iter().map(PathBuf::from).collect(),

@@ -14,7 +14,6 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
-use std::time::Duration;
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -30,21 +29,36 @@ use super::load::{self, Overrides};
 use super::output::Pending;
 use super::{Exit, Io};
 
-/// Validated options of `hgsim experiment`.
-#[derive(Debug, Clone)]
+/// Options of `hgsim experiment`, parsed from the command line by clap.
+#[derive(Debug, Clone, clap::Args)]
 pub struct ExperimentOptions {
+    /// A scenario file (`.hgs`) with an `experiment { … }` block.
+    #[arg(value_name = "FILE")]
     pub file: PathBuf,
     /// `--seed`, `--runs` (runs per point) and `--set`.
+    #[command(flatten)]
     pub overrides: Overrides,
-    /// The output directory; `None` uses `<file stem>-results` beside the working directory.
+    /// Output directory [default: `<file stem>-results`].
+    #[arg(short, long, value_name = "DIR")]
     pub out: Option<PathBuf>,
-    /// Worker threads; 0 uses every core.
-    pub jobs: usize,
+    /// Worker threads [default: one per core; with --slurm, --cpus-per-task].
+    #[arg(short, long, value_name = "N", value_parser = super::parse_jobs)]
+    pub jobs: Option<usize>,
+    /// Run only shard I of N (from 1), e.g. `--shard 2/4`; `hgsim merge` joins them.
+    #[arg(
+        long,
+        value_name = "I/N",
+        default_value = "1/1",
+        hide_default_value = true,
+        conflicts_with = "slurm"
+    )]
     pub shard: Shard,
-    /// Continue in an existing output directory, skipping the runs already there.
+    /// Continue in an existing output directory, skipping the runs already done.
+    #[arg(long)]
     pub resume: bool,
-    /// Draw a progress bar on standard error (a terminal, and not `--quiet`).
-    pub progress: bool,
+    /// No progress bar.
+    #[arg(short, long)]
+    pub quiet: bool,
 }
 
 /// The format of `manifest.json`.
@@ -235,13 +249,13 @@ pub fn execute(options: &ExperimentOptions, io: &mut Io) -> Exit {
             mine.len()
         );
     }
-    if let Err(message) = run_units(&prepared.plan, &todo, journal, options) {
+    if let Err(message) = run_units(&prepared.plan, &todo, journal, options, io) {
         let _ = writeln!(io.stderr, "error: {message}");
         return Exit::Failed;
     }
     if shard.count > 1 {
         let _ = writeln!(
-            io.stdout,
+            io.stderr,
             "shard {shard} done: {} runs in {}; when every shard is done: hgsim merge {}",
             mine.len(),
             journal_file.display(),
@@ -350,13 +364,14 @@ fn run_units(
     todo: &[Unit],
     journal: Journal,
     options: &ExperimentOptions,
+    io: &Io,
 ) -> Result<(), String> {
-    let bar = progress_bar(todo.len() as u64, options.progress);
+    let bar = super::progress_bar(todo.len() as u64, "runs", options.quiet, io);
     let journal = Mutex::new(journal);
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(options.jobs)
+        .num_threads(options.jobs.unwrap_or(0))
         .build()
-        .map_err(|e| format!("cannot start {} worker threads: {e}", options.jobs))?;
+        .map_err(|e| format!("cannot start {:?} worker threads: {e}", options.jobs))?;
     let result = pool.install(|| {
         todo.par_iter().try_for_each(|&unit| -> Result<(), String> {
             let scenario = plan.points[unit.point]
@@ -384,23 +399,6 @@ fn run_units(
         b.finish_and_clear();
     }
     result
-}
-
-fn progress_bar(len: u64, visible: bool) -> Option<indicatif::ProgressBar> {
-    if !visible || len == 0 {
-        return None;
-    }
-    let bar = indicatif::ProgressBar::with_draw_target(
-        Some(len),
-        indicatif::ProgressDrawTarget::stderr(),
-    );
-    let style = indicatif::ProgressStyle::with_template(
-        "{bar:40} {pos}/{len} runs · {elapsed} elapsed · about {eta} left",
-    )
-    .expect("a valid template");
-    bar.set_style(style);
-    bar.enable_steady_tick(Duration::from_millis(500));
-    Some(bar)
 }
 
 /// Writes the results of a complete experiment into `dir` (whole files, together), and
@@ -447,10 +445,11 @@ pub fn finish(dir: &Path, plan: &Plan, rows: &BTreeMap<Unit, Row>, io: &mut Io) 
     }
     print_points(&results, io);
     for line in results.verdicts() {
-        let _ = writeln!(io.stdout, "{line}");
+        let _ = writeln!(io.stderr, "{line}");
     }
+    print_skipped(&results, io);
     let _ = writeln!(
-        io.stdout,
+        io.stderr,
         "wrote {} (runs.csv, summary.json, {} plot{})",
         dir.display(),
         results.svgs.len(),
@@ -459,11 +458,15 @@ pub fn finish(dir: &Path, plan: &Plan, rows: &BTreeMap<Unit, Row>, io: &mut Io) 
     Exit::Ok
 }
 
-/// One line per point: its label and the mean η_t with its interval.
+/// Points listed one per line before the rest is summed up (all of them with `-v`).
+const POINTS_SHOWN: usize = 20;
+
+/// One line per point: its label and the mean η_t with its interval; a large sweep shows
+/// its first points and says where the rest are.
 fn print_points(results: &Results, io: &mut Io) {
     let s = &results.summary;
     let _ = writeln!(
-        io.stdout,
+        io.stderr,
         "experiment \"{}\": {} {}, {} runs each",
         s.scenario,
         s.points.len(),
@@ -474,7 +477,9 @@ fn print_points(results: &Results, io: &mut Io) {
         },
         s.runs
     );
-    for p in &s.points {
+    let run: Vec<_> = s.points.iter().filter(|p| p.report.is_some()).collect();
+    let shown = if io.verbose { run.len() } else { POINTS_SHOWN };
+    for p in run.iter().take(shown) {
         let Some(r) = &p.report else { continue };
         let eta = &r.eta_total;
         let text = match (eta.mean, eta.ci95) {
@@ -482,6 +487,38 @@ fn print_points(results: &Results, io: &mut Io) {
             (Some(m), None) => format!("η_t {m:.5}"),
             _ => "η_t —".to_string(),
         };
-        let _ = writeln!(io.stdout, "  {}: {text}", p.label);
+        let _ = writeln!(io.stderr, "  {}: {text}", p.label);
+    }
+    if run.len() > shown {
+        let _ = writeln!(
+            io.stderr,
+            "  … and {} more points in summary.json (-v lists them all)",
+            run.len() - shown
+        );
+    }
+}
+
+/// The points not run: one line each with `-v`, otherwise one line for all of them.
+fn print_skipped(results: &Results, io: &mut Io) {
+    let skipped = results.skipped();
+    match skipped.as_slice() {
+        [] => {}
+        [(label, reason)] => {
+            let _ = writeln!(io.stderr, "skipped {label}: {reason}");
+        }
+        _ if io.verbose => {
+            for (label, reason) in &skipped {
+                let _ = writeln!(io.stderr, "skipped {label}: {reason}");
+            }
+        }
+        [(label, reason), ..] => {
+            let _ = writeln!(
+                io.stderr,
+                "skipped {} of {} points, each because it breaks a rule (the first, {label}: \
+                 {reason}); summary.json lists them all, and so does -v",
+                skipped.len(),
+                results.summary.points.len()
+            );
+        }
     }
 }

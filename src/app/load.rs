@@ -22,11 +22,17 @@ pub fn print_diagnostics(io: &mut Io, diagnostics: &[Diagnostic]) {
 }
 
 /// Overrides of a scenario from the command line.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, clap::Args)]
 pub struct Overrides {
+    /// Override the scenario's seed.
+    #[arg(long, value_name = "SEED")]
     pub seed: Option<u64>,
+    /// Override the number of runs (for an experiment: runs per point or variant).
+    #[arg(short = 'n', long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
     pub runs: Option<u32>,
-    /// `PATH=VALUE` flags, applied in order after `seed` and `runs`.
+    /// Override a setting, e.g. `--set gatherers.coordination=0.6` (repeatable; applied in
+    /// order after `--seed` and `--runs`).
+    #[arg(long = "set", value_name = "PATH=VALUE")]
     pub sets: Vec<String>,
 }
 

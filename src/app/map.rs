@@ -11,11 +11,17 @@ use crate::world::paths;
 use super::load::{self, Overrides};
 use super::{Exit, Io};
 
+/// Options of `hgsim map`, parsed from the command line by clap.
+#[derive(Debug, Clone, clap::Args)]
 pub struct MapOptions {
+    /// A MovingAI `.map` file or a `.hgs` scenario.
+    #[arg(value_name = "FILE")]
     pub file: PathBuf,
-    /// `4` or `8`; default the scenario's moves, or 8 for a MovingAI map (its own model).
+    /// Move model for regions and distances [default: the scenario's, or 8 for a `.map`].
+    #[arg(long, value_name = "4|8", value_parser = ["4", "8"])]
     pub moves: Option<String>,
-    /// Two cells written `X,Y`.
+    /// Shortest path length between two cells, written `X,Y X,Y`.
+    #[arg(long, num_args = 2, value_names = ["X,Y", "X,Y"], allow_hyphen_values = true)]
     pub distance: Option<Vec<String>>,
 }
 

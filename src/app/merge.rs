@@ -15,9 +15,11 @@ use crate::experiment::shard::Shard;
 use super::experiment::{finish, journal_path, prepare, read_manifest};
 use super::{Exit, Io};
 
-/// Validated options of `hgsim merge`.
-#[derive(Debug, Clone)]
+/// Options of `hgsim merge`, parsed from the command line by clap.
+#[derive(Debug, Clone, clap::Args)]
 pub struct MergeOptions {
+    /// The experiment's output directory (its `--out`).
+    #[arg(value_name = "DIR")]
     pub dir: PathBuf,
 }
 

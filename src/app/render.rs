@@ -7,18 +7,26 @@ use crate::model::time_to_ticks;
 use crate::report::replay::Recording;
 use crate::report::svg::{self, time_units};
 
+use super::console::Destination;
 use super::load::{self, Overrides};
-use super::output::Pending;
 use super::{Exit, Io};
 
-/// Validated options of `hgsim render`.
-#[derive(Debug, Clone)]
+/// Options of `hgsim render`, parsed from the command line by clap.
+#[derive(Debug, Clone, clap::Args)]
 pub struct RenderOptions {
+    /// A scenario file (`.hgs`).
+    #[arg(value_name = "FILE")]
     pub file: PathBuf,
+    #[command(flatten)]
     pub overrides: Overrides,
+    /// Which run (from 0).
+    #[arg(long, value_name = "K", default_value_t = 0)]
     pub run: u32,
-    /// The time shown, in time units; the mission's end when absent.
+    /// The time to show, in time units [default: the mission's end].
+    #[arg(long, value_name = "T", allow_hyphen_values = true)]
     pub at: Option<f64>,
+    /// The SVG file to write (whole or not at all; `-`: standard output).
+    #[arg(short, long, value_name = "FILE")]
     pub out: PathBuf,
 }
 
@@ -33,7 +41,7 @@ pub(crate) fn record(
     what: &str,
     check: impl FnOnce(&crate::model::Scenario, &mut Io) -> Result<(), Exit>,
     io: &mut Io,
-) -> Result<(Recording, Pending), Exit> {
+) -> Result<(Recording, Destination), Exit> {
     let scenario = load::scenario(file, overrides, io)?;
     if run >= scenario.runs {
         let _ = writeln!(
@@ -46,7 +54,7 @@ pub(crate) fn record(
     check(&scenario, io)?;
     // Reserve the output before the work: an unwritable path fails at once, and the file
     // appears whole or not at all (LANGUAGE L4.7).
-    let pending = match Pending::create(out) {
+    let pending = match Destination::reserve(out) {
         Ok(p) => p,
         Err(e) => {
             let _ = writeln!(
@@ -67,14 +75,10 @@ pub(crate) fn record(
 }
 
 /// Writes and commits a reserved output.
-pub(crate) fn finish(mut pending: Pending, contents: &[u8], what: &str, io: &mut Io) -> Exit {
-    let path = pending.path().to_path_buf();
-    if let Err(e) = pending.write(contents).and_then(|()| pending.commit()) {
-        let _ = writeln!(
-            io.stderr,
-            "error: cannot write the {what} to {}: {e}",
-            path.display()
-        );
+pub(crate) fn finish(mut pending: Destination, contents: &[u8], what: &str, io: &mut Io) -> Exit {
+    let path = pending.describe();
+    if let Err(e) = pending.write(contents, io).and_then(|()| pending.commit()) {
+        let _ = writeln!(io.stderr, "error: cannot write the {what} to {path}: {e}");
         return Exit::Failed;
     }
     Exit::Ok
@@ -124,12 +128,12 @@ pub fn execute(options: &RenderOptions, io: &mut Io) -> Exit {
     let exit = finish(pending, picture.as_bytes(), "picture", io);
     if exit == Exit::Ok {
         let _ = writeln!(
-            io.stdout,
+            io.stderr,
             "wrote run {} of \"{}\" at t = {} to {}",
             rec.run,
             rec.scenario,
             time_units(t),
-            options.out.display()
+            super::console::describe(&options.out)
         );
     }
     exit

@@ -12,12 +12,19 @@ use super::{Exit, Io};
 /// comfortably (the paper's standard mission has about 8 000).
 pub const MAX_EVENTS: u64 = 2_000_000;
 
-/// Validated options of `hgsim replay`.
-#[derive(Debug, Clone)]
+/// Options of `hgsim replay`, parsed from the command line by clap.
+#[derive(Debug, Clone, clap::Args)]
 pub struct ReplayOptions {
+    /// A scenario file (`.hgs`).
+    #[arg(value_name = "FILE")]
     pub file: PathBuf,
+    #[command(flatten)]
     pub overrides: Overrides,
+    /// Which run (from 0).
+    #[arg(long, value_name = "K", default_value_t = 0)]
     pub run: u32,
+    /// The HTML file to write (whole or not at all; `-`: standard output).
+    #[arg(short, long, value_name = "FILE")]
     pub out: PathBuf,
 }
 
@@ -46,13 +53,13 @@ pub fn execute(options: &ReplayOptions, io: &mut Io) -> Exit {
     let exit = finish(pending, page.as_bytes(), "replay", io);
     if exit == Exit::Ok {
         let _ = writeln!(
-            io.stdout,
+            io.stderr,
             "wrote a replay of run {} of \"{}\" ({} events, {}) to {}",
             rec.run,
             rec.scenario,
             rec.outcome.events,
             html::size_words(page.len()),
-            options.out.display()
+            super::console::describe(&options.out)
         );
     }
     exit

@@ -6,23 +6,42 @@ use crate::experiment::runner;
 use crate::report::trace::{self, TraceRecorder};
 use crate::report::{Format, Report};
 
+use super::console::{self, Destination};
 use super::load::{self, Overrides};
-use super::output::Pending;
 use super::{Exit, Io};
 
-/// Validated options of `hgsim run`.
-#[derive(Debug, Clone)]
+/// Options of `hgsim run`, parsed from the command line by clap.
+#[derive(Debug, Clone, clap::Args)]
 pub struct RunOptions {
+    /// A scenario file (`.hgs`).
+    #[arg(value_name = "FILE")]
     pub file: PathBuf,
+    #[command(flatten)]
     pub overrides: Overrides,
+    /// Report format.
+    #[arg(short, long, value_name = "FORMAT", default_value = "text")]
     pub format: Format,
-    /// Write the report here instead of standard output.
+    /// Write the report to this file (whole or not at all); `-` is standard output, the
+    /// default.
+    #[arg(short, long, value_name = "FILE")]
     pub out: Option<PathBuf>,
-    /// Write the trace of run `trace_run` here.
+    /// Also write the event trace of one run to this file, as RON (`-`: standard output).
+    #[arg(long, value_name = "FILE")]
     pub trace: Option<PathBuf>,
+    /// Which run `--trace` records (from 0).
+    #[arg(
+        long = "run",
+        value_name = "K",
+        default_value_t = 0,
+        requires = "trace"
+    )]
     pub trace_run: u32,
-    /// Worker threads; 0 uses every core.
-    pub jobs: usize,
+    /// Worker threads [default: one per core].
+    #[arg(short, long, value_name = "N", value_parser = super::parse_jobs)]
+    pub jobs: Option<usize>,
+    /// No progress bar.
+    #[arg(short, long)]
+    pub quiet: bool,
 }
 
 pub fn execute(options: &RunOptions, io: &mut Io) -> Exit {
@@ -38,9 +57,18 @@ pub fn execute(options: &RunOptions, io: &mut Io) -> Exit {
         );
         return Exit::Invalid;
     }
+    let is_stdout = |p: &Option<PathBuf>| p.as_deref().is_some_and(console::is_stdout);
+    if is_stdout(&options.trace) && (options.out.is_none() || is_stdout(&options.out)) {
+        let _ = writeln!(
+            io.stderr,
+            "error: the report and the trace cannot both go to standard output: give one of \
+             them a file, e.g. `--out report.txt --trace -`"
+        );
+        return Exit::Invalid;
+    }
     // Reserve the output files before any work: an unwritable path fails at once, and
     // nothing appears unless every output is written (LANGUAGE L4.7).
-    let reserve = |path: &PathBuf, what: &str, io: &mut Io| match Pending::create(path) {
+    let reserve = |path: &PathBuf, what: &str, io: &mut Io| match Destination::reserve(path) {
         Ok(p) => Ok(p),
         Err(e) => {
             let _ = writeln!(
@@ -51,12 +79,8 @@ pub fn execute(options: &RunOptions, io: &mut Io) -> Exit {
             Err(Exit::Failed)
         }
     };
-    let mut out_file = match options
-        .out
-        .as_ref()
-        .map(|p| reserve(p, "report", io))
-        .transpose()
-    {
+    let out = options.out.clone().unwrap_or_else(|| PathBuf::from("-"));
+    let mut out_file = match reserve(&out, "report", io) {
         Ok(f) => f,
         Err(exit) => return exit,
     };
@@ -69,7 +93,22 @@ pub fn execute(options: &RunOptions, io: &mut Io) -> Exit {
         Ok(f) => f,
         Err(exit) => return exit,
     };
-    let outcomes = match runner::run_all(&scenario, scenario.runs, options.jobs) {
+    let bar = super::progress_bar(scenario.runs as u64, "runs", options.quiet, io);
+    let advance = || {
+        if let Some(b) = &bar {
+            b.inc(1);
+        }
+    };
+    let outcomes = runner::run_all_observed(
+        &scenario,
+        scenario.runs,
+        options.jobs.unwrap_or(0),
+        &advance,
+    );
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    let outcomes = match outcomes {
         Ok(o) => o,
         Err(e) => {
             let _ = writeln!(io.stderr, "error: {e}");
@@ -78,6 +117,7 @@ pub fn execute(options: &RunOptions, io: &mut Io) -> Exit {
     };
     let report = Report::new(&scenario, &outcomes);
     let text = report.render(options.format);
+    let mut trace_events = None;
     if let Some(file) = trace_file.as_mut() {
         let mut recorder = TraceRecorder::default();
         if let Err(e) = runner::run_one(&scenario, options.trace_run, &mut recorder) {
@@ -90,34 +130,48 @@ pub fn execute(options: &RunOptions, io: &mut Io) -> Exit {
             options.trace_run,
             &options.overrides,
         );
-        if let Err(e) = file.write(trace::file(&header, &recorder.lines).as_bytes()) {
+        if let Err(e) = file.write(trace::file(&header, &recorder.lines).as_bytes(), io) {
             let _ = writeln!(
                 io.stderr,
                 "error: cannot write the trace to {}: {e}",
-                file.path().display()
+                file.describe()
             );
             return Exit::Failed;
         }
+        trace_events = Some(recorder.lines.len());
     }
-    if let Some(file) = out_file.as_mut() {
-        if let Err(e) = file.write(text.as_bytes()) {
-            let _ = writeln!(
-                io.stderr,
-                "error: cannot write the report to {}: {e}",
-                file.path().display()
-            );
-            return Exit::Failed;
-        }
-    }
-    for file in [trace_file, out_file].into_iter().flatten() {
-        let path = file.path().to_path_buf();
-        if let Err(e) = file.commit() {
-            let _ = writeln!(io.stderr, "error: cannot write {}: {e}", path.display());
-            return Exit::Failed;
-        }
-    }
-    if options.out.is_none() && io.stdout.write_all(text.as_bytes()).is_err() {
+    if let Err(e) = out_file.write(text.as_bytes(), io) {
+        let _ = writeln!(
+            io.stderr,
+            "error: cannot write the report to {}: {e}",
+            out_file.describe()
+        );
         return Exit::Failed;
+    }
+    let mut wrote = Vec::new();
+    if let Destination::File(p) = &out_file {
+        wrote.push(format!(
+            "wrote the report of {} runs to {}",
+            scenario.runs,
+            p.path().display()
+        ));
+    }
+    if let (Some(Destination::File(p)), Some(n)) = (&trace_file, trace_events) {
+        wrote.push(format!(
+            "wrote the trace of run {} ({n} events) to {}",
+            options.trace_run,
+            p.path().display()
+        ));
+    }
+    for file in [trace_file, Some(out_file)].into_iter().flatten() {
+        let what = file.describe();
+        if let Err(e) = file.commit() {
+            let _ = writeln!(io.stderr, "error: cannot write {what}: {e}");
+            return Exit::Failed;
+        }
+    }
+    for line in wrote {
+        let _ = writeln!(io.stderr, "{line}");
     }
     Exit::Ok
 }

@@ -53,15 +53,32 @@ use super::{Exit, Io};
 /// The number of array tasks when `--array` is not given (fewer when there are fewer runs).
 pub const DEFAULT_ARRAY: u32 = 4;
 
-/// `--slurm`'s flags as given on the command line, before validation.
-#[derive(Debug, Clone, Default)]
+/// `--slurm`'s flags as given on the command line, before validation (clap parses them
+/// under their own heading of `hgsim experiment --help`).
+#[derive(Debug, Clone, Default, clap::Args)]
+#[command(next_help_heading = "Slurm")]
 pub struct SlurmFlags {
+    /// Submit the experiment to Slurm: a job array of shards and a merge job after them.
+    #[arg(long)]
+    pub slurm: bool,
+    /// The number of array tasks (shards) [default: min(4, runs)].
+    #[arg(long, value_name = "N", requires = "slurm")]
     pub array: Option<u32>,
+    /// The partition to submit to.
+    #[arg(long, value_name = "PARTITION", requires = "slurm")]
     pub partition: Option<String>,
+    /// Each job's time limit, `HH:MM:SS` or `D-HH:MM:SS`.
+    #[arg(long, value_name = "HH:MM:SS", requires = "slurm")]
     pub time: Option<String>,
+    /// CPUs per array task, also its worker threads [default: 1].
+    #[arg(long, value_name = "N", requires = "slurm")]
     pub cpus_per_task: Option<u32>,
-    /// `--jobs` given explicitly (worker threads per task).
+    /// `--jobs` given explicitly (worker threads per task); set from `hgsim experiment`'s
+    /// own `--jobs`.
+    #[arg(skip)]
     pub jobs: Option<usize>,
+    /// Write the manifest and job scripts, print the sbatch commands, submit nothing.
+    #[arg(long, requires = "slurm")]
     pub dry_run: bool,
 }
 
@@ -184,17 +201,14 @@ fn check_time(t: &str) -> Result<(), String> {
     Ok(())
 }
 
-/// Quotes `s` for a POSIX shell: as it is when it holds only safe characters, otherwise in
-/// single quotes (a `'` inside becomes `'\''`).
+/// Quotes `s` for a POSIX shell (shlex): as it is when it holds only safe characters,
+/// otherwise quoted so that the shell reads back exactly `s`.
 pub fn shell_quote(s: &str) -> String {
-    let safe = !s.is_empty()
-        && s.chars()
-            .all(|c| c.is_ascii_alphanumeric() || "_-./=:,+@%^".contains(c));
-    if safe {
-        s.to_string()
-    } else {
-        format!("'{}'", s.replace('\'', r"'\''"))
-    }
+    // shlex refuses only NUL, which neither a command-line argument nor a path can hold.
+    shlex::try_quote(s).map_or_else(
+        |_| format!("'{}'", s.replace(['\0', '\''], "")),
+        |q| q.into_owned(),
+    )
 }
 
 /// The characters Slurm's `#SBATCH` lines and file-name patterns cannot carry.
@@ -357,6 +371,36 @@ fn absolute(path: &Path) -> Result<PathBuf, String> {
         .map_err(|e| format!("cannot find the working directory: {e}"))
 }
 
+/// `hgsim experiment --slurm`: validates the Slurm flags together with the experiment's
+/// options, then [`execute`]s. The tasks run this very binary.
+pub fn execute_from_flags(experiment: ExperimentOptions, flags: SlurmFlags, io: &mut Io) -> Exit {
+    let binary = match std::env::current_exe() {
+        Ok(p) => p,
+        Err(e) => {
+            let _ = writeln!(io.stderr, "error: cannot find the hgsim binary's path: {e}");
+            return Exit::Failed;
+        }
+    };
+    let flags = SlurmFlags {
+        jobs: experiment.jobs,
+        ..flags
+    };
+    match SlurmOptions::new(
+        experiment.file,
+        experiment.overrides,
+        experiment.out,
+        experiment.resume,
+        flags,
+        binary,
+    ) {
+        Ok(options) => execute(&options, io),
+        Err(e) => {
+            let _ = writeln!(io.stderr, "error: {e}");
+            Exit::Invalid
+        }
+    }
+}
+
 pub fn execute(options: &SlurmOptions, io: &mut Io) -> Exit {
     let fail = |io: &mut Io, exit: Exit, message: String| {
         let _ = writeln!(io.stderr, "error: {message}");
@@ -468,13 +512,13 @@ pub fn execute(options: &SlurmOptions, io: &mut Io) -> Exit {
         file: options.file.clone(),
         overrides: options.overrides.clone(),
         out: Some(dir.clone()),
-        jobs: options.jobs,
+        jobs: Some(options.jobs),
         shard: Shard {
             index: 1,
             count: tasks,
         },
         resume: true,
-        progress: false,
+        quiet: true,
     };
     if let Err((exit, message)) = claim_dir(&dir, &prepared.manifest, &claim) {
         return fail(io, exit, message);
@@ -497,7 +541,7 @@ pub fn execute(options: &SlurmOptions, io: &mut Io) -> Exit {
         return fail(io, Exit::Failed, e);
     }
     let _ = writeln!(
-        io.stdout,
+        io.stderr,
         "wrote {} ({} shards of {units} runs) and the job scripts {} and {}",
         dir.join("manifest.json").display(),
         tasks,
@@ -506,17 +550,17 @@ pub fn execute(options: &SlurmOptions, io: &mut Io) -> Exit {
     );
     let Some(sbatch) = sbatch else {
         let _ = writeln!(
-            io.stdout,
-            "dry run: nothing submitted; these would submit it:"
+            io.stderr,
+            "dry run: nothing submitted; the commands on standard output would submit it"
         );
         let _ = writeln!(
             io.stdout,
-            "  sbatch --parsable {}",
+            "sbatch --parsable {}",
             shell_quote(&task_path.to_string_lossy())
         );
         let _ = writeln!(
             io.stdout,
-            "  sbatch --parsable --dependency=afterok:<array job id> {}",
+            "sbatch --parsable --dependency=afterok:<array job id> {}",
             shell_quote(&merge_path.to_string_lossy())
         );
         return Exit::Ok;
@@ -547,30 +591,30 @@ pub fn execute(options: &SlurmOptions, io: &mut Io) -> Exit {
         }
     };
     let _ = writeln!(
-        io.stdout,
+        io.stderr,
         "submitted job array {array} ({tasks} tasks, logs in {}) and merge job {merge} \
          (after every task succeeded)",
         slurm_dir.display()
     );
-    let _ = writeln!(io.stdout, "follow them: squeue -j {array},{merge}");
+    let _ = writeln!(io.stderr, "follow them: squeue -j {array},{merge}");
     let _ = writeln!(
-        io.stdout,
+        io.stderr,
         "afterwards:  sacct -j {array},{merge}   (where accounting is on); results in {} when \
          job {merge} is done",
         dir.display()
     );
     let _ = writeln!(
-        io.stdout,
+        io.stderr,
         "if a task fails or is cancelled: scontrol requeue {array}_K (it resumes its shard); \
          the merge job then stays DependencyNeverSatisfied, so re-arm it:"
     );
     let _ = writeln!(
-        io.stdout,
+        io.stderr,
         "  scontrol update JobId={merge} Dependency={}",
         rearm(&array, tasks)
     );
     let _ = writeln!(
-        io.stdout,
+        io.stderr,
         "  (or run hgsim merge {} once every task is done)",
         shell_quote(&dir.to_string_lossy())
     );
@@ -655,8 +699,6 @@ mod tests {
     fn quoting_survives_a_shell() {
         assert_eq!(shell_quote("plain/path-1.hgs"), "plain/path-1.hgs");
         assert_eq!(shell_quote(""), "''");
-        assert_eq!(shell_quote("a b"), "'a b'");
-        assert_eq!(shell_quote("it's"), r"'it'\''s'");
         for s in [
             "a b",
             "it's",

@@ -7,6 +7,7 @@ use crate::experiment::runner;
 use crate::model::Scenario;
 use crate::report::trace::{self, TraceRecorder};
 
+use super::console;
 use super::load::{self, Overrides};
 use super::output::write_whole;
 use super::{Exit, Io};
@@ -22,12 +23,45 @@ pub enum TraceAction {
     Fingerprint,
 }
 
-#[derive(Debug, Clone)]
+/// Options of `hgsim trace`, parsed from the command line by clap: at least one of
+/// `--out`, `--check` and `--fingerprint`, done in that order.
+#[derive(Debug, Clone, clap::Args)]
+#[command(group(clap::ArgGroup::new("action").required(true).multiple(true).args(["out", "check", "fingerprint"])))]
 pub struct TraceOptions {
+    /// A scenario file (`.hgs`).
+    #[arg(value_name = "FILE")]
     pub file: PathBuf,
+    #[command(flatten)]
     pub overrides: Overrides,
+    /// Which run (from 0).
+    #[arg(long, value_name = "K", default_value_t = 0)]
     pub run: u32,
-    pub actions: Vec<TraceAction>,
+    /// Write the trace to this file (`-`: standard output).
+    #[arg(short, long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Compare the trace with this golden trace; exit 1 at the first difference.
+    #[arg(long, value_name = "GOLDEN")]
+    pub check: Option<PathBuf>,
+    /// Print a short hash of the whole trace.
+    #[arg(long)]
+    pub fingerprint: bool,
+}
+
+impl TraceOptions {
+    /// What to do with the trace, in order.
+    pub fn actions(&self) -> Vec<TraceAction> {
+        let mut actions = Vec::new();
+        if let Some(p) = &self.out {
+            actions.push(TraceAction::Record(p.clone()));
+        }
+        if let Some(p) = &self.check {
+            actions.push(TraceAction::Check(p.clone()));
+        }
+        if self.fingerprint {
+            actions.push(TraceAction::Fingerprint);
+        }
+        actions
+    }
 }
 
 /// The header comment of a trace file: what it is a trace of. Not compared.
@@ -64,13 +98,17 @@ pub fn execute(options: &TraceOptions, io: &mut Io) -> Exit {
         return Exit::Failed;
     }
     let mut exit = Exit::Ok;
-    for action in &options.actions {
+    for action in &options.actions() {
         match action {
             TraceAction::Record(path) => {
                 let text = trace::file(
                     &header(&scenario, &options.file, options.run, &options.overrides),
                     &recorder.lines,
                 );
+                if console::is_stdout(path) {
+                    let _ = io.stdout.write_all(text.as_bytes());
+                    continue;
+                }
                 if let Err(e) = write_whole(path, text.as_bytes()) {
                     let _ = writeln!(
                         io.stderr,
@@ -80,7 +118,7 @@ pub fn execute(options: &TraceOptions, io: &mut Io) -> Exit {
                     return Exit::Failed;
                 }
                 let _ = writeln!(
-                    io.stdout,
+                    io.stderr,
                     "wrote {} events to {}",
                     recorder.lines.len(),
                     path.display()
@@ -108,7 +146,7 @@ pub fn execute(options: &TraceOptions, io: &mut Io) -> Exit {
                 match trace::compare(&golden, &recorder.lines) {
                     None => {
                         let _ = writeln!(
-                            io.stdout,
+                            io.stderr,
                             "trace matches {} ({} events)",
                             path.display(),
                             recorder.lines.len()

@@ -35,6 +35,17 @@ pub fn run_one(
 /// assert_eq!(one, two, "the same whatever the thread count (MODEL M7.2)");
 /// ```
 pub fn run_all(scenario: &Scenario, runs: u32, jobs: usize) -> Result<Vec<RunOutcome>, String> {
+    run_all_observed(scenario, runs, jobs, &|| {})
+}
+
+/// [`run_all`], calling `finished` once after each run (from the worker that ran it), e.g. to
+/// advance a progress bar.
+pub fn run_all_observed(
+    scenario: &Scenario,
+    runs: u32,
+    jobs: usize,
+    finished: &(dyn Fn() + Sync),
+) -> Result<Vec<RunOutcome>, String> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs)
         .build()
@@ -42,7 +53,11 @@ pub fn run_all(scenario: &Scenario, runs: u32, jobs: usize) -> Result<Vec<RunOut
     pool.install(|| {
         (0..runs)
             .into_par_iter()
-            .map(|run| run_one(scenario, run, &mut NullSink))
+            .map(|run| {
+                let outcome = run_one(scenario, run, &mut NullSink);
+                finished();
+                outcome
+            })
             .collect()
     })
 }

@@ -13,7 +13,6 @@
 //! knowledge decay). Both draw sequence numbers from one counter and [`Scheduler::pop`] merges
 //! them by `(tick, seq)`, so the order is exactly that of a single queue.
 
-pub(crate) mod hash;
 mod scheduler;
 mod sink;
 

@@ -6,7 +6,9 @@ use std::hash::Hash;
 
 use priority_queue::PriorityQueue;
 
-use super::hash::FxBuildHasher;
+/// rustc's Fx hash: event keys and cache keys are tiny integers, for which SipHash (the
+/// std default) costs more than the lookup itself; hash flooding is no concern here.
+type FxBuildHasher = std::hash::BuildHasherDefault<rustc_hash::FxHasher>;
 use super::Tick;
 
 /// Why the kernel refused an operation. Each is a bug in the caller, reported instead of being

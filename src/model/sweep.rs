@@ -19,9 +19,6 @@ use super::set::{self, SHARED_NEGOTIATION};
 use super::validate::{self, locate, GridFacts};
 use super::{Experiment, MapOp, ParamPath, Role, Scenario, StrategySpec, Subject, Value};
 
-/// Warnings for skipped sweep points are given one by one up to this many, then summed up.
-pub const MAX_POINT_WARNINGS: usize = 3;
-
 /// One setting to apply, with where it was written (if anywhere) for diagnostics.
 pub type SetAt = (ParamPath, Value, Option<Location>);
 
@@ -225,25 +222,31 @@ impl Experiment {
 /// How many sweep points of `s`'s experiment break a rule and will be skipped (0 without a
 /// sweep, or when the sweep is beyond [`MAX_SWEEP_POINTS`]).
 pub fn skipped_points(s: &Scenario) -> u64 {
-    let Some(exp) = &s.experiment else { return 0 };
+    skipped_point_list(s).len() as u64
+}
+
+/// The sweep points of `s`'s experiment that break a rule, each described (`a = 1, b = 2`)
+/// with the reason (empty without a sweep, or beyond [`MAX_SWEEP_POINTS`]).
+pub fn skipped_point_list(s: &Scenario) -> Vec<(String, String)> {
+    let Some(exp) = &s.experiment else {
+        return Vec::new();
+    };
     let count = exp.point_count();
-    if count > MAX_SWEEP_POINTS {
-        return 0;
+    if exp.varies.is_empty() || count > MAX_SWEEP_POINTS {
+        return Vec::new();
     }
     let mut cache = FactsCache::default();
     (0..count)
-        .filter(|&k| {
-            let sets: Vec<SetAt> = exp
-                .point(k)
-                .into_iter()
-                .map(|(p, v)| (p, v, None))
-                .collect();
+        .filter_map(|k| {
+            let point = exp.point(k);
+            let sets: Vec<SetAt> = point.iter().cloned().map(|(p, v)| (p, v, None)).collect();
             apply_sets(s, &sets, &mut cache)
                 .diagnostics
-                .iter()
-                .any(Diagnostic::is_error)
+                .into_iter()
+                .find(Diagnostic::is_error)
+                .map(|d| (describe_point(&point), d.message))
         })
-        .count() as u64
+        .collect()
 }
 
 /// Describes a point for messages: `a = 1, b = 2`.
@@ -427,6 +430,12 @@ fn check_sweep(s: &Scenario, exp: &Experiment) -> Vec<Diagnostic> {
         .map(|v| vec![None; v.values.len()])
         .collect();
     let mut skipped: Vec<(u64, Diagnostic)> = Vec::new();
+    // Whether some point with this value of this `vary` line runs.
+    let mut value_runs: Vec<Vec<bool>> = exp
+        .varies
+        .iter()
+        .map(|v| vec![false; v.values.len()])
+        .collect();
     for k in 0..count {
         let idx = exp.point_indices(k);
         let sets: Vec<SetAt> = idx
@@ -453,6 +462,10 @@ fn check_sweep(s: &Scenario, exp: &Experiment) -> Vec<Diagnostic> {
                 first_error[i][idx[i]].get_or_insert(d.clone());
             }
             skipped.push((k, d));
+        } else {
+            for (i, &j) in idx.iter().enumerate() {
+                value_runs[i][j] = true;
+            }
         }
     }
     // A value that fails on its own in every point is a mistake in the file: an error.
@@ -474,32 +487,49 @@ fn check_sweep(s: &Scenario, exp: &Experiment) -> Vec<Diagnostic> {
             !always_bad.iter().any(|(i, j)| idx[*i] == *j)
         })
         .collect();
-    let total = skipped.len();
-    for (k, d) in skipped.iter().take(MAX_POINT_WARNINGS) {
+    // A value that is fine on its own but runs in no point breaks a rule together with the
+    // file's fixed settings (`vary hunters.margins.certain over 1 .. 300` with R_u = 110):
+    // most likely a mistake, so one warning per `vary` line names such values. The other
+    // skipped points, where varied settings break a rule together (R_c ≤ R_u cutting a
+    // square of margins to a triangle), are the sweep's shape: `check` counts them on its
+    // summary line and lists them with `-v`, and the results list them (LANGUAGE L2.5).
+    for (i, v) in exp.varies.iter().enumerate() {
+        let never: Vec<usize> = (0..v.values.len())
+            .filter(|&j| value_ok[i][j] && !value_runs[i][j])
+            .collect();
+        let Some(&j0) = never.first() else { continue };
+        let Some((k, first)) = skipped.iter().find(|(k, _)| exp.point_indices(*k)[i] == j0) else {
+            continue;
+        };
         let point = describe_point(&exp.point(*k));
+        let values = if never.len() == 1 {
+            format!("`{} = {}` runs in no point", v.path, v.values[j0])
+        } else {
+            format!(
+                "{} values of `{}` (from {}) run in no point",
+                never.len(),
+                v.path,
+                v.values[j0]
+            )
+        };
         out.push(Diagnostic {
             severity: crate::diagnostic::Severity::Warning,
-            message: format!("sweep point `{point}` will be skipped: {}", d.message),
+            code: "hgs::sweep",
+            message: format!(
+                "{values}: they break a rule together with the file's settings; the first \
+                 point, `{point}`: {}",
+                first.message
+            ),
             help: Some(format!(
-                "{}points that break a rule are not run; the results list them as skipped (LANGUAGE L2.5)",
-                d.help.as_ref().map_or(String::new(), |h| format!("{h}; "))
+                "{}narrow the sweep, or change the setting it conflicts with; points that break \
+                 a rule are not run, and `hgsim check -v` lists every one",
+                first
+                    .help
+                    .as_ref()
+                    .map_or(String::new(), |h| format!("{h}; "))
             )),
-            ..d.clone()
+            ..first.clone()
         });
-    }
-    if total > MAX_POINT_WARNINGS {
-        out.push(
-            Diagnostic::warning(
-                "hgs::sweep",
-                format!(
-                    "{} more of the {count} sweep points will be skipped",
-                    total - MAX_POINT_WARNINGS
-                ),
-            )
-            .or_located(locate(o, &[Subject::Vary(0), Subject::Experiment]))
-            .with_label("this sweep")
-            .with_help("`hgsim experiment` lists every skipped point with its reason"),
-        );
     }
     out
 }
@@ -596,7 +626,7 @@ mod tests {
     }
 
     #[test]
-    fn sweep_points_that_break_a_rule_are_warnings() {
+    fn a_swept_value_that_breaks_a_rule_with_a_fixed_setting_is_a_warning() {
         let mut s = base();
         s.experiment = Some(Experiment {
             runs: None,
@@ -614,10 +644,43 @@ mod tests {
         assert!(!d[0].is_error());
         assert!(
             d[0].message
-                .starts_with("sweep point `hunters.margins.certain = 200` will be skipped"),
+                .starts_with("`hunters.margins.certain = 200` runs in no point"),
             "{}",
             d[0].message
         );
+    }
+
+    #[test]
+    fn points_where_two_swept_settings_break_a_rule_together_are_the_sweeps_shape_not_a_warning() {
+        // Regression: `check` of the Figure 6 files printed a warning box per skipped point
+        // of the R_c ≤ R_u triangle, which the files skip on purpose.
+        let mut s = base();
+        let values = || (1..=4).map(|v| Value::Number(v as f64 * 10.0)).collect();
+        s.experiment = Some(Experiment {
+            runs: None,
+            varies: vec![
+                Vary {
+                    path: path("hunters.margins.certain"),
+                    values: values(),
+                },
+                Vary {
+                    path: path("hunters.margins.uncertain"),
+                    values: values(),
+                },
+            ],
+            variants: vec![],
+            tests: vec![],
+            plots: vec![],
+            alpha: 0.05,
+        });
+        assert!(check_experiment(&s).is_empty());
+        let skipped = skipped_point_list(&s);
+        assert_eq!(skipped.len(), 6, "the lower triangle of a 4 × 4 grid");
+        assert_eq!(
+            skipped[0].0,
+            "hunters.margins.certain = 20, hunters.margins.uncertain = 10"
+        );
+        assert_eq!(skipped_points(&s), 6);
     }
 
     #[test]

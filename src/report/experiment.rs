@@ -210,21 +210,22 @@ impl Results {
         s
     }
 
-    /// The lines printed at the end of an experiment: each test's verdict, and the points
-    /// that were skipped.
+    /// The lines printed at the end of an experiment: each test's verdict.
     pub fn verdicts(&self) -> Vec<String> {
-        let mut v: Vec<String> = self
-            .summary
+        self.summary
             .tests
             .iter()
             .map(|t| format!("{}: {}", t.test, t.verdict))
-            .collect();
-        for p in &self.summary.points {
-            if let Some(reason) = &p.skipped {
-                v.push(format!("skipped {}: {reason}", p.label));
-            }
-        }
-        v
+            .collect()
+    }
+
+    /// The points that were not run, as `(label, reason)`.
+    pub fn skipped(&self) -> Vec<(&str, &str)> {
+        self.summary
+            .points
+            .iter()
+            .filter_map(|p| p.skipped.as_deref().map(|r| (p.label.as_str(), r)))
+            .collect()
     }
 }
 
@@ -361,26 +362,50 @@ pub fn measure_label(m: Measure) -> &'static str {
     }
 }
 
-/// A parameter's axis label, with its symbol and unit where it has them.
+/// A measure in words for titles: its symbol where the paper has one.
+pub fn measure_words(m: Measure) -> &'static str {
+    match m {
+        Measure::EtaTotal => "effectiveness η_t",
+        Measure::CostTotal => "weighted distance C_t",
+        Measure::TasksGathered => "tasks gathered γ_t",
+        Measure::TasksDetected => "tasks detected",
+        Measure::AreaExplored => "area explored",
+        Measure::GatherDelay => "time from detection to gathering",
+        Measure::IdleTime => "idle time per agent",
+        Measure::Events => "events per mission",
+    }
+}
+
+/// A parameter's axis label in words, with its symbol and unit where it has them:
+/// `gatherers.coordination` is "gatherers' coordination factor μ". Read from the path's
+/// written form, so that every path has a label (an unknown one is shown as written).
 pub fn param_label(p: &ParamPath) -> String {
-    use crate::model::TeamParam as T;
     let text = p.to_string();
-    let extra = match p {
-        ParamPath::Horizon => Some("τ, time units"),
-        ParamPath::KnowledgeDecay => Some("time units"),
-        ParamPath::Team(_, T::Coordination) => Some("μ"),
-        ParamPath::Team(_, T::Weight) => Some("ρ"),
-        ParamPath::Team(_, T::MarginsCertain) => Some("R_c, cells"),
-        ParamPath::Team(_, T::MarginsUncertain) => Some("R_u, cells"),
-        ParamPath::Team(_, T::Speed) => Some("cells per time unit"),
-        ParamPath::Team(_, T::Sensor) => Some("radius, cells"),
-        ParamPath::Team(_, T::Count) => Some("agents"),
-        ParamPath::TasksCount => Some("tasks"),
-        _ => None,
+    let (team, setting) = match text.split_once('.') {
+        Some((t, rest)) if ["hunters", "gatherers", "generalists"].contains(&t) => (Some(t), rest),
+        _ => (None, text.as_str()),
     };
-    match extra {
-        Some(e) => format!("{text} ({e})"),
-        None => text,
+    let words = match (team.is_some(), setting) {
+        (false, "seed") => "seed",
+        (false, "horizon") => "horizon τ (time units)",
+        (false, "runs") => "runs",
+        (false, "tasks.count") => "number of tasks m",
+        (false, "knowledge.decay") => "decay time D (time units)",
+        (false, "knowledge.distance") => "distance",
+        (false, "map.moves") => "moves",
+        (true, "count") => "number of agents",
+        (true, "speed") => "speed (cells per time unit)",
+        (true, "sensor") => "sensor radius (cells)",
+        (true, "margins.certain") => "certainty margin R_c (cells)",
+        (true, "margins.uncertain") => "uncertainty margin R_u (cells)",
+        (true, "weight") => "cost weight ρ",
+        (true, "coordination") => "coordination factor μ",
+        (true, "strategy") => "strategy",
+        _ => return text,
+    };
+    match team {
+        Some(t) => format!("{t}' {words}"),
+        None => words.to_string(),
     }
 }
 
@@ -410,7 +435,8 @@ fn band(x: f64, s: &Summary) -> Option<Band> {
 /// line per value of the others when a second one is not numeric), a heat map with contours
 /// for two numeric ones, bars and boxes for variants.
 fn charts(plan: &Plan, outcomes: &[Vec<RunOutcome>], m: Measure) -> Vec<(String, Chart)> {
-    let name = m.name();
+    let file = m.name();
+    let name = measure_words(m);
     let y_label = measure_label(m).to_string();
     let title_of = |what: &str| format!("{} — {what}", plan.base.name);
     match plan.kind {
@@ -436,7 +462,7 @@ fn charts(plan: &Plan, outcomes: &[Vec<RunOutcome>], m: Measure) -> Vec<(String,
                 .collect();
             vec![
                 (
-                    format!("plots/{name}.svg"),
+                    format!("plots/{file}.svg"),
                     Chart::Bar(BarChart {
                         title: title_of(&format!("mean {name} with 95% interval per variant")),
                         x_label: "variant".into(),
@@ -445,7 +471,7 @@ fn charts(plan: &Plan, outcomes: &[Vec<RunOutcome>], m: Measure) -> Vec<(String,
                     }),
                 ),
                 (
-                    format!("plots/{name}-box.svg"),
+                    format!("plots/{file}-box.svg"),
                     Chart::Box(BoxChart {
                         title: title_of(&format!("{name} over runs per variant")),
                         x_label: "variant".into(),
@@ -477,7 +503,7 @@ fn charts(plan: &Plan, outcomes: &[Vec<RunOutcome>], m: Measure) -> Vec<(String,
                     ys,
                     values,
                 );
-                return vec![(format!("plots/{name}.svg"), Chart::Heat(chart))];
+                return vec![(format!("plots/{file}.svg"), Chart::Heat(chart))];
             }
             // The x axis is the last numeric `vary` line (else the last line, as categories);
             // every combination of the other lines is one series.
@@ -542,7 +568,7 @@ fn charts(plan: &Plan, outcomes: &[Vec<RunOutcome>], m: Measure) -> Vec<(String,
                     })
                     .collect();
                 return vec![(
-                    format!("plots/{name}.svg"),
+                    format!("plots/{file}.svg"),
                     Chart::Bar(BarChart {
                         title: title_of(&format!("mean {name} with 95% interval")),
                         x_label: param_label(&varies[x_line].path),
@@ -552,7 +578,7 @@ fn charts(plan: &Plan, outcomes: &[Vec<RunOutcome>], m: Measure) -> Vec<(String,
                 )];
             }
             vec![(
-                format!("plots/{name}.svg"),
+                format!("plots/{file}.svg"),
                 Chart::Line(LineChart {
                     title: title_of(&format!("mean {name} with 95% interval")),
                     x_label: param_label(&varies[x_line].path),

@@ -6,11 +6,12 @@
 //! difference, and flat arrays of board cells, agent and task changes with a count per step.
 //! The page rebuilds states exactly as [`Recording::snapshot`] does (the format is described
 //! at [`data`]; the tests decode it in Rust too). Everything is written in a fixed order with
-//! fixed number formats: the same recording gives the same bytes.
+//! fixed number formats (serde_json's): the same recording gives the same bytes.
 
-use std::fmt::Write as _;
+use serde::ser::{SerializeSeq, Serializer};
+use serde::Serialize;
 
-use crate::model::{Moves, Role, TICKS_PER_UNIT};
+use crate::model::{CellIndex, Moves, Role, TICKS_PER_UNIT};
 use crate::world::board::{HoldStatus, Known};
 use crate::world::trace::{Event, JobRef, Margin, Xy};
 
@@ -35,22 +36,11 @@ pub fn page(rec: &Recording) -> String {
         .replacen("__HGSIM_DATA__", &data, 1)
 }
 
-/// A JSON string, safe inside a `<script>` element: `<` never appears raw, so neither does
-/// `</script>`.
-fn string(s: &str) -> String {
-    serde_json::to_string(s)
-        .expect("strings serialize")
-        .replace('<', "\\u003c")
-}
-
 /// A number rounded to four significant digits for display (gains, candidate distances);
-/// `short` never writes an exponent, so this is a JSON number.
-fn rounded(x: f64) -> String {
-    if x.is_finite() {
-        short(x)
-    } else {
-        "null".into()
-    }
+/// `None` (JSON `null`) when not finite.
+fn rounded(x: f64) -> Option<f64> {
+    x.is_finite()
+        .then(|| short(x).parse().expect("`short` writes a number"))
 }
 
 /// A job as one integer: a frontier cell `c` is `2c`, task `t` is `2t + 1`.
@@ -68,15 +58,153 @@ fn margin_code(m: Margin) -> i32 {
     }
 }
 
-fn join<T: std::fmt::Display>(out: &mut String, items: impl IntoIterator<Item = T>) {
-    out.push('[');
-    for (k, x) in items.into_iter().enumerate() {
-        if k > 0 {
-            out.push(',');
+/// The page's data, field by field (see [`data`]); serialised by serde_json.
+#[derive(Serialize)]
+#[serde(rename_all = "camelCase")]
+struct PageData<'a> {
+    format: &'static str,
+    scenario: &'a str,
+    run: u32,
+    seed: u64,
+    /// The run's own seed, as text: it does not fit a JavaScript number.
+    run_seed: String,
+    width: u32,
+    height: u32,
+    moves: u8,
+    tpu: u64,
+    horizon: u64,
+    end: u64,
+    decay: Option<u64>,
+    trail: u64,
+    fade: f64,
+    colours: Colours,
+    teams: Vec<TeamData<'a>>,
+    agents: Vec<AgentData>,
+    grid: Vec<u32>,
+    task_cells: &'a [CellIndex],
+    dt: Vec<u64>,
+    cn: Vec<usize>,
+    cc: Vec<u64>,
+    an: Vec<usize>,
+    ac: Flat<AgentChange>,
+    kn: Vec<usize>,
+    kc: Vec<u32>,
+    ev: Vec<String>,
+    dc: Vec<DecisionRow>,
+}
+
+#[derive(Serialize)]
+struct Colours {
+    unknown: &'static str,
+    hidden: &'static str,
+    free: &'static str,
+    obstacle: &'static str,
+    frontier: &'static str,
+    task: &'static str,
+    gathered: &'static str,
+    ink: &'static str,
+}
+
+#[derive(Serialize)]
+struct TeamData<'a> {
+    name: &'static str,
+    role: &'static str,
+    strategy: &'a str,
+    colour: &'static str,
+    weight: f64,
+    rc: f64,
+    ru: f64,
+    first: u32,
+    count: u32,
+}
+
+#[derive(Serialize)]
+struct AgentData {
+    id: u32,
+    team: usize,
+    index: u32,
+    label: String,
+}
+
+/// Records written one after another into one flat JSON array, which the page reads by
+/// stride: much smaller than an array or object per record.
+struct Flat<T>(Vec<T>);
+
+/// An agent's changed state at a step: 7 numbers.
+struct AgentChange {
+    agent: u32,
+    cell: CellIndex,
+    /// Exact (shortest round-trip form), so that the page's end equals the run's report.
+    distance: f64,
+    tasks: u32,
+    hunted: u32,
+    job: i64,
+    status: u8,
+}
+
+impl Serialize for Flat<AgentChange> {
+    fn serialize<S: Serializer>(&self, ser: S) -> Result<S::Ok, S::Error> {
+        let mut seq = ser.serialize_seq(Some(7 * self.0.len()))?;
+        for c in &self.0 {
+            seq.serialize_element(&c.agent)?;
+            seq.serialize_element(&c.cell)?;
+            seq.serialize_element(&c.distance)?;
+            seq.serialize_element(&c.tasks)?;
+            seq.serialize_element(&c.hunted)?;
+            seq.serialize_element(&c.job)?;
+            seq.serialize_element(&c.status)?;
         }
-        let _ = write!(out, "{x}");
+        seq.end()
     }
-    out.push(']');
+}
+
+/// A candidate of a decision: job, margin, distance, gain.
+type CandidateRow = (i64, i32, Option<f64>, Option<f64>);
+
+/// One decision: `[step, agent, job, margin, distance, gain, took_from, weighed, [job,
+/// margin, distance, gain, …]]`.
+struct DecisionRow {
+    step: usize,
+    agent: u32,
+    job: i64,
+    margin: i32,
+    distance: Option<f64>,
+    gain: Option<f64>,
+    took_from: i64,
+    weighed: usize,
+    best: Vec<CandidateRow>,
+}
+
+/// A decision's candidates, flat.
+struct Candidates<'a>(&'a [CandidateRow]);
+
+impl Serialize for Candidates<'_> {
+    fn serialize<S: Serializer>(&self, ser: S) -> Result<S::Ok, S::Error> {
+        let mut seq = ser.serialize_seq(Some(4 * self.0.len()))?;
+        for (job, margin, distance, gain) in self.0 {
+            seq.serialize_element(job)?;
+            seq.serialize_element(margin)?;
+            seq.serialize_element(distance)?;
+            seq.serialize_element(gain)?;
+        }
+        seq.end()
+    }
+}
+
+impl Serialize for DecisionRow {
+    fn serialize<S: Serializer>(&self, ser: S) -> Result<S::Ok, S::Error> {
+        let mut seq = ser.serialize_seq(Some(9))?;
+        seq.serialize_element(&self.step)?;
+        seq.serialize_element(&self.agent)?;
+        seq.serialize_element(&self.job)?;
+        seq.serialize_element(&self.margin)?;
+        seq.serialize_element(&self.distance)?;
+        seq.serialize_element(&self.gain)?;
+        seq.serialize_element(&self.took_from)?;
+        seq.serialize_element(&self.weighed)?;
+        seq.serialize_element(&Candidates(&self.best))?;
+        seq.end()
+    }
 }
 
 /// The recording as the page reads it. Fields (times in ticks, cells as indices `y·W + x`):
@@ -94,112 +222,63 @@ fn join<T: std::fmt::Display>(out: &mut String, items: impl IntoIterator<Item = 
 /// - `dc`: decisions, each `[step, agent, job (-1: idle), margin (1 CPM, 0 UPM, -1), distance,
 ///   gain, took_from (-1), weighed, [job, margin, distance, gain, …]]` with the kept candidates.
 pub fn data(rec: &Recording) -> String {
-    let mut out = String::with_capacity(1 << 20);
-    let _ = write!(
-        out,
-        "{{\"format\":{},\"scenario\":{},\"run\":{},\"seed\":{},\"runSeed\":\"{}\",\"width\":{},\"height\":{},\"moves\":{},\"tpu\":{},\"horizon\":{},\"end\":{},\"decay\":{},\"trail\":{},\"fade\":{}",
-        string(FORMAT),
-        string(&rec.scenario),
-        rec.run,
-        rec.scenario_seed,
-        rec.seed,
-        rec.width(),
-        rec.height(),
-        match rec.moves {
-            Moves::Four => 4,
-            Moves::Eight => 8,
-        },
-        TICKS_PER_UNIT,
-        rec.horizon,
-        rec.end,
-        rec.decay.map_or("null".to_string(), |d| d.to_string()),
-        TRAIL_TICKS,
-        colours::FADE
-    );
-    let _ = write!(
-        out,
-        ",\"colours\":{{\"unknown\":\"{}\",\"hidden\":\"{}\",\"free\":\"{}\",\"obstacle\":\"{}\",\"frontier\":\"{}\",\"task\":\"{}\",\"gathered\":\"{}\",\"ink\":\"{}\"}}",
-        colours::UNKNOWN,
-        colours::HIDDEN_OBSTACLE,
-        colours::FREE,
-        colours::OBSTACLE,
-        colours::FRONTIER,
-        colours::TASK,
-        colours::GATHERED,
-        colours::INK
-    );
-    out.push_str(",\"teams\":[");
-    for (k, t) in rec.teams.iter().enumerate() {
-        if k > 0 {
-            out.push(',');
-        }
-        let _ = write!(
-            out,
-            "{{\"name\":{},\"role\":{},\"strategy\":{},\"colour\":\"{}\",\"weight\":{},\"rc\":{},\"ru\":{},\"first\":{},\"count\":{}}}",
-            string(t.role.name()),
-            string(match t.role {
+    let teams = rec
+        .teams
+        .iter()
+        .map(|t| TeamData {
+            name: t.role.name(),
+            role: match t.role {
                 Role::Hunters => "hunter",
                 Role::Gatherers => "gatherer",
                 Role::Generalists => "generalist",
-            }),
-            string(&t.strategy),
-            team_colour(t.role),
-            t.weight,
-            t.certain,
-            t.uncertain,
-            t.first,
-            t.count
-        );
-    }
-    out.push_str("],\"agents\":[");
-    for (k, a) in rec.agents.iter().enumerate() {
-        if k > 0 {
-            out.push(',');
-        }
-        let _ = write!(
-            out,
-            "{{\"id\":{},\"team\":{},\"index\":{},\"label\":{}}}",
-            a.id,
-            a.team,
-            a.index,
-            string(&a.label())
-        );
-    }
-    out.push(']');
+            },
+            strategy: &t.strategy,
+            colour: team_colour(t.role),
+            weight: t.weight,
+            rc: t.certain,
+            ru: t.uncertain,
+            first: t.first,
+            count: t.count,
+        })
+        .collect();
+    let agents = rec
+        .agents
+        .iter()
+        .map(|a| AgentData {
+            id: a.id,
+            team: a.team,
+            index: a.index,
+            label: a.label(),
+        })
+        .collect();
     // The true map as run lengths, free cells first.
-    let mut runs = Vec::new();
+    let mut grid = Vec::new();
     let mut free = true;
     let mut n = 0u32;
     for &cell_free in rec.grid.cells() {
         if cell_free == free {
             n += 1;
         } else {
-            runs.push(n);
+            grid.push(n);
             free = cell_free;
             n = 1;
         }
     }
-    runs.push(n);
-    out.push_str(",\"grid\":");
-    join(&mut out, runs);
-    out.push_str(",\"taskCells\":");
-    join(&mut out, rec.task_cells.iter());
-    out.push_str(",\"dt\":");
+    grid.push(n);
     let mut prev = 0;
-    join(
-        &mut out,
-        rec.steps.iter().map(|s| {
+    let dt = rec
+        .steps
+        .iter()
+        .map(|s| {
             let d = s.at - prev;
             prev = s.at;
             d
-        }),
-    );
-    out.push_str(",\"cn\":");
-    join(&mut out, rec.steps.iter().map(|s| s.cells.len()));
-    out.push_str(",\"cc\":");
-    join(
-        &mut out,
-        rec.steps.iter().flat_map(|s| {
+        })
+        .collect();
+    let cc = rec
+        .steps
+        .iter()
+        .flat_map(|s| {
             let mut prev = 0;
             s.cells.iter().map(move |&(c, k)| {
                 let code = 3 * (c - prev) as u64
@@ -211,47 +290,42 @@ pub fn data(rec: &Recording) -> String {
                 prev = c;
                 code
             })
-        }),
-    );
-    out.push_str(",\"an\":");
-    join(&mut out, rec.steps.iter().map(|s| s.agents.len()));
-    out.push_str(",\"ac\":[");
-    let mut first = true;
-    for s in &rec.steps {
-        for (a, st) in &s.agents {
-            if !first {
-                out.push(',');
-            }
-            first = false;
-            let (job, status) = match st.job {
-                None => (-1i64, 0),
-                Some(j) => (
-                    match j.target {
-                        crate::world::agents::JobTarget::Frontier(c) => 2 * c as i64,
-                        crate::world::agents::JobTarget::Task(t) => 2 * t as i64 + 1,
-                    },
-                    match j.status {
-                        HoldStatus::Locked => 1,
-                        HoldStatus::Pending => 0,
-                    },
-                ),
-            };
-            // Distances exactly (Rust's shortest round-trip form), so that the page's end
-            // equals the run's report.
-            let _ = write!(
-                out,
-                "{a},{},{},{},{},{job},{status}",
-                st.pos, st.distance, st.tasks, st.hunted
-            );
-        }
-    }
-    out.push(']');
-    out.push_str(",\"kn\":");
-    join(&mut out, rec.steps.iter().map(|s| s.tasks.len()));
-    out.push_str(",\"kc\":");
-    join(
-        &mut out,
-        rec.steps.iter().flat_map(|s| {
+        })
+        .collect();
+    let ac = rec
+        .steps
+        .iter()
+        .flat_map(|s| {
+            s.agents.iter().map(|(a, st)| {
+                let (job, status) = match st.job {
+                    None => (-1i64, 0),
+                    Some(j) => (
+                        match j.target {
+                            crate::world::agents::JobTarget::Frontier(c) => 2 * c as i64,
+                            crate::world::agents::JobTarget::Task(t) => 2 * t as i64 + 1,
+                        },
+                        match j.status {
+                            HoldStatus::Locked => 1,
+                            HoldStatus::Pending => 0,
+                        },
+                    ),
+                };
+                AgentChange {
+                    agent: *a,
+                    cell: st.pos,
+                    distance: st.distance,
+                    tasks: st.tasks,
+                    hunted: st.hunted,
+                    job,
+                    status,
+                }
+            })
+        })
+        .collect();
+    let kc = rec
+        .steps
+        .iter()
+        .flat_map(|s| {
             s.tasks.iter().flat_map(|&(t, status)| {
                 [
                     t,
@@ -262,53 +336,92 @@ pub fn data(rec: &Recording) -> String {
                     },
                 ]
             })
-        }),
-    );
-    out.push_str(",\"ev\":[");
-    for (k, s) in rec.steps.iter().enumerate() {
-        if k > 0 {
-            out.push(',');
-        }
-        let words: Vec<String> = s.events.iter().map(|e| describe(rec, e)).collect();
-        out.push_str(&string(&words.join("; ")));
-    }
-    out.push_str("],\"dc\":[");
-    let mut first = true;
-    for (k, s) in rec.steps.iter().enumerate() {
-        for d in &s.decisions {
-            if !first {
-                out.push(',');
-            }
-            first = false;
-            let _ = write!(
-                out,
-                "[{k},{},{},{},{},{},{},{},[",
-                d.agent,
-                d.job.map_or(-1, |j| job_code(rec, j)),
-                d.margin.map_or(-1, margin_code),
-                rounded(d.distance),
-                rounded(d.gain),
-                d.took_from.map_or(-1, i64::from),
-                d.weighed
-            );
-            for (i, c) in d.best.iter().enumerate() {
-                if i > 0 {
-                    out.push(',');
-                }
-                let _ = write!(
-                    out,
-                    "{},{},{},{}",
-                    job_code(rec, c.job),
-                    margin_code(c.margin),
-                    rounded(c.distance),
-                    rounded(c.gain)
-                );
-            }
-            out.push_str("]]");
-        }
-    }
-    out.push_str("]}");
-    out
+        })
+        .collect();
+    let ev = rec
+        .steps
+        .iter()
+        .map(|s| {
+            let words: Vec<String> = s.events.iter().map(|e| describe(rec, e)).collect();
+            words.join("; ")
+        })
+        .collect();
+    let dc = rec
+        .steps
+        .iter()
+        .enumerate()
+        .flat_map(|(k, s)| {
+            s.decisions.iter().map(move |d| DecisionRow {
+                step: k,
+                agent: d.agent,
+                job: d.job.map_or(-1, |j| job_code(rec, j)),
+                margin: d.margin.map_or(-1, margin_code),
+                distance: rounded(d.distance),
+                gain: rounded(d.gain),
+                took_from: d.took_from.map_or(-1, i64::from),
+                weighed: d.weighed,
+                best: d
+                    .best
+                    .iter()
+                    .map(|c| {
+                        (
+                            job_code(rec, c.job),
+                            margin_code(c.margin),
+                            rounded(c.distance),
+                            rounded(c.gain),
+                        )
+                    })
+                    .collect(),
+            })
+        })
+        .collect();
+    let page = PageData {
+        format: FORMAT,
+        scenario: &rec.scenario,
+        run: rec.run,
+        seed: rec.scenario_seed,
+        run_seed: rec.seed.to_string(),
+        width: rec.width(),
+        height: rec.height(),
+        moves: match rec.moves {
+            Moves::Four => 4,
+            Moves::Eight => 8,
+        },
+        tpu: TICKS_PER_UNIT,
+        horizon: rec.horizon,
+        end: rec.end,
+        decay: rec.decay,
+        trail: TRAIL_TICKS,
+        fade: colours::FADE,
+        colours: Colours {
+            unknown: colours::UNKNOWN,
+            hidden: colours::HIDDEN_OBSTACLE,
+            free: colours::FREE,
+            obstacle: colours::OBSTACLE,
+            frontier: colours::FRONTIER,
+            task: colours::TASK,
+            gathered: colours::GATHERED,
+            ink: colours::INK,
+        },
+        teams,
+        agents,
+        grid,
+        task_cells: &rec.task_cells,
+        dt,
+        cn: rec.steps.iter().map(|s| s.cells.len()).collect(),
+        cc,
+        an: rec.steps.iter().map(|s| s.agents.len()).collect(),
+        ac: Flat(ac),
+        kn: rec.steps.iter().map(|s| s.tasks.len()).collect(),
+        kc,
+        ev,
+        dc,
+    };
+    // `<` can only stand inside a JSON string, where `\u003c` means the same: then the data
+    // never holds `</script>`, whatever a scenario's name says.
+    serde_json::to_string(&page)
+        .expect("the page's data serialises")
+        .replace('<', "\\u003c")
 }
 
 fn cell(xy: Xy) -> String {

@@ -20,7 +20,7 @@ use crate::model::{defaults, Role, Scenario};
 use crate::world::RunOutcome;
 
 /// Output formats of `hgsim run`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum Format {
     Text,
     Json,
@@ -43,6 +43,20 @@ impl std::str::FromStr for Format {
     }
 }
 
+/// The `format` field of a JSON or RON report.
+pub const REPORT_FORMAT: &str = "hgsim-report";
+/// The `format_version` field of a JSON or RON report.
+pub const REPORT_FORMAT_VERSION: u32 = 1;
+
+/// What a team's per-agent `tasks` counts (MODEL M6.1): tasks hunted (detected) for
+/// hunters, tasks gathered for gatherers and generalists.
+pub fn tasks_counted(role: Role) -> &'static str {
+    match role {
+        Role::Hunters => "detected",
+        Role::Gatherers | Role::Generalists => "gathered",
+    }
+}
+
 /// One agent over all runs.
 #[derive(Debug, Clone, Serialize)]
 pub struct AgentReport {
@@ -59,6 +73,9 @@ pub struct AgentReport {
 #[derive(Debug, Clone, Serialize)]
 pub struct TeamReport {
     pub name: String,
+    /// What each agent's `tasks` counts: `detected` (hunters) or `gathered` (gatherers and
+    /// generalists, whose detections are `hunted` in the trace; MODEL M6.1, M8.6).
+    pub tasks_counted: String,
     pub strategy: String,
     pub weight: f64,
     pub agents: Vec<AgentReport>,
@@ -126,7 +143,13 @@ pub struct RunRow {
 /// ```
 #[derive(Debug, Clone, Serialize)]
 pub struct Report {
+    /// What this document is, for programs that read it: always [`REPORT_FORMAT`].
+    pub format: &'static str,
+    /// The layout's version, [`REPORT_FORMAT_VERSION`]: raised when a field changes meaning
+    /// or goes away (new fields may appear without it).
+    pub format_version: u32,
     pub scenario: String,
+    /// The hgsim version that made the report.
     pub version: String,
     pub seed: u64,
     pub runs: u32,
@@ -185,6 +208,7 @@ impl Report {
             fairness.extend(fairness_reports(team.role, &etas));
             teams.push(TeamReport {
                 name: team.role.name().to_string(),
+                tasks_counted: tasks_counted(team.role).to_string(),
                 strategy: team.strategy.name().to_string(),
                 weight: team.weight,
                 agents,
@@ -229,6 +253,8 @@ impl Report {
             })
             .collect();
         Report {
+            format: REPORT_FORMAT,
+            format_version: REPORT_FORMAT_VERSION,
             scenario: scenario.name.clone(),
             version: env!("CARGO_PKG_VERSION").to_string(),
             seed: scenario.seed,
@@ -258,8 +284,11 @@ impl Report {
                 s
             }
             Format::Ron => {
-                let mut s = ron::ser::to_string_pretty(self, ron::ser::PrettyConfig::default())
-                    .expect("reports serialize");
+                // Present optional numbers as plain numbers, as JSON does (`None` where
+                // JSON has `null`), not as `Some(0.0117)`.
+                let config = ron::ser::PrettyConfig::default()
+                    .extensions(ron::extensions::Extensions::IMPLICIT_SOME);
+                let mut s = ron::ser::to_string_pretty(self, config).expect("reports serialize");
                 s.push('\n');
                 s
             }
@@ -287,7 +316,7 @@ impl Report {
         .collect();
         for t in &self.teams {
             for a in &t.agents {
-                for m in ["eta", "distance", "tasks"] {
+                for m in ["eta", "distance", t.tasks_counted.as_str()] {
                     header.push(format!("{}.{}.{m}", t.name, a.index));
                 }
             }
@@ -371,7 +400,7 @@ impl Report {
             let _ = writeln!(
                 s,
                 "  {:<8}{:>12}{:>24}{:>12}{:>12}{:>10}",
-                "agent", "η", "95% interval", "distance", "tasks", "idle"
+                "agent", "η", "95% interval", "distance", t.tasks_counted, "idle"
             );
             for a in &t.agents {
                 let _ = writeln!(
@@ -388,7 +417,10 @@ impl Report {
         }
         if !self.fairness.is_empty() {
             let _ = writeln!(s);
-            let _ = writeln!(s, "fairness (MODEL M7.3)");
+            let _ = writeln!(
+                s,
+                "fairness of each team's η (one-way ANOVA; a paired t-test for two agents)"
+            );
             for f in &self.fairness {
                 let test = match f.test.as_str() {
                     "anova" => "one-way ANOVA",

@@ -19,7 +19,9 @@ use crate::model::{CellIndex, DistanceKind, Grid, Moves};
 
 use super::bits::{self, BitRows, Reach};
 use super::board::Board;
-use crate::kernel::hash::FxBuildHasher;
+/// rustc's Fx hash: event keys and cache keys are tiny integers, for which SipHash (the
+/// std default) costs more than the lookup itself; hash flooding is no concern here.
+type FxBuildHasher = std::hash::BuildHasherDefault<rustc_hash::FxHasher>;
 use std::sync::Arc;
 
 use super::paths::{self, PassMap, Search, Topology};

@@ -1,35 +1,13 @@
-//! Colours of the plots: a viridis-like ramp for heat maps and a qualitative palette for
-//! series.
-//!
-//! plotters' `colormaps` feature only compiles together with `full_palette`, so the ramp is a
-//! small table here: R's `viridis(9)` anchors, linearly interpolated in sRGB. That is close
-//! enough to the real map to keep its two useful properties: lightness rises monotonically
-//! (it reads in greyscale print) and it stays distinguishable for colour-blind readers.
+//! Colours of the plots: viridis for heat maps (colorous has the exact map, which reads in
+//! greyscale print and for colour-blind readers) and a qualitative palette for series.
 
 use plotters::style::RGBColor;
 
-/// `viridis(9)` from R's viridisLite, dark purple to yellow.
-const VIRIDIS: [(u8, u8, u8); 9] = [
-    (0x44, 0x01, 0x54),
-    (0x47, 0x2D, 0x7B),
-    (0x3B, 0x52, 0x8B),
-    (0x2C, 0x72, 0x8E),
-    (0x21, 0x90, 0x8C),
-    (0x27, 0xAD, 0x81),
-    (0x5D, 0xC8, 0x63),
-    (0xAA, 0xDC, 0x32),
-    (0xFD, 0xE7, 0x25),
-];
-
-/// The ramp at `t` in `[0, 1]`; values outside (or NaN) are clamped to the ends.
+/// Viridis at `t` in `[0, 1]`; values outside (or NaN) are clamped to the ends.
 pub(crate) fn viridis(t: f64) -> RGBColor {
     let t = if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) };
-    let pos = t * (VIRIDIS.len() - 1) as f64;
-    let i = (pos.floor() as usize).min(VIRIDIS.len() - 2);
-    let f = pos - i as f64;
-    let (a, b) = (VIRIDIS[i], VIRIDIS[i + 1]);
-    let mix = |p: u8, q: u8| (p as f64 + (q as f64 - p as f64) * f).round() as u8;
-    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+    let c = colorous::VIRIDIS.eval_continuous(t);
+    RGBColor(c.r, c.g, c.b)
 }
 
 /// Okabe–Ito's colour-blind-safe palette without its yellow, which vanishes on white paper.

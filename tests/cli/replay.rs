@@ -5,9 +5,7 @@
 
 use std::process::Output;
 
-mod harness;
-
-use harness::{hgsim, listing, stderr};
+use crate::harness::{hgsim, listing, stderr};
 
 const SMALL: &str = "tests/data/replay/small.hgs";
 
@@ -38,7 +36,8 @@ fn a_replay_is_one_self_contained_page_and_the_same_bytes_every_time() {
         );
     }
     assert!(text.contains(r#""scenario":"small","run":2"#));
-    let said = String::from_utf8_lossy(&out.stdout);
+    assert!(out.stdout.is_empty(), "messages are not data");
+    let said = String::from_utf8_lossy(&out.stderr);
     assert!(
         said.starts_with("wrote a replay of run 2 of \"small\" (") && said.contains(" events, "),
         "{said}"

@@ -1,6 +1,5 @@
 //! The small harness the command-line tests share: run the `hgsim` binary and read what it
-//! left. Each test crate includes it with `mod harness;` and uses what it needs.
-#![allow(dead_code)]
+//! left. Every module of the `cli` test binary uses what it needs.
 
 use std::path::Path;
 use std::process::Output;

@@ -5,9 +5,7 @@
 
 use std::process::Output;
 
-mod harness;
-
-use harness::{hgsim, listing, stderr};
+use crate::harness::{hgsim, listing, stderr};
 use serde_json::Value;
 
 const SMALL: &str = "tests/data/replay/small.hgs";
@@ -94,7 +92,8 @@ fn the_picture_at_the_end_is_xml_with_a_marker_per_agent_and_task() {
         .filter(|n| n.has_tag_name("rect"))
         .count();
     assert!((2..300).contains(&rects), "{rects} rects");
-    assert!(String::from_utf8_lossy(&out.stdout).contains("at t = 120"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("at t = 120"));
+    assert!(out.stdout.is_empty(), "messages are not data");
 }
 
 #[test]

@@ -29,7 +29,8 @@ fn record(dir: &Path) -> std::path::PathBuf {
     let path = dir.join("golden.ron");
     let out = trace(&[GOLDEN, "--out", path.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
-    assert!(stdout(&out).starts_with("wrote "), "{}", stdout(&out));
+    assert!(stderr(&out).starts_with("wrote "), "{}", stderr(&out));
+    assert!(stdout(&out).is_empty(), "messages are not data");
     path
 }
 
@@ -50,8 +51,8 @@ fn check_passes_on_a_freshly_recorded_golden_trace() {
     let golden = record(dir.path());
     let out = trace(&[GOLDEN, "--check", golden.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
-    assert!(stdout(&out).contains("trace matches"), "{}", stdout(&out));
-    assert!(out.stderr.is_empty());
+    assert!(stderr(&out).contains("trace matches"), "{}", stderr(&out));
+    assert!(out.stdout.is_empty());
 }
 
 #[test]

@@ -6,9 +6,9 @@
 //! random moments and resumed, and a journal cut at random bytes of its last row.
 //! `tests/slurm/e2e.sh` runs the same on a real one-node cluster.
 
-mod harness;
+use crate::harness;
 
-use harness::journal_units;
+use crate::harness::journal_units;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command as Process, Output};
@@ -103,7 +103,11 @@ fn a_dry_run_writes_the_manifest_and_scripts_with_absolute_paths_and_quoted_flag
     assert!(out.status.success(), "{}", text(&out.stderr));
     let stdout = text(&out.stdout);
     let dir = root.join("results");
-    assert!(stdout.contains("nothing submitted"), "{stdout}");
+    assert!(
+        text(&out.stderr).contains("nothing submitted"),
+        "{}",
+        text(&out.stderr)
+    );
     assert!(
         stdout.contains(&format!(
             "sbatch --parsable {}/slurm/task.sbatch",
@@ -147,14 +151,42 @@ fn a_dry_run_writes_the_manifest_and_scripts_with_absolute_paths_and_quoted_flag
         );
     }
     let exec = task.lines().find(|l| l.starts_with("exec ")).unwrap();
-    let expected = format!(
-        "exec {} experiment '{}' --out {d} --shard \"$shard/3\" --resume -q --jobs 2 \
-         --seed 9 --runs 3 --set 'hunters.margins=3 .. 12' --set 'gatherers.start=(1, 1)' \
-         --set 'hunters.margins.certain = 6 # it'\\''s \"6\", `$HOME` & more'",
-        exe().display(),
-        file.display()
+    // What the shell reads from the line, word by word (`$shard` is the one expansion).
+    let words = shlex::split(exec).expect("a line a shell can read");
+    let (exe_text, file_text, d_text) = (
+        exe().display().to_string(),
+        file.display().to_string(),
+        d.to_string(),
     );
-    assert_eq!(exec, expected);
+    let expected = [
+        "exec",
+        exe_text.as_str(),
+        "experiment",
+        file_text.as_str(),
+        "--out",
+        d_text.as_str(),
+        "--shard",
+        "$shard/3",
+        "--resume",
+        "-q",
+        "--jobs",
+        "2",
+        "--seed",
+        "9",
+        "--runs",
+        "3",
+        "--set",
+        "hunters.margins=3 .. 12",
+        "--set",
+        "gatherers.start=(1, 1)",
+        "--set",
+        "hunters.margins.certain = 6 # it's \"6\", `$HOME` & more",
+    ];
+    assert_eq!(words, expected);
+    assert!(
+        exec.contains("\"$shard/3\""),
+        "the shard number is expanded by the shell: {exec}"
+    );
     assert!(Path::new(exe().to_str().unwrap()).is_absolute());
 
     let merge = std::fs::read_to_string(dir.join("slurm/merge.sbatch")).unwrap();
@@ -201,9 +233,9 @@ fn simulate_array(dir: &Path, tasks: u32) {
             text(&c.stderr)
         );
         assert!(
-            text(&c.stdout).contains(&format!("shard {}/{tasks} done", k + 1)),
+            text(&c.stderr).contains(&format!("shard {}/{tasks} done", k + 1)),
             "{}",
-            text(&c.stdout)
+            text(&c.stderr)
         );
     }
     let merge = Process::new("bash")
@@ -365,7 +397,7 @@ fn a_fake_sbatch_sees_the_array_then_the_merge_with_its_dependency() {
              --parsable --dependency=afterok:4201 {d}/slurm/merge.sbatch\n"
         )
     );
-    let stdout = text(&out.stdout);
+    let stderr = text(&out.stderr);
     for want in [
         "submitted job array 4201 (2 tasks",
         "merge job 4202",
@@ -374,7 +406,7 @@ fn a_fake_sbatch_sees_the_array_then_the_merge_with_its_dependency() {
         "scontrol requeue 4201_K",
         "scontrol update JobId=4202 Dependency=afterok:4201_0:4201_1",
     ] {
-        assert!(stdout.contains(want), "no {want:?} in\n{stdout}");
+        assert!(stderr.contains(want), "no {want:?} in\n{stderr}");
     }
     assert!(std::fs::read_to_string(dir.join("slurm/task.sbatch"))
         .unwrap()

@@ -3,7 +3,7 @@
 //! shards merged equal to one unsharded run byte for byte, interrupted runs resumed equal to
 //! uninterrupted ones, and bad input.
 
-mod harness;
+use crate::harness;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -64,8 +64,9 @@ fn a_sweep_writes_rows_summaries_and_plots_that_agree_with_hgsim_run() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("out");
     let out = run_into(SWEEP, &dir, &["--jobs", "2"]);
-    let stdout = text(&out.stdout);
-    assert!(stdout.contains("skipped"), "{stdout}");
+    assert!(out.stdout.is_empty(), "messages go to stderr");
+    let stderr = text(&out.stderr);
+    assert!(stderr.contains("skipped"), "{stderr}");
 
     let (header, rows) = csv_rows(&dir);
     assert_eq!(
@@ -181,7 +182,7 @@ fn merged_shards_equal_the_unsharded_run_byte_for_byte() {
     for i in [3, 1, 2] {
         let shard = format!("{i}/3");
         let out = run_into(SWEEP, &sharded, &["--shard", &shard, "--jobs", "1"]);
-        assert!(text(&out.stdout).contains("hgsim merge"));
+        assert!(text(&out.stderr).contains("hgsim merge"));
     }
     assert!(
         !sharded.join("runs.csv").exists(),
@@ -198,10 +199,10 @@ fn merged_shards_equal_the_unsharded_run_byte_for_byte() {
     let (ma, mb) = (a.remove("manifest.json"), b.remove("manifest.json"));
     assert_ne!(ma, mb);
     assert_eq!(a, b);
-    assert_eq!(text(&merged.stdout), {
-        // The merge prints what the unsharded run printed.
+    assert_eq!(text(&merged.stderr), {
+        // The merge says what the unsharded run said.
         let again = tmp.path().join("again");
-        text(&run_into(SWEEP, &again, &[]).stdout)
+        text(&run_into(SWEEP, &again, &[]).stderr)
             .replace(again.to_str().unwrap(), sharded.to_str().unwrap())
     });
 }
@@ -267,18 +268,18 @@ fn a_resumed_run_redoes_a_torn_line_and_ends_as_an_uninterrupted_one() {
 }
 
 #[test]
-fn a_run_killed_at_random_moments_resumes_to_the_uninterrupted_results() {
+fn a_run_killed_at_chosen_journal_lengths_resumes_to_the_uninterrupted_results() {
+    // Regression: kills timed at fractions of a measured wall time missed on a loaded
+    // machine ("the kills should interrupt the runs (1 did)"); kills triggered by the
+    // journal's own progress land mid-way on any machine.
     let tmp = tempfile::tempdir().unwrap();
     let whole = tmp.path().join("whole");
-    let started = std::time::Instant::now();
     run_into(SWEEP, &whole, &["--runs", "30", "--jobs", "2"]);
-    let took = started.elapsed();
     let total = 4 * 30;
     let exe = assert_cmd::cargo::cargo_bin("hgsim");
-    let mut interrupted = 0;
-    // Kills at fractions of an uninterrupted run's time, so they land mid-way on any machine.
-    for (k, fraction) in [0.15, 0.4, 0.65, 0.9].into_iter().enumerate() {
+    for (k, at) in [0, 7, 45, 90].into_iter().enumerate() {
         let dir = tmp.path().join(format!("killed-{k}"));
+        let journal = dir.join("shards/1-of-1.jsonl");
         let mut child = std::process::Command::new(&exe)
             .args(["experiment", SWEEP, "--runs", "30", "--jobs", "2", "--out"])
             .arg(&dir)
@@ -286,33 +287,35 @@ fn a_run_killed_at_random_moments_resumes_to_the_uninterrupted_results() {
             .stderr(std::process::Stdio::null())
             .spawn()
             .unwrap();
-        std::thread::sleep(took.mul_f64(fraction));
+        let lines = || {
+            std::fs::read(&journal)
+                .map(|b| b.iter().filter(|&&c| c == b'\n').count())
+                .ok()
+        };
+        let deadline = std::time::Instant::now() + std::time::Duration::from_secs(300);
+        while lines().is_none_or(|n| n < at) {
+            assert!(
+                child.try_wait().unwrap().is_none(),
+                "the experiment ended before its journal held {at} runs"
+            );
+            assert!(std::time::Instant::now() < deadline, "no progress");
+            std::thread::sleep(std::time::Duration::from_millis(1));
+        }
         let _ = child.kill(); // SIGKILL: no chance to clean up
         let _ = child.wait();
-        let journal = dir.join("shards/1-of-1.jsonl");
-        let done_before = std::fs::read_to_string(&journal)
-            .map(|b| b.lines().count())
-            .unwrap_or(0);
-        if done_before < total {
-            interrupted += 1;
-        }
-        let resume = if dir.join("manifest.json").exists() {
-            vec!["--runs", "30", "--resume"]
-        } else {
-            vec!["--runs", "30"]
-        };
-        run_into(SWEEP, &dir, &resume);
+        let done_before = lines().unwrap_or(0);
+        assert!(
+            done_before < total,
+            "killed at {at} runs, before the end ({done_before} of {total} were done)"
+        );
+        run_into(SWEEP, &dir, &["--runs", "30", "--resume"]);
         assert_eq!(
             results(&whole),
             results(&dir),
-            "killed at {fraction} of the run"
+            "killed after {done_before} of {total} runs"
         );
         assert_eq!(journal_units(&dir).len(), total, "none lost, none doubled");
     }
-    assert!(
-        interrupted >= 2,
-        "the kills should interrupt the runs ({interrupted} did)"
-    );
 }
 
 #[test]
@@ -320,7 +323,7 @@ fn variants_are_compared_by_paired_tests_with_verdicts() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("out");
     let out = run_into(VARIANTS, &dir, &[]);
-    let stdout = text(&out.stdout);
+    let stderr = text(&out.stderr);
     let (header, rows) = csv_rows(&dir);
     assert_eq!(header[..4], ["point", "variant", "run", "seed"]);
     assert_eq!(rows.len(), 18);
@@ -348,7 +351,7 @@ fn variants_are_compared_by_paired_tests_with_verdicts() {
     assert_eq!(tests[2]["measure"], "tasks_gathered");
     for test in tests {
         let verdict = test["verdict"].as_str().unwrap();
-        assert!(stdout.contains(verdict), "verdicts are printed: {verdict}");
+        assert!(stderr.contains(verdict), "verdicts are printed: {verdict}");
     }
     // Variants get bars and boxes per plotted measure.
     let files: Vec<&str> = s["plots"]

@@ -1,0 +1,16 @@
+//! The command-line tests: black-box runs of the `hgsim` binary, one module per command,
+//! in one test binary (one build and one link instead of nine; see docs/performance.md,
+//! "Build time") with a small shared harness.
+
+mod harness;
+
+mod check;
+mod experiment;
+mod map;
+mod render;
+mod replay;
+mod run;
+mod slurm;
+mod streams;
+mod terminal;
+mod trace;
