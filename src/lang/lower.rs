@@ -18,7 +18,8 @@ use super::movingai;
 use crate::diagnostic::{Diagnostic, Location, SourceFile, Span};
 use crate::model::grid::{self, Grid};
 use crate::model::param::{closest, format_number, unalias};
-use crate::model::set::{self, strategy_settings};
+use crate::model::set;
+use crate::model::settings::{self, Block};
 use crate::model::{
     self, Alternative, Experiment, MapOp, Measure, ParamPath, PlotSpec, Point, Role, Scenario,
     Subject, TeamParam, TeamSpec, TestMargin, TestSpec, Value, Variant, Vary,
@@ -28,45 +29,55 @@ use crate::model::{
 pub const MAX_MAP_FILE_BYTES: u64 = 20 << 20;
 
 /// What settings take, for syntax messages ("expected a number"): the most values a setting
-/// of `block` named `name` takes and their kind in the user's words.
+/// of `block` named `name` takes and their kind in the user's words (from the registry).
 pub(crate) fn setting_shape(block: &str, name: &str) -> Option<(usize, &'static str)> {
-    let name = unalias(name);
-    Some(match (block, name) {
-        ("scenario", "seed" | "horizon" | "runs") => (1, "a number"),
-        ("tasks", "count") => (1, "a number"),
-        ("tasks", "respawn") => (1, "`on` or `off`"),
-        ("tasks", "place") => (usize::MAX, "a point `(x, y)`"),
-        ("knowledge", "decay") => (1, "a number"),
-        ("knowledge", "distance") => (1, "`path` or `euclidean`"),
-        ("map", "moves") => (1, "`4` or `8`"),
-        ("team", "count" | "speed" | "sensor" | "weight" | "coordination") => (1, "a number"),
-        ("team", "start") => (usize::MAX, "a point `(x, y)`"),
-        ("team", "margins") => (1, "a range `a .. b`"),
-        ("team", "plan") => (1, "`board` or `true`"),
-        ("strategy", "flight" | "wait" | "queue") => (1, "a number"),
-        ("strategy", "incomes") => (3, "a number"),
-        ("strategy", "margins") => (2, "a number"),
-        ("experiment", "runs" | "alpha") => (1, "a number"),
-        _ => return None,
-    })
+    settings::lookup_word(block, name).and_then(|s| s.kind.shape())
 }
 
-/// Which block a setting name belongs to, for "unknown setting" help.
-fn home_of(name: &str) -> Option<&'static str> {
-    Some(match unalias(name) {
-        "seed" | "horizon" => "the `scenario` block",
-        "runs" => "the `scenario` or `experiment` block",
-        "count" => "the `tasks` block or a team block",
-        "respawn" | "place" => "the `tasks` block",
-        "decay" | "distance" => "the `knowledge` block",
-        "moves" | "size" => "the `map` block",
-        "start" | "speed" | "sensor" | "margins" | "weight" | "coordination" | "plan"
-        | "strategy" => "a team block (`hunters`, `gatherers`, `generalists`)",
-        "flight" => "`strategy random-walk { … }`",
-        "incomes" | "wait" | "queue" => "`strategy negotiation { … }`",
-        "alpha" => "the `experiment` block",
-        _ => return None,
-    })
+/// Which blocks a setting name belongs to, for "unknown setting" help.
+fn home_of(name: &str) -> Option<String> {
+    if unalias(name) == "size" {
+        // A statement of the map block, not a setting.
+        return Some("the `map` block".to_string());
+    }
+    let homes = settings::homes(unalias(name));
+    let plain: Vec<&str> = homes
+        .iter()
+        .filter(|b| !matches!(b, Block::Team | Block::Strategy(_)))
+        .map(|b| b.word())
+        .collect();
+    let mut parts = Vec::new();
+    match plain.as_slice() {
+        [] => {}
+        [one] => parts.push(format!("the `{one}` block")),
+        [init @ .., last] => parts.push(format!(
+            "the {} or `{last}` block",
+            init.iter()
+                .map(|b| format!("`{b}`"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )),
+    }
+    if homes.contains(&Block::Team) {
+        parts.push(if parts.is_empty() {
+            Block::Team.describe()
+        } else {
+            "a team block".to_string()
+        });
+    }
+    parts.extend(
+        homes
+            .iter()
+            .filter(|b| matches!(b, Block::Strategy(_)))
+            .map(|b| b.describe()),
+    );
+    (!parts.is_empty()).then(|| parts.join(" or "))
+}
+
+/// The names of the settings written in `block` (for a team block, of any team: a setting of
+/// another team gets its own message from [`set::apply`]).
+fn names_in(block: Block) -> Vec<&'static str> {
+    settings::in_block(block, None).map(|s| s.name).collect()
 }
 
 /// The result of lowering: the scenario (when nothing is wrong) and every diagnostic.
@@ -131,6 +142,39 @@ struct Lowerer<'a> {
     syntax_ok: bool,
     /// Settings cut short by a syntax error (see [`File::broken_settings`]).
     broken: &'a std::collections::HashSet<usize>,
+}
+
+/// Where a generic setting is read: the registry block, and the team for team and strategy
+/// blocks (whose help offers only what that team accepts).
+#[derive(Clone, Copy)]
+struct Scope {
+    block: Block,
+    role: Option<Role>,
+}
+
+impl Scope {
+    fn of(block: Block) -> Scope {
+        Scope { block, role: None }
+    }
+
+    /// The parameter path of the setting `name` (canonical, known in this block).
+    fn path(self, name: &str) -> ParamPath {
+        settings::lookup(self.block, name)
+            .and_then(|s| s.path(self.role.unwrap_or(Role::Hunters)))
+            .expect("a known setting of a block with paths")
+    }
+}
+
+/// The strategies' names for help text: "`eg`, `nearest`, … or `negotiation`".
+fn strategy_names() -> String {
+    let names: Vec<String> = settings::STRATEGIES
+        .iter()
+        .map(|s| format!("`{}`", s.name))
+        .collect();
+    match names.split_last() {
+        Some((last, init)) if !init.is_empty() => format!("{} or {last}", init.join(", ")),
+        _ => names.join(""),
+    }
 }
 
 /// Settings already seen in one block, by canonical name.
@@ -363,22 +407,22 @@ impl<'a> Lowerer<'a> {
 
     // ------------------------------------------------------------ settings
 
-    /// Checks a generic setting's name against `known` (after the Greek aliases), notices
-    /// repeats, and returns its canonical name and value.
+    /// Checks a generic setting's name against the settings of `scope` in the registry (after
+    /// the Greek aliases), notices repeats, and returns its canonical name and value.
     fn setting(
         &mut self,
         st: &Setting,
-        block: &str,
         label: &str,
-        known: &[&str],
+        known: Scope,
         seen: &mut Seen,
     ) -> Option<(String, Value, Span)> {
         if self.broken.contains(&st.span.start) {
             return None;
         }
+        let block = known.block.word();
         let raw = st.name.node.as_str();
         let canonical = unalias(raw).to_string();
-        if !known.contains(&canonical.as_str()) {
+        if !names_in(known.block).contains(&canonical.as_str()) {
             self.unknown_setting(&st.name, label, known);
             self.split_off(&st.values, label, known);
             return None;
@@ -435,7 +479,7 @@ impl<'a> Lowerer<'a> {
 
     /// Reports the statements that the parser read as values of the setting before them:
     /// each line-starting word is an unknown setting.
-    fn split_off(&mut self, rest: &[ValueLit], label: &str, known: &[&str]) {
+    fn split_off(&mut self, rest: &[ValueLit], label: &str, known: Scope) {
         for v in rest {
             if let ValueKind::Word(w) = &v.kind {
                 if self.starts_line(v.span.start) {
@@ -445,18 +489,34 @@ impl<'a> Lowerer<'a> {
         }
     }
 
-    fn unknown_setting(&mut self, name: &Spanned<String>, block: &str, known: &[&str]) {
+    /// An unknown setting, with help that offers only what this block (and team) accepts.
+    fn unknown_setting(&mut self, name: &Spanned<String>, block: &str, scope: Scope) {
         let raw = name.node.as_str();
+        let offered: Vec<_> = settings::in_block(scope.block, scope.role).collect();
+        let known: Vec<&str> = offered.iter().map(|s| s.name).collect();
         let list = known
             .iter()
             .map(|k| format!("`{k}`"))
             .collect::<Vec<_>>()
             .join(", ");
+        // A typo of a setting that other teams have: say so rather than offer it here.
+        let other_team = scope.role.and_then(|role| {
+            let others = settings::in_block(scope.block, None).filter(|s| !s.accepted_by(role));
+            let (s, _) = settings::nearest(raw, others)?;
+            let teams: Vec<&str> = s.teams.iter().map(|r| r.name()).collect();
+            Some(format!(
+                "`{}` is not a setting of {}: only {} have it; the settings here are {list}",
+                s.name,
+                role.name(),
+                teams.join(" and ")
+            ))
+        });
         let help = match (
-            closest(raw, known.iter().map(|k| k.to_string())),
+            settings::did_you_mean(raw, offered.iter().copied()),
             home_of(raw),
         ) {
-            (Some(c), _) => format!("did you mean `{c}`?"),
+            (Some(c), _) => c,
+            (None, _) if other_team.is_some() => other_team.expect("checked"),
             (None, Some(home)) => format!("`{raw}` is a setting of {home}"),
             (None, None) if known.is_empty() => format!("{block} has no settings"),
             (None, None) => format!("the settings here are {list}"),
@@ -542,19 +602,11 @@ impl<'a> Lowerer<'a> {
         for st in &b.stmts {
             match st {
                 ScenarioStmt::Setting(st) => {
-                    if let Some((name, value, span)) = self.setting(
-                        st,
-                        "scenario",
-                        "the `scenario` block",
-                        &["seed", "horizon", "runs"],
-                        &mut seen,
-                    ) {
-                        let path = match name.as_str() {
-                            "seed" => ParamPath::Seed,
-                            "horizon" => ParamPath::Horizon,
-                            _ => ParamPath::Runs,
-                        };
-                        self.apply(path, &value, span);
+                    let scope = Scope::of(Block::Scenario);
+                    if let Some((name, value, span)) =
+                        self.setting(st, "the `scenario` block", scope, &mut seen)
+                    {
+                        self.apply(scope.path(&name), &value, span);
                     }
                 }
                 ScenarioStmt::Map(m) => {
@@ -589,24 +641,19 @@ impl<'a> Lowerer<'a> {
     }
 
     fn settings_block(&mut self, b: &SettingsBlock) {
-        let (block, known): (&str, &[&str]) = match b.frame.keyword.node.as_str() {
-            "tasks" => ("tasks", &["count", "respawn", "place"]),
-            _ => ("knowledge", &["decay", "distance"]),
+        let scope = match b.frame.keyword.node.as_str() {
+            "tasks" => Scope::of(Block::Tasks),
+            _ => Scope::of(Block::Knowledge),
         };
+        let block = scope.block.word();
         let mut seen = Seen::new();
         for st in &b.stmts {
             match st {
                 SettingsStmt::Setting(st) => {
                     if let Some((name, value, span)) =
-                        self.setting(st, block, &format!("the `{block}` block"), known, &mut seen)
+                        self.setting(st, &format!("the `{block}` block"), scope, &mut seen)
                     {
-                        let path = match name.as_str() {
-                            "count" => ParamPath::TasksCount,
-                            "respawn" => ParamPath::TasksRespawn,
-                            "place" => ParamPath::TasksPlace,
-                            "decay" => ParamPath::KnowledgeDecay,
-                            _ => ParamPath::KnowledgeDistance,
-                        };
+                        let path = scope.path(&name);
                         if self.apply(path.clone(), &value, span) && path == ParamPath::TasksPlace {
                             for (k, v) in st.values.iter().enumerate() {
                                 if matches!(v.kind, ValueKind::Point(_)) {
@@ -640,51 +687,30 @@ impl<'a> Lowerer<'a> {
             Role::Generalists => self.s.generalists = Some(team),
         }
         let block = role.name();
-        let known = [
-            "count",
-            "start",
-            "speed",
-            "sensor",
-            "margins",
-            "weight",
-            "coordination",
-            "plan",
-            "strategy",
-        ];
+        let scope = Scope {
+            block: Block::Team,
+            role: Some(role),
+        };
         let mut seen = Seen::new();
         for st in &t.stmts {
             match st {
                 TeamStmt::Setting(st) => {
-                    let Some((name, value, span)) = self.setting(
-                        st,
-                        "team",
-                        &format!("the `{block}` block"),
-                        &known,
-                        &mut seen,
-                    ) else {
+                    let Some((name, value, span)) =
+                        self.setting(st, &format!("the `{block}` block"), scope, &mut seen)
+                    else {
                         continue;
                     };
-                    let param = match name.as_str() {
-                        "count" => TeamParam::Count,
-                        "start" => TeamParam::Start,
-                        "speed" => TeamParam::Speed,
-                        "sensor" => TeamParam::Sensor,
-                        "margins" => TeamParam::Margins,
-                        "weight" => TeamParam::Weight,
-                        "coordination" => TeamParam::Coordination,
-                        "plan" => TeamParam::Plan,
-                        _ => {
-                            // `strategy` with no name parses as a setting.
-                            let d = Diagnostic::error("hgs::syntax", "`strategy` needs a name")
-                                .at(self.loc(st.name.span), "which strategy?")
-                                .with_help("write `strategy eg`, `nearest`, `random-walk`, `partition` or `negotiation`");
-                            self.error(d);
-                            continue;
-                        }
-                    };
-                    if self.apply(ParamPath::Team(role, param.clone()), &value, span)
-                        && param == TeamParam::Start
-                    {
+                    let path = scope.path(&name);
+                    if let ParamPath::Team(_, TeamParam::Strategy) = path {
+                        // `strategy` with no name parses as a setting.
+                        let d = Diagnostic::error("hgs::syntax", "`strategy` needs a name")
+                            .at(self.loc(st.name.span), "which strategy?")
+                            .with_help(format!("write `strategy {}", &strategy_names()[1..]));
+                        self.error(d);
+                        continue;
+                    }
+                    let start = path == ParamPath::Team(role, TeamParam::Start);
+                    if self.apply(path, &value, span) && start {
                         for (k, v) in st.values.iter().enumerate() {
                             if matches!(v.kind, ValueKind::Point(_)) {
                                 self.origin(Subject::StartCell(role, k), v.span);
@@ -709,18 +735,22 @@ impl<'a> Lowerer<'a> {
                         continue;
                     }
                     let Some(body) = &sst.settings else { continue };
-                    let known = strategy_settings(&name);
+                    let Some(info) = settings::strategy(&name) else {
+                        continue;
+                    };
+                    let scope = Scope {
+                        block: Block::Strategy(info.name),
+                        role: Some(role),
+                    };
                     let label = format!("`strategy {name}`");
                     let mut seen = Seen::new();
                     for st in &body.stmts {
                         match st {
                             SettingsStmt::Setting(st) => {
                                 if let Some((setting, value, span)) =
-                                    self.setting(st, "strategy", &label, known, &mut seen)
+                                    self.setting(st, &label, scope, &mut seen)
                                 {
-                                    let path =
-                                        ParamPath::Team(role, TeamParam::StrategySetting(setting));
-                                    self.apply(path, &value, span);
+                                    self.apply(scope.path(&setting), &value, span);
                                 }
                             }
                             SettingsStmt::Misplaced(m) => self.misplaced(m, &label),
@@ -791,10 +821,11 @@ impl<'a> Lowerer<'a> {
                     continue;
                 }
                 MapStmt::Setting(st) => {
-                    if let Some((_, value, span)) =
-                        self.setting(st, "map", "the `map` block", &["moves"], &mut seen)
+                    let scope = Scope::of(Block::Map);
+                    if let Some((name, value, span)) =
+                        self.setting(st, "the `map` block", scope, &mut seen)
                     {
-                        self.apply(ParamPath::MapMoves, &value, span);
+                        self.apply(scope.path(&name), &value, span);
                     }
                     continue;
                 }
@@ -1135,9 +1166,8 @@ impl<'a> Lowerer<'a> {
                 ExperimentStmt::Setting(st) => {
                     let Some((name, value, span)) = self.setting(
                         st,
-                        "experiment",
                         "the `experiment` block",
-                        &["runs", "alpha"],
+                        Scope::of(Block::Experiment),
                         &mut seen,
                     ) else {
                         continue;
@@ -1220,8 +1250,8 @@ impl<'a> Lowerer<'a> {
         match path.node.parse::<ParamPath>() {
             Ok(p) => Some(p),
             Err(e) => {
-                let help = match e.suggestion {
-                    Some(c) => format!("did you mean `{c}`?"),
+                let help = match e.did_you_mean() {
+                    Some(help) => help,
                     None => "paths are `seed`, `horizon`, `runs`, `tasks.count`, `tasks.respawn`, `knowledge.decay`, `knowledge.distance`, `map.moves` and `TEAM.count|start|speed|sensor|margins|margins.certain|margins.uncertain|weight|coordination|plan|strategy|strategy.SETTING` (LANGUAGE L2.4)".to_string(),
                 };
                 let d = Diagnostic::error(

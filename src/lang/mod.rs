@@ -204,8 +204,8 @@ fn read_flag(flag: &str) -> Result<SetAt, Vec<Diagnostic>> {
     let path = match raw_path.trim().parse::<ParamPath>() {
         Ok(p) => Ok(p),
         Err(e) => {
-            let help = match e.suggestion {
-                Some(c) => format!("did you mean `{c}`?"),
+            let help = match e.did_you_mean() {
+                Some(help) => help,
                 None => "see the parameter paths in LANGUAGE L2.4, e.g. `hunters.margins.certain`"
                     .to_string(),
             };
@@ -360,6 +360,56 @@ mod tests {
             .as_deref()
             .unwrap()
             .contains("gatherers do not sense"));
+    }
+
+    /// The first error's help of checking `text`.
+    fn first_help(text: &str) -> String {
+        let checked = check_source(SourceFile::new("t.hgs", text), Path::new("."));
+        let d = checked
+            .diagnostics
+            .iter()
+            .find(|d| d.is_error())
+            .expect("an error");
+        d.help.clone().unwrap_or_default()
+    }
+
+    #[test]
+    fn set_gatherers_mu_suggests_the_alias_not_gatherers_count() {
+        // Issue 16.5: `mu` is one edit nearer `count`'s neighbours than `coordination`.
+        let mut s = small();
+        let e = apply_set(&mut s, "gatherers.mu=0.6").unwrap_err();
+        assert_eq!(
+            e[0].help.as_deref(),
+            Some("did you mean `gatherers.μ` (`gatherers.coordination`)?")
+        );
+    }
+
+    #[test]
+    fn did_you_mean_in_a_block_offers_aliases() {
+        let help = first_help(
+            "scenario \"s\" { map { size 20 x 20 } hunters { count 1 } gatherers { count 1 mu 0.6 } }",
+        );
+        assert_eq!(help, "did you mean `μ` (`coordination`)?");
+    }
+
+    #[test]
+    fn a_hunters_block_does_not_offer_the_gatherers_coordination() {
+        // Before the registry, the hunters' help offered `coordination`, then refused it.
+        let help = first_help(
+            "scenario \"s\" { map { size 20 x 20 } hunters { count 1 coordinaton 0.6 } gatherers { count 1 } }",
+        );
+        assert!(
+            help.starts_with("`coordination` is not a setting of hunters: only gatherers and generalists have it"),
+            "{help}"
+        );
+        let help = first_help(
+            "scenario \"s\" { map { size 20 x 20 } hunters { count 1 frobnicate 0.6 } gatherers { count 1 } }",
+        );
+        assert!(help.starts_with("the settings here are"), "{help}");
+        assert!(
+            !help.contains("coordination") && help.contains("`sensor`"),
+            "{help}"
+        );
     }
 
     #[test]

@@ -14,6 +14,7 @@ pub mod grid;
 pub mod limits;
 pub mod param;
 pub mod set;
+pub mod settings;
 pub mod sweep;
 pub mod validate;
 

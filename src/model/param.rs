@@ -7,6 +7,7 @@
 use std::fmt;
 use std::str::FromStr;
 
+use super::settings::{self, Target, SETTINGS};
 use super::Role;
 
 /// A setting of a team, as the last part of a path.
@@ -45,34 +46,19 @@ pub enum ParamPath {
 }
 
 impl ParamPath {
-    /// Every fixed path, for "did you mean" help and documentation.
+    /// Every path a team accepts (and every scenario-wide path), in the settings registry's
+    /// order: for "did you mean" help and documentation. Strategy settings are not listed.
     pub fn all_fixed() -> Vec<ParamPath> {
-        let mut v = vec![
-            ParamPath::Seed,
-            ParamPath::Horizon,
-            ParamPath::Runs,
-            ParamPath::TasksCount,
-            ParamPath::TasksRespawn,
-            ParamPath::TasksPlace,
-            ParamPath::KnowledgeDecay,
-            ParamPath::KnowledgeDistance,
-            ParamPath::MapMoves,
-        ];
-        for role in Role::ALL {
-            for p in [
-                TeamParam::Count,
-                TeamParam::Start,
-                TeamParam::Speed,
-                TeamParam::Sensor,
-                TeamParam::Margins,
-                TeamParam::MarginsCertain,
-                TeamParam::MarginsUncertain,
-                TeamParam::Weight,
-                TeamParam::Coordination,
-                TeamParam::Plan,
-                TeamParam::Strategy,
-            ] {
-                v.push(ParamPath::Team(role, p));
+        let mut v = Vec::new();
+        for s in SETTINGS {
+            match &s.target {
+                Target::Fixed(p) => v.push(p.clone()),
+                Target::Team(t) => {
+                    for role in Role::ALL.into_iter().filter(|r| s.teams.contains(r)) {
+                        v.push(ParamPath::Team(role, t.clone()));
+                    }
+                }
+                Target::StrategySetting | Target::None => {}
             }
         }
         v
@@ -81,36 +67,18 @@ impl ParamPath {
 
 impl fmt::Display for ParamPath {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            ParamPath::Seed => f.write_str("seed"),
-            ParamPath::Horizon => f.write_str("horizon"),
-            ParamPath::Runs => f.write_str("runs"),
-            ParamPath::TasksCount => f.write_str("tasks.count"),
-            ParamPath::TasksRespawn => f.write_str("tasks.respawn"),
-            ParamPath::TasksPlace => f.write_str("tasks.place"),
-            ParamPath::KnowledgeDecay => f.write_str("knowledge.decay"),
-            ParamPath::KnowledgeDistance => f.write_str("knowledge.distance"),
-            ParamPath::MapMoves => f.write_str("map.moves"),
-            ParamPath::Team(role, p) => {
-                let tail = match p {
-                    TeamParam::Count => "count",
-                    TeamParam::Start => "start",
-                    TeamParam::Speed => "speed",
-                    TeamParam::Sensor => "sensor",
-                    TeamParam::Margins => "margins",
-                    TeamParam::MarginsCertain => "margins.certain",
-                    TeamParam::MarginsUncertain => "margins.uncertain",
-                    TeamParam::Weight => "weight",
-                    TeamParam::Coordination => "coordination",
-                    TeamParam::Plan => "plan",
-                    TeamParam::Strategy => "strategy",
-                    TeamParam::StrategySetting(s) => {
-                        return write!(f, "{}.strategy.{s}", role.name())
-                    }
-                };
-                write!(f, "{}.{tail}", role.name())
-            }
+        if let ParamPath::Team(role, TeamParam::StrategySetting(name)) = self {
+            return write!(f, "{}.strategy.{name}", role.name());
         }
+        let setting = settings::by_path(self).expect("every path has a row in SETTINGS");
+        let team = match self {
+            ParamPath::Team(role, _) => role.name(),
+            _ => "",
+        };
+        let text = setting
+            .path_text(team)
+            .expect("a path's setting has a path");
+        f.write_str(&text)
     }
 }
 
@@ -119,18 +87,27 @@ impl fmt::Display for ParamPath {
 #[error("unknown parameter path `{path}`")]
 pub struct UnknownPath {
     pub path: String,
-    /// The closest known path, if one is close.
+    /// The closest known path, if one is close, in its canonical spelling.
     pub suggestion: Option<String>,
+    /// When the typo is closest to an alias (`gatherers.mu` to `gatherers.μ`), that spelling.
+    pub alias: Option<String>,
 }
 
-/// Greek aliases of LANGUAGE L1, applied to one path segment or setting name.
-pub fn unalias(word: &str) -> &str {
-    match word {
-        "μ" | "µ" => "coordination",
-        "ρ" => "weight",
-        "τ" => "horizon",
-        w => w,
+impl UnknownPath {
+    /// The "did you mean" help, if there is a close path.
+    pub fn did_you_mean(&self) -> Option<String> {
+        let c = self.suggestion.as_ref()?;
+        Some(match &self.alias {
+            Some(a) => format!("did you mean `{a}` (`{c}`)?"),
+            None => format!("did you mean `{c}`?"),
+        })
     }
+}
+
+/// Greek aliases of LANGUAGE L1, applied to one path segment or setting name (the aliases
+/// are declared in the settings registry).
+pub fn unalias(word: &str) -> &str {
+    settings::unalias(word)
 }
 
 impl FromStr for ParamPath {
@@ -138,43 +115,60 @@ impl FromStr for ParamPath {
 
     fn from_str(s: &str) -> Result<ParamPath, UnknownPath> {
         let parts: Vec<&str> = s.split('.').map(unalias).collect();
-        let path = match parts.as_slice() {
-            ["seed"] => Some(ParamPath::Seed),
-            ["horizon"] => Some(ParamPath::Horizon),
-            ["runs"] => Some(ParamPath::Runs),
-            ["tasks", "count"] => Some(ParamPath::TasksCount),
-            ["tasks", "respawn"] => Some(ParamPath::TasksRespawn),
-            ["tasks", "place"] => Some(ParamPath::TasksPlace),
-            ["knowledge", "decay"] => Some(ParamPath::KnowledgeDecay),
-            ["knowledge", "distance"] => Some(ParamPath::KnowledgeDistance),
-            ["map", "moves"] => Some(ParamPath::MapMoves),
-            [team, rest @ ..] => {
-                let role = Role::ALL.into_iter().find(|r| r.name() == *team);
-                let param = match rest {
-                    ["count"] => Some(TeamParam::Count),
-                    ["start"] => Some(TeamParam::Start),
-                    ["speed"] => Some(TeamParam::Speed),
-                    ["sensor"] => Some(TeamParam::Sensor),
-                    ["margins"] => Some(TeamParam::Margins),
-                    ["margins", "certain"] => Some(TeamParam::MarginsCertain),
-                    ["margins", "uncertain"] => Some(TeamParam::MarginsUncertain),
-                    ["weight"] => Some(TeamParam::Weight),
-                    ["coordination"] => Some(TeamParam::Coordination),
-                    ["plan"] => Some(TeamParam::Plan),
-                    ["strategy"] => Some(TeamParam::Strategy),
-                    ["strategy", name] if !name.is_empty() => {
-                        Some(TeamParam::StrategySetting(name.to_string()))
-                    }
+        let joined = parts.join(".");
+        let role = parts
+            .first()
+            .and_then(|team| Role::ALL.into_iter().find(|r| r.name() == *team));
+        let path = match (role, &parts[..]) {
+            (Some(role), [_, "strategy", name]) if !name.is_empty() => Some(ParamPath::Team(
+                role,
+                TeamParam::StrategySetting(name.to_string()),
+            )),
+            (Some(role), [_, rest @ ..]) => {
+                let tail = rest.join(".");
+                SETTINGS.iter().find_map(|st| match &st.target {
+                    Target::Team(t) if st.name == tail => Some(ParamPath::Team(role, t.clone())),
                     _ => None,
-                };
-                role.zip(param).map(|(r, p)| ParamPath::Team(r, p))
+                })
             }
-            [] => None,
+            _ => SETTINGS.iter().find_map(|st| match &st.target {
+                Target::Fixed(p) if st.path_text("").as_deref() == Some(joined.as_str()) => {
+                    Some(p.clone())
+                }
+                _ => None,
+            }),
         };
-        path.ok_or_else(|| UnknownPath {
-            path: s.to_string(),
-            suggestion: closest(s, ParamPath::all_fixed().iter().map(|p| p.to_string())),
-        })
+        path.ok_or_else(|| suggest_path(s))
+    }
+}
+
+/// The closest path to `typo`, among every path in its canonical spelling and with its
+/// aliases, Latin spellings included (`gatherers.mu` is closest to `gatherers.μ`, which is
+/// `gatherers.coordination`).
+fn suggest_path(typo: &str) -> UnknownPath {
+    let limit = (typo.chars().count() / 3).max(1);
+    // (distance, canonical, alias shown)
+    let mut best: Option<(usize, String, Option<String>)> = None;
+    for path in ParamPath::all_fixed() {
+        let canonical = path.to_string();
+        let setting = settings::by_path(&path).expect("listed paths have rows");
+        let prefix = canonical
+            .strip_suffix(setting.name)
+            .expect("a path ends with its setting's name");
+        for (spelling, alias) in setting.spellings() {
+            let d = edit_distance(typo, &format!("{prefix}{spelling}"));
+            let better = best
+                .as_ref()
+                .is_none_or(|(bd, bc, _)| d < *bd || (d == *bd && canonical < *bc));
+            if d <= limit && better {
+                best = Some((d, canonical.clone(), alias.map(|a| format!("{prefix}{a}"))));
+            }
+        }
+    }
+    UnknownPath {
+        path: typo.to_string(),
+        suggestion: best.as_ref().map(|b| b.1.clone()),
+        alias: best.and_then(|b| b.2),
     }
 }
 
@@ -192,29 +186,7 @@ pub fn closest(word: &str, candidates: impl IntoIterator<Item = String>) -> Opti
 /// Edit distance over characters where swapping two neighbours counts as one edit (the
 /// optimal-string-alignment distance), so that `spede` is one edit from `speed`.
 pub fn edit_distance(a: &str, b: &str) -> usize {
-    let a: Vec<char> = a.chars().collect();
-    let b: Vec<char> = b.chars().collect();
-    let width = b.len() + 1;
-    let mut d = vec![0usize; (a.len() + 1) * width];
-    for i in 0..=a.len() {
-        d[i * width] = i;
-    }
-    for (j, cell) in d.iter_mut().enumerate().take(width) {
-        *cell = j;
-    }
-    for i in 1..=a.len() {
-        for j in 1..=b.len() {
-            let cost = usize::from(a[i - 1] != b[j - 1]);
-            let mut best = (d[(i - 1) * width + j] + 1)
-                .min(d[i * width + j - 1] + 1)
-                .min(d[(i - 1) * width + j - 1] + cost);
-            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
-                best = best.min(d[(i - 2) * width + j - 2] + 1);
-            }
-            d[i * width + j] = best;
-        }
-    }
-    d[a.len() * width + b.len()]
+    strsim::osa_distance(a, b)
 }
 
 /// A value as written in a file or a flag, before it is checked against a setting.
@@ -353,6 +325,24 @@ mod tests {
         assert_eq!(e.suggestion.as_deref(), Some("hunters.margins.certain"));
         let e = "nothing.like.it.at.all".parse::<ParamPath>().unwrap_err();
         assert_eq!(e.suggestion, None);
+    }
+
+    #[test]
+    fn an_ascii_spelling_of_a_greek_alias_suggests_the_alias_not_another_setting() {
+        // Before the registry, `gatherers.mu` suggested `gatherers.count` (issue 16.5).
+        let e = "gatherers.mu".parse::<ParamPath>().unwrap_err();
+        assert_eq!(e.suggestion.as_deref(), Some("gatherers.coordination"));
+        assert_eq!(e.alias.as_deref(), Some("gatherers.μ"));
+        assert_eq!(
+            e.did_you_mean().as_deref(),
+            Some("did you mean `gatherers.μ` (`gatherers.coordination`)?")
+        );
+        // A plain typo of the canonical name still suggests the name alone.
+        let e = "gatherers.coordinaton".parse::<ParamPath>().unwrap_err();
+        assert_eq!(
+            e.did_you_mean().as_deref(),
+            Some("did you mean `gatherers.coordination`?")
+        );
     }
 
     #[test]

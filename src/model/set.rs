@@ -10,29 +10,27 @@
 use super::limits::*;
 use super::param::{closest, format_number, TeamParam, Value};
 use super::{
-    defaults, DistanceKind, Moves, NegotiationSpec, ParamPath, PlanOn, Point, Role, Scenario,
-    Start, StrategySpec, TeamSpec,
+    defaults, settings, DistanceKind, Moves, NegotiationSpec, ParamPath, PlanOn, Point, Role,
+    Scenario, Start, StrategySpec, TeamSpec,
 };
 use crate::diagnostic::Diagnostic;
 
-/// The strategies, with the teams that may use them (MODEL M8).
-pub const STRATEGIES: [&str; 5] = ["eg", "nearest", "random-walk", "partition", "negotiation"];
-
-/// Whether `role` may use the strategy `name` (MODEL M8.2, M8.3, M8.5).
+/// Whether `role` may use the strategy `name` (MODEL M8.2, M8.3, M8.5), by the registry.
 pub fn strategy_allowed(role: Role, name: &str) -> bool {
-    match role {
-        Role::Hunters => STRATEGIES.contains(&name),
-        Role::Gatherers => matches!(name, "eg" | "nearest" | "negotiation"),
-        Role::Generalists => matches!(name, "eg" | "nearest"),
-    }
+    settings::strategy(name).is_some_and(|s| s.teams.contains(&role))
 }
 
-/// The settings of a strategy (LANGUAGE L2.2).
-pub fn strategy_settings(name: &str) -> &'static [&'static str] {
-    match name {
-        "random-walk" => &["flight"],
-        "negotiation" => &["incomes", "margins", "wait", "queue"],
-        _ => &[],
+/// The settings of a strategy (LANGUAGE L2.2), by the registry.
+pub fn strategy_settings(name: &str) -> Vec<&'static str> {
+    settings::strategy(name).map_or(Vec::new(), |s| s.settings().map(|s| s.name).collect())
+}
+
+/// Words in backquotes, joined with commas and `last` ("`a`, `b` or `c`").
+pub fn join_quoted<'a>(words: impl IntoIterator<Item = &'a str>, last: &str) -> String {
+    let quoted: Vec<String> = words.into_iter().map(|w| format!("`{w}`")).collect();
+    match quoted.split_last() {
+        Some((tail, init)) if !init.is_empty() => format!("{} {last} {tail}", init.join(", ")),
+        _ => quoted.concat(),
     }
 }
 
@@ -234,29 +232,35 @@ fn team_setting(
                         name,
                         "a strategy name",
                         other,
-                        "one of `eg`, `nearest`, `random-walk`, `partition`, `negotiation`",
+                        &format!(
+                            "one of {}",
+                            join_quoted(settings::STRATEGIES.iter().map(|s| s.name), "or")
+                        ),
                     ))
                 }
             };
-            if !STRATEGIES.contains(&w) {
+            let names = || settings::STRATEGIES.iter().map(|s| s.name);
+            let Some(info) = settings::strategy(w) else {
                 let mut d = Diagnostic::error("hgs::strategy", format!("unknown strategy `{w}`"))
                     .with_label("not a strategy");
-                d = match closest(w, STRATEGIES.iter().map(|s| s.to_string())) {
+                d = match closest(w, names().map(str::to_string)) {
                     Some(c) => d.with_help(format!("did you mean `{c}`?")),
-                    None => d.with_help("the strategies are `eg`, `nearest`, `random-walk`, `partition` and `negotiation` (MODEL M8)"),
+                    None => d.with_help(format!(
+                        "the strategies are {} (MODEL M8)",
+                        join_quoted(names(), "and")
+                    )),
                 };
                 return Err(d);
-            }
-            if !strategy_allowed(role, w) {
-                let why = match w {
-                    "random-walk" => "a random walk explores; it is a hunters' strategy (MODEL M8.2)",
-                    "partition" => "scene partitioning splits frontiers among hunters (MODEL M8.3)",
-                    _ => "generalists decide by the expected-gain rule or by nearest job (MODEL M8.5)",
-                };
-                let allowed = match role {
-                    Role::Gatherers => "`eg`, `nearest` or `negotiation`",
-                    _ => "`eg` or `nearest`",
-                };
+            };
+            if !info.teams.contains(&role) {
+                let why = info.why_not;
+                let allowed = join_quoted(
+                    settings::STRATEGIES
+                        .iter()
+                        .filter(|s| s.teams.contains(&role))
+                        .map(|s| s.name),
+                    "or",
+                );
                 return Err(Diagnostic::error(
                     "hgs::strategy",
                     format!("{} cannot use the strategy `{w}`", role.name()),

@@ -1,0 +1,898 @@
+//! The settings registry: every setting of a scenario and an experiment, declared once.
+//!
+//! One row of [`SETTINGS`] gives a setting's name and aliases, the block it is written in
+//! (and for team settings, which teams accept it), the kind and range of its value, its
+//! default, the parameter path `vary`/`variant`/`--set` write (LANGUAGE L2.4), and a one-line
+//! description. Everything that names settings reads this table: path parsing and printing
+//! ([`super::param`]), the lowering's lists of known settings and "did you mean" help, the
+//! shapes that syntax messages report, `docs/settings.md` (generated, checked by a test), and
+//! the grammar's keyword list (checked by a test). What a value is checked against beyond its
+//! kind lives with the setting's application in [`super::set`].
+//!
+//! The strategies a team block may name are [`STRATEGIES`]; `crate::strategy::registry`
+//! pairs each with the rule that implements it.
+
+use super::limits::*;
+use super::param::{ParamPath, TeamParam};
+use super::Role;
+
+/// The block a setting is written in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Block {
+    Scenario,
+    Tasks,
+    Knowledge,
+    Map,
+    /// A team block (`hunters`, `gatherers`, `generalists`); [`Setting::teams`] says which.
+    Team,
+    /// `strategy NAME { … }`, the settings of one strategy.
+    Strategy(&'static str),
+    Experiment,
+}
+
+impl Block {
+    /// The block's word as the parser names its contexts (`team` and `strategy` for every
+    /// team and strategy).
+    pub fn word(self) -> &'static str {
+        match self {
+            Block::Scenario => "scenario",
+            Block::Tasks => "tasks",
+            Block::Knowledge => "knowledge",
+            Block::Map => "map",
+            Block::Team => "team",
+            Block::Strategy(_) => "strategy",
+            Block::Experiment => "experiment",
+        }
+    }
+
+    /// The block in the user's words, as in "a setting of the `tasks` block".
+    pub fn describe(self) -> String {
+        match self {
+            Block::Team => "a team block (`hunters`, `gatherers`, `generalists`)".to_string(),
+            Block::Strategy(name) => format!("`strategy {name} {{ … }}`"),
+            other => format!("the `{}` block", other.word()),
+        }
+    }
+}
+
+/// The kind of value a setting takes, with its range where it has one.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Kind {
+    /// A whole number in `min ..= max`.
+    Whole { min: u64, max: u64 },
+    /// A number in `min ..= max` (a lower bound of 0 may be exclusive: see the doc line).
+    Number {
+        min: f64,
+        max: f64,
+        unit: &'static str,
+    },
+    /// A number of time units, or `off`.
+    TimeOrOff,
+    /// A significance level in (0, 1), as a number or a percentage.
+    Level,
+    /// `on` or `off` (a bare setting means `on`).
+    Switch,
+    /// One of the listed words (or numbers, for `moves`).
+    Choice(&'static [&'static str]),
+    /// Cells `(x, y)`, written one after another.
+    Cells,
+    /// `border`, `random`, or cells.
+    Start,
+    /// A range `a .. b`.
+    Range,
+    /// Exactly this many numbers, one after another.
+    Numbers(usize),
+    /// Exactly this many fractions in [0, 1] (numbers or percentages).
+    Fractions(usize),
+    /// A strategy's name, from [`STRATEGIES`], with an optional block of its settings.
+    Strategy,
+}
+
+impl Kind {
+    /// The most values the setting takes and what one of them is, for syntax messages
+    /// ("expected a number"); `None` for `strategy`, which has a statement of its own.
+    pub fn shape(self) -> Option<(usize, &'static str)> {
+        Some(match self {
+            Kind::Whole { .. } | Kind::Number { .. } | Kind::TimeOrOff | Kind::Level => {
+                (1, "a number")
+            }
+            Kind::Switch => (1, "`on` or `off`"),
+            Kind::Choice(["path", "euclidean"]) => (1, "`path` or `euclidean`"),
+            Kind::Choice(["4", "8"]) => (1, "`4` or `8`"),
+            Kind::Choice(["board", "true"]) => (1, "`board` or `true`"),
+            Kind::Choice(_) => (1, "a word"),
+            Kind::Cells | Kind::Start => (usize::MAX, "a point `(x, y)`"),
+            Kind::Range => (1, "a range `a .. b`"),
+            Kind::Numbers(n) | Kind::Fractions(n) => (n, "a number"),
+            Kind::Strategy => return None,
+        })
+    }
+
+    /// The kind and range in words, for documentation and hover help.
+    pub fn describe(self) -> String {
+        use super::param::format_number as n;
+        match self {
+            Kind::Whole { min, max } => format!("whole number, {min} ..= {max}"),
+            Kind::Number { min, max, unit: "" } => {
+                format!("number, {} ..= {}", n(min), n(max))
+            }
+            Kind::Number { min, max, unit } => format!("number, {} ..= {} {unit}", n(min), n(max)),
+            Kind::TimeOrOff => format!(
+                "number of time units, {} ..= {}, or `off`",
+                n(MIN_TIME),
+                n(MAX_HORIZON)
+            ),
+            Kind::Level => "number or percentage, strictly between 0 and 1".to_string(),
+            Kind::Switch => "`on` or `off` (alone: `on`)".to_string(),
+            Kind::Choice(words) => words
+                .iter()
+                .map(|w| format!("`{w}`"))
+                .collect::<Vec<_>>()
+                .join(" or "),
+            Kind::Cells => "cells `(x, y)`, one after another".to_string(),
+            Kind::Start => {
+                "`border`, `random`, one cell `(x, y)` or one cell per agent".to_string()
+            }
+            Kind::Range => "range `a .. b`".to_string(),
+            Kind::Numbers(k) => format!("{k} numbers ≥ 0"),
+            Kind::Fractions(k) => format!("{k} fractions, 0 ..= 1 (numbers or percentages)"),
+            Kind::Strategy => format!(
+                "strategy name: {}",
+                STRATEGIES
+                    .iter()
+                    .map(|s| format!("`{}`", s.name))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        }
+    }
+}
+
+/// What a setting's parameter path is.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Target {
+    /// A path of its own (`seed`, `tasks.count`).
+    Fixed(ParamPath),
+    /// `TEAM.<…>` for each team in [`Setting::teams`].
+    Team(TeamParam),
+    /// `TEAM.strategy.NAME` for a team whose strategy has the setting.
+    StrategySetting,
+    /// No path: only written in its block (the experiment's own settings).
+    None,
+}
+
+/// One setting.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Setting {
+    /// The word that starts it in its block; for a setting reached by path only, the path's
+    /// tail (`margins.certain`).
+    pub name: &'static str,
+    /// Other spellings accepted wherever the name is (LANGUAGE L1's Greek letters).
+    pub aliases: &'static [&'static str],
+    pub block: Block,
+    /// The teams whose blocks (or paths) accept it; for other blocks, empty.
+    pub teams: &'static [Role],
+    /// Whether it is written in its block; `false`: only through its path.
+    pub in_block: bool,
+    pub kind: Kind,
+    /// The default, in `.hgs` syntax or words (LANGUAGE L2.3).
+    pub default: &'static str,
+    pub target: Target,
+    /// One line: what it means, with the model rule it belongs to.
+    pub doc: &'static str,
+}
+
+impl Setting {
+    /// Whether `word` is this setting's name or one of its aliases.
+    pub fn is_called(&self, word: &str) -> bool {
+        self.name == word || self.aliases.contains(&word)
+    }
+
+    /// The spellings a typo is compared with: the name, each alias, and each Greek alias in
+    /// Latin letters (`mu` for `μ`), each with the alias it stands for.
+    pub fn spellings(&self) -> Vec<(&'static str, Option<&'static str>)> {
+        let mut out = vec![(self.name, None)];
+        for &alias in self.aliases {
+            out.push((alias, Some(alias)));
+            if let Some((_, latin)) = LATIN.iter().find(|(greek, _)| *greek == alias) {
+                out.push((latin, Some(alias)));
+            }
+        }
+        out
+    }
+
+    /// Whether a block of `role` accepts it (always, for settings outside team blocks).
+    pub fn accepted_by(&self, role: Role) -> bool {
+        self.block != Block::Team || self.teams.contains(&role)
+    }
+
+    /// The parameter path of this setting for `role` (ignored for settings outside team and
+    /// strategy blocks); `None` for settings without a path.
+    pub fn path(&self, role: Role) -> Option<ParamPath> {
+        match &self.target {
+            Target::Fixed(p) => Some(p.clone()),
+            Target::Team(t) => Some(ParamPath::Team(role, t.clone())),
+            Target::StrategySetting => Some(ParamPath::Team(
+                role,
+                TeamParam::StrategySetting(self.name.to_string()),
+            )),
+            Target::None => None,
+        }
+    }
+
+    /// Its path as text, with `team` as the first segment of team paths.
+    pub fn path_text(&self, team: &str) -> Option<String> {
+        match &self.target {
+            Target::Fixed(_) if self.block == Block::Scenario => Some(self.name.to_string()),
+            Target::Fixed(_) => Some(format!("{}.{}", self.block.word(), self.name)),
+            Target::Team(_) => Some(format!("{team}.{}", self.name)),
+            Target::StrategySetting => Some(format!("{team}.strategy.{}", self.name)),
+            Target::None => None,
+        }
+    }
+
+    /// Its path as documentation writes it: `TEAM.` for any team.
+    pub fn path_pattern(&self) -> Option<String> {
+        self.path_text("TEAM")
+    }
+}
+
+/// Greek aliases as a user without the key would type them.
+const LATIN: &[(&str, &str)] = &[("μ", "mu"), ("µ", "mu"), ("ρ", "rho"), ("τ", "tau")];
+
+const ALL_TEAMS: &[Role] = &[Role::Hunters, Role::Gatherers, Role::Generalists];
+const SENSING: &[Role] = &[Role::Hunters, Role::Generalists];
+const GATHERING: &[Role] = &[Role::Gatherers, Role::Generalists];
+const SPECIALISTS: &[Role] = &[Role::Hunters, Role::Gatherers];
+
+/// Every setting, in the order `check --explain` and `docs/settings.md` write them.
+pub static SETTINGS: &[Setting] = &[
+    // ---------------------------------------------------------------- scenario
+    Setting {
+        name: "seed",
+        aliases: &[],
+        block: Block::Scenario,
+        teams: &[],
+        in_block: true,
+        kind: Kind::Whole { min: 0, max: MAX_SEED },
+        default: "1",
+        target: Target::Fixed(ParamPath::Seed),
+        doc: "The scenario seed s; run k draws from its own stream of (s, k) (MODEL M7.1).",
+    },
+    Setting {
+        name: "horizon",
+        aliases: &["τ"],
+        block: Block::Scenario,
+        teams: &[],
+        in_block: true,
+        kind: Kind::Number { min: MIN_TIME, max: MAX_HORIZON, unit: "time units" },
+        default: "1000",
+        target: Target::Fixed(ParamPath::Horizon),
+        doc: "The mission's horizon T = τ_max in time units; the mission stops there (MODEL M1.4).",
+    },
+    Setting {
+        name: "runs",
+        aliases: &[],
+        block: Block::Scenario,
+        teams: &[],
+        in_block: true,
+        kind: Kind::Whole { min: 1, max: u32::MAX as u64 },
+        default: "100",
+        target: Target::Fixed(ParamPath::Runs),
+        doc: "How many missions `hgsim run` runs, run k with its own seed (MODEL M7.1).",
+    },
+    // ---------------------------------------------------------------- map
+    Setting {
+        name: "moves",
+        aliases: &[],
+        block: Block::Map,
+        teams: &[],
+        in_block: true,
+        kind: Kind::Choice(&["4", "8"]),
+        default: "4",
+        target: Target::Fixed(ParamPath::MapMoves),
+        doc: "4-connected moves, or 8-connected octile moves (MODEL M1.3).",
+    },
+    // ---------------------------------------------------------------- tasks
+    Setting {
+        name: "count",
+        aliases: &[],
+        block: Block::Tasks,
+        teams: &[],
+        in_block: true,
+        kind: Kind::Whole { min: 0, max: u32::MAX as u64 },
+        default: "25",
+        target: Target::Fixed(ParamPath::TasksCount),
+        doc: "m, the number of tasks on the map (MODEL M3.1).",
+    },
+    Setting {
+        name: "respawn",
+        aliases: &[],
+        block: Block::Tasks,
+        teams: &[],
+        in_block: true,
+        kind: Kind::Switch,
+        default: "on",
+        target: Target::Fixed(ParamPath::TasksRespawn),
+        doc: "The perpetual mode: a gathered task reappears at a random free cell, so there are always m (MODEL M3.4).",
+    },
+    Setting {
+        name: "place",
+        aliases: &[],
+        block: Block::Tasks,
+        teams: &[],
+        in_block: true,
+        kind: Kind::Cells,
+        default: "none: every task at a random free cell",
+        target: Target::Fixed(ParamPath::TasksPlace),
+        doc: "Cells of the first tasks, placed as written; the rest and every respawn are drawn (MODEL M3.1).",
+    },
+    // ---------------------------------------------------------------- knowledge
+    Setting {
+        name: "decay",
+        aliases: &[],
+        block: Block::Knowledge,
+        teams: &[],
+        in_block: true,
+        kind: Kind::TimeOrOff,
+        default: "off",
+        target: Target::Fixed(ParamPath::KnowledgeDecay),
+        doc: "D: a cell not observed for D time units becomes unknown again (MODEL M3.5).",
+    },
+    Setting {
+        name: "distance",
+        aliases: &[],
+        block: Block::Knowledge,
+        teams: &[],
+        in_block: true,
+        kind: Kind::Choice(&["path", "euclidean"]),
+        default: "path",
+        target: Target::Fixed(ParamPath::KnowledgeDistance),
+        doc: "The distance decisions use: shortest path length, or Euclidean (still infinite without a path) (MODEL M4.1, M9.10).",
+    },
+    // ---------------------------------------------------------------- teams
+    Setting {
+        name: "count",
+        aliases: &[],
+        block: Block::Team,
+        teams: ALL_TEAMS,
+        in_block: true,
+        kind: Kind::Whole { min: 0, max: MAX_TEAM_COUNT as u64 },
+        default: "hunters 4, gatherers 2, generalists 6",
+        target: Target::Team(TeamParam::Count),
+        doc: "How many agents the team has (n_h, n_g).",
+    },
+    Setting {
+        name: "start",
+        aliases: &[],
+        block: Block::Team,
+        teams: ALL_TEAMS,
+        in_block: true,
+        kind: Kind::Start,
+        default: "border",
+        target: Target::Team(TeamParam::Start),
+        doc: "Where agents start: distinct random border cells, random cells, or given cells (MODEL M3.1, M9.2).",
+    },
+    Setting {
+        name: "speed",
+        aliases: &[],
+        block: Block::Team,
+        teams: ALL_TEAMS,
+        in_block: true,
+        kind: Kind::Number { min: MIN_SPEED, max: MAX_SPEED, unit: "cells per time unit" },
+        default: "1",
+        target: Target::Team(TeamParam::Speed),
+        doc: "Cells per time unit; a step takes 1/speed, rounded to ticks (MODEL M1.4, M9.11).",
+    },
+    Setting {
+        name: "sensor",
+        aliases: &[],
+        block: Block::Team,
+        teams: SENSING,
+        in_block: true,
+        kind: Kind::Number { min: 0.0, max: MAX_RADIUS, unit: "cells" },
+        default: "3",
+        target: Target::Team(TeamParam::Sensor),
+        doc: "Sensor radius in cells, by line of sight; gatherers do not sense (MODEL M2.4, M2.5).",
+    },
+    Setting {
+        name: "margins",
+        aliases: &[],
+        block: Block::Team,
+        teams: ALL_TEAMS,
+        in_block: true,
+        kind: Kind::Range,
+        default: "hunters 10 .. 110, gatherers 30 .. 40, generalists 30 .. 110",
+        target: Target::Team(TeamParam::Margins),
+        doc: "The certainty and uncertainty radii R_c .. R_u, with R_c ≤ R_u (MODEL M4.2).",
+    },
+    Setting {
+        name: "margins.certain",
+        aliases: &[],
+        block: Block::Team,
+        teams: ALL_TEAMS,
+        in_block: false,
+        kind: Kind::Number { min: 0.0, max: MAX_RADIUS, unit: "cells" },
+        default: "hunters 10, gatherers 30, generalists 30",
+        target: Target::Team(TeamParam::MarginsCertain),
+        doc: "R_c alone, for sweeps (MODEL M4.2).",
+    },
+    Setting {
+        name: "margins.uncertain",
+        aliases: &[],
+        block: Block::Team,
+        teams: ALL_TEAMS,
+        in_block: false,
+        kind: Kind::Number { min: 0.0, max: MAX_RADIUS, unit: "cells" },
+        default: "hunters 110, gatherers 40, generalists 110",
+        target: Target::Team(TeamParam::MarginsUncertain),
+        doc: "R_u alone, for sweeps (MODEL M4.2).",
+    },
+    Setting {
+        name: "weight",
+        aliases: &["ρ"],
+        block: Block::Team,
+        teams: ALL_TEAMS,
+        in_block: true,
+        kind: Kind::Number { min: 0.0, max: MAX_AMOUNT, unit: "" },
+        default: "hunters 0.2, gatherers 1, generalists 1",
+        target: Target::Team(TeamParam::Weight),
+        doc: "ρ, the team's cost weight per unit of path (MODEL M6.2).",
+    },
+    Setting {
+        name: "coordination",
+        aliases: &["μ", "µ"],
+        block: Block::Team,
+        teams: GATHERING,
+        in_block: true,
+        kind: Kind::Number { min: 0.0, max: MAX_AMOUNT, unit: "" },
+        default: "0.4",
+        target: Target::Team(TeamParam::Coordination),
+        doc: "μ, the gatherers' coordination factor: a gatherer's gain is multiplied by 1 + μ λ_z, λ_z the frontiers near z (MODEL M4.6).",
+    },
+    Setting {
+        name: "plan",
+        aliases: &[],
+        block: Block::Team,
+        teams: SPECIALISTS,
+        in_block: true,
+        kind: Kind::Choice(&["board", "true"]),
+        default: "hunters board, gatherers true",
+        target: Target::Team(TeamParam::Plan),
+        doc: "The map paths are planned on: the online board (unknown counts as free) or the true map (MODEL M2.6).",
+    },
+    Setting {
+        name: "strategy",
+        aliases: &[],
+        block: Block::Team,
+        teams: ALL_TEAMS,
+        in_block: true,
+        kind: Kind::Strategy,
+        default: "eg",
+        target: Target::Team(TeamParam::Strategy),
+        doc: "The team's decision rule, `strategy NAME { settings }` (MODEL M4, M8).",
+    },
+    // ---------------------------------------------------------------- strategies
+    Setting {
+        name: "flight",
+        aliases: &[],
+        block: Block::Strategy("random-walk"),
+        teams: &[Role::Hunters],
+        in_block: true,
+        kind: Kind::Number { min: 1.0, max: MAX_RADIUS, unit: "cells" },
+        default: "the map's larger side / 4",
+        target: Target::StrategySetting,
+        doc: "L_max, the longest flight of the truncated power law (MODEL M8.2).",
+    },
+    Setting {
+        name: "incomes",
+        aliases: &[],
+        block: Block::Strategy("negotiation"),
+        teams: SPECIALISTS,
+        in_block: true,
+        kind: Kind::Numbers(3),
+        default: "140 140 140",
+        target: Target::StrategySetting,
+        doc: "I_h I_g I_ex, the incomes of hunting, gathering and exploring; shared by both teams (MODEL M8.4, M8.6).",
+    },
+    Setting {
+        name: "margins",
+        aliases: &[],
+        block: Block::Strategy("negotiation"),
+        teams: SPECIALISTS,
+        in_block: true,
+        kind: Kind::Fractions(2),
+        default: "hunters 0.1 0.1, gatherers 0.45 0.45",
+        target: Target::StrategySetting,
+        doc: "α β, this team's bargaining margins (MODEL M8.4).",
+    },
+    Setting {
+        name: "wait",
+        aliases: &[],
+        block: Block::Strategy("negotiation"),
+        teams: SPECIALISTS,
+        in_block: true,
+        kind: Kind::Number { min: 0.0, max: MAX_HORIZON, unit: "time units" },
+        default: "50",
+        target: Target::StrategySetting,
+        doc: "t_h, how long a hunter waits for a gatherer to trade with; shared by both teams (MODEL M8.4, M8.6).",
+    },
+    Setting {
+        name: "queue",
+        aliases: &[],
+        block: Block::Strategy("negotiation"),
+        teams: SPECIALISTS,
+        in_block: true,
+        kind: Kind::Whole { min: 1, max: MAX_QUEUE as u64 },
+        default: "1",
+        target: Target::StrategySetting,
+        doc: "q_g, how many bought tasks a gatherer may queue; shared by both teams (MODEL M8.4, M8.6).",
+    },
+    // ---------------------------------------------------------------- experiment
+    Setting {
+        name: "runs",
+        aliases: &[],
+        block: Block::Experiment,
+        teams: &[],
+        in_block: true,
+        kind: Kind::Whole { min: 1, max: u32::MAX as u64 },
+        default: "the scenario's `runs`",
+        target: Target::None,
+        doc: "Runs per point or variant, with common random numbers across them (MODEL M7.1).",
+    },
+    Setting {
+        name: "alpha",
+        aliases: &[],
+        block: Block::Experiment,
+        teams: &[],
+        in_block: true,
+        kind: Kind::Level,
+        default: "0.05",
+        target: Target::None,
+        doc: "The significance level α of every interval and test (MODEL M7.3, M7.4).",
+    },
+];
+
+/// A strategy a team block may name (MODEL M8, LANGUAGE L2.2). Its settings are the rows of
+/// [`SETTINGS`] in `Block::Strategy(name)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StrategyInfo {
+    pub name: &'static str,
+    /// The teams that may use it.
+    pub teams: &'static [Role],
+    /// Why other teams may not, for the error message.
+    pub why_not: &'static str,
+    pub doc: &'static str,
+}
+
+impl StrategyInfo {
+    /// Its settings, in table order.
+    pub fn settings(&self) -> impl Iterator<Item = &'static Setting> + '_ {
+        SETTINGS
+            .iter()
+            .filter(move |s| s.block == Block::Strategy(self.name))
+    }
+}
+
+/// The built-in strategies, in the order messages list them.
+pub static STRATEGIES: &[StrategyInfo] = &[
+    StrategyInfo {
+        name: "eg",
+        teams: ALL_TEAMS,
+        why_not: "",
+        doc: "The paper's expected-gain rule (MODEL M4).",
+    },
+    StrategyInfo {
+        name: "nearest",
+        teams: ALL_TEAMS,
+        why_not: "",
+        doc: "The nearest selectable job (MODEL M8.1).",
+    },
+    StrategyInfo {
+        name: "random-walk",
+        teams: &[Role::Hunters],
+        why_not: "a random walk explores; it is a hunters' strategy (MODEL M8.2)",
+        doc: "Truncated power-law random walk of hunters (MODEL M8.2).",
+    },
+    StrategyInfo {
+        name: "partition",
+        teams: &[Role::Hunters],
+        why_not: "scene partitioning splits frontiers among hunters (MODEL M8.3)",
+        doc: "Voronoi scene partitioning of frontiers among hunters (MODEL M8.3).",
+    },
+    StrategyInfo {
+        name: "negotiation",
+        teams: SPECIALISTS,
+        why_not: "generalists decide by the expected-gain rule or by nearest job (MODEL M8.5)",
+        doc: "The negotiation benchmark: hunters sell detected tasks to gatherers (MODEL M8.4).",
+    },
+];
+
+/// The strategy called `name`.
+pub fn strategy(name: &str) -> Option<&'static StrategyInfo> {
+    STRATEGIES.iter().find(|s| s.name == name)
+}
+
+/// The setting written `name` (or an alias) in `block`; for team blocks, whichever team.
+pub fn lookup(block: Block, name: &str) -> Option<&'static Setting> {
+    SETTINGS
+        .iter()
+        .find(|s| s.block == block && s.in_block && s.is_called(name))
+}
+
+/// The setting written `name` in a block the parser calls `word` (`team`, `strategy`: any
+/// team or strategy), for the shapes of syntax messages.
+pub fn lookup_word(word: &str, name: &str) -> Option<&'static Setting> {
+    SETTINGS
+        .iter()
+        .find(|s| s.block.word() == word && s.in_block && s.is_called(name))
+}
+
+/// The setting a parameter path names.
+pub fn by_path(path: &ParamPath) -> Option<&'static Setting> {
+    SETTINGS.iter().find(|s| match (&s.target, path) {
+        (Target::Fixed(p), q) => p == q,
+        (Target::Team(t), ParamPath::Team(_, u)) => t == u,
+        (Target::StrategySetting, ParamPath::Team(_, TeamParam::StrategySetting(n))) => s.name == n,
+        _ => false,
+    })
+}
+
+/// The settings written in `block` (for a team block, those `role` accepts), in table order.
+pub fn in_block(block: Block, role: Option<Role>) -> impl Iterator<Item = &'static Setting> {
+    SETTINGS
+        .iter()
+        .filter(move |s| s.block == block && s.in_block && role.is_none_or(|r| s.accepted_by(r)))
+}
+
+/// The canonical name of a setting or path segment written with an alias (`μ` →
+/// `coordination`); other words unchanged.
+pub fn unalias(word: &str) -> &str {
+    SETTINGS
+        .iter()
+        .find(|s| s.aliases.contains(&word))
+        .map_or(word, |s| s.name)
+}
+
+/// The setting among `candidates` nearest to the typo `typo`, compared with every spelling
+/// of each (see [`Setting::spellings`]), with the alias it was nearest to, if any.
+pub fn nearest<'a>(
+    typo: &str,
+    candidates: impl IntoIterator<Item = &'a Setting>,
+) -> Option<(&'a Setting, Option<&'static str>)> {
+    let limit = (typo.chars().count() / 3).max(1);
+    let mut best: Option<(usize, &Setting, Option<&str>)> = None;
+    for s in candidates {
+        for (spelling, alias) in s.spellings() {
+            let d = super::param::edit_distance(typo, spelling);
+            // Nearer wins; at equal distance the first name in alphabetical order, and a
+            // name before its aliases.
+            let better = best.is_none_or(|(bd, bs, _)| d < bd || (d == bd && s.name < bs.name));
+            if d <= limit && better {
+                best = Some((d, s, alias));
+            }
+        }
+    }
+    best.map(|(_, s, alias)| (s, alias))
+}
+
+/// "did you mean …?" for a setting name `typo` among `candidates`; an alias is offered with
+/// its name ("did you mean `μ` (`coordination`)?").
+pub fn did_you_mean<'a>(
+    typo: &str,
+    candidates: impl IntoIterator<Item = &'a Setting>,
+) -> Option<String> {
+    let (s, alias) = nearest(typo, candidates)?;
+    Some(match alias {
+        Some(a) => format!("did you mean `{a}` (`{}`)?", s.name),
+        None => format!("did you mean `{}`?", s.name),
+    })
+}
+
+/// The blocks that have a setting called `name`, for "`decay` is a setting of …" help.
+pub fn homes(name: &str) -> Vec<Block> {
+    let mut out: Vec<Block> = Vec::new();
+    for s in SETTINGS.iter().filter(|s| s.in_block && s.is_called(name)) {
+        if !out.contains(&s.block) {
+            out.push(s.block);
+        }
+    }
+    out
+}
+
+/// Every setting name and alias written in blocks: the words the grammar must treat as
+/// keywords so that a new setting on the same line ends the previous one's values.
+pub fn words() -> Vec<&'static str> {
+    let mut out: Vec<&'static str> = Vec::new();
+    for s in SETTINGS.iter().filter(|s| s.in_block) {
+        for w in std::iter::once(s.name).chain(s.aliases.iter().copied()) {
+            if !out.contains(&w) {
+                out.push(w);
+            }
+        }
+    }
+    out
+}
+
+/// `docs/settings.md`: the reference page of every setting, made from the table (a test
+/// checks that the checked-in page equals this).
+pub fn reference_page() -> String {
+    use std::fmt::Write;
+    let mut out = String::from(
+        "# Settings reference\n\n\
+         Generated from `src/model/settings.rs`; do not edit by hand: after changing the table, \
+         run `UPDATE_SETTINGS_DOC=1 cargo test --lib settings` to rewrite it.\n\
+         Every setting of a `.hgs` file, the block it is written in, its value, its default and \
+         the parameter path that `vary`, `variant` and `--set` use (`TEAM` is `hunters`, \
+         `gatherers` or `generalists`). `docs/language.md` describes the language, \
+         `docs/model.md` the rules cited.\n",
+    );
+    let sections: [(Block, &str); 6] = [
+        (Block::Scenario, "`scenario \"name\" { … }`"),
+        (Block::Map, "`map { … }`"),
+        (Block::Tasks, "`tasks { … }`"),
+        (Block::Knowledge, "`knowledge { … }`"),
+        (
+            Block::Team,
+            "Team blocks: `hunters`, `gatherers`, `generalists`",
+        ),
+        (Block::Experiment, "`experiment { … }`"),
+    ];
+    let row = |out: &mut String, s: &Setting, teams: bool| {
+        let mut name = format!("`{}`", s.name);
+        for a in s.aliases {
+            let _ = write!(name, ", `{a}`");
+        }
+        if !s.in_block {
+            name.push_str(" (path only)");
+        }
+        let path = s
+            .path_pattern()
+            .map_or("—".to_string(), |p| format!("`{p}`"));
+        let _ = write!(
+            out,
+            "| {name} | {} | {} | {path} |",
+            s.kind.describe(),
+            s.default
+        );
+        if teams {
+            let t: Vec<&str> = s.teams.iter().map(|r| r.name()).collect();
+            let _ = write!(out, " {} |", t.join(", "));
+        }
+        let _ = writeln!(out, " {} |", s.doc);
+    };
+    for (block, title) in sections {
+        let teams = block == Block::Team;
+        let _ = writeln!(out, "\n## {title}\n");
+        if teams {
+            out.push_str("| setting | value | default | path | teams | meaning |\n");
+            out.push_str("|---|---|---|---|---|---|\n");
+        } else {
+            out.push_str("| setting | value | default | path | meaning |\n");
+            out.push_str("|---|---|---|---|---|\n");
+        }
+        for s in SETTINGS.iter().filter(|s| s.block == block) {
+            row(&mut out, s, teams);
+        }
+    }
+    out.push_str("\n## Strategies\n\n`strategy NAME { settings }` in a team block.\n\n");
+    out.push_str("| strategy | teams | meaning |\n|---|---|---|\n");
+    for st in STRATEGIES {
+        let t: Vec<&str> = st.teams.iter().map(|r| r.name()).collect();
+        let _ = writeln!(out, "| `{}` | {} | {} |", st.name, t.join(", "), st.doc);
+    }
+    for st in STRATEGIES {
+        let settings: Vec<&Setting> = st.settings().collect();
+        if settings.is_empty() {
+            continue;
+        }
+        let _ = writeln!(out, "\n### `strategy {} {{ … }}`\n", st.name);
+        out.push_str("| setting | value | default | path | teams | meaning |\n");
+        out.push_str("|---|---|---|---|---|---|\n");
+        for s in settings {
+            row(&mut out, s, true);
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The quoted words of the grammar rule `rule = @{ ( "a" | "b" … ) ~ … }`.
+    fn grammar_words(rule: &str) -> Vec<String> {
+        let grammar = include_str!("../../grammar/hgs.pest");
+        let start = grammar
+            .find(&format!("\n{rule} "))
+            .unwrap_or_else(|| panic!("rule {rule}"));
+        let body = &grammar[start..];
+        let body = &body[..body.find("~ !(").expect("the rule's word list ends")];
+        body.split('"')
+            .skip(1)
+            .step_by(2)
+            .map(str::to_string)
+            .collect()
+    }
+
+    #[test]
+    fn the_grammars_keywords_are_its_statement_words_and_the_registrys_settings() {
+        let structural = grammar_words("structural");
+        let mut expected: Vec<String> = structural.clone();
+        for w in words() {
+            if !expected.iter().any(|e| e == w) {
+                expected.push(w.to_string());
+            }
+        }
+        let mut keywords = grammar_words("keyword");
+        keywords.sort();
+        expected.sort();
+        assert_eq!(
+            keywords, expected,
+            "grammar/hgs.pest's `keyword` rule must list the structural words and every \
+             setting name and alias of SETTINGS"
+        );
+    }
+
+    #[test]
+    fn docs_settings_md_is_generated_from_the_table() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/settings.md");
+        let page = reference_page();
+        if std::env::var_os("UPDATE_SETTINGS_DOC").is_some() {
+            std::fs::write(&path, &page).expect("write docs/settings.md");
+        }
+        let on_disk = std::fs::read_to_string(&path).unwrap_or_default();
+        assert!(
+            on_disk == page,
+            "docs/settings.md is stale: run `UPDATE_SETTINGS_DOC=1 cargo test --lib settings`"
+        );
+    }
+
+    #[test]
+    fn every_path_names_exactly_one_setting() {
+        for s in SETTINGS {
+            for role in s.teams.iter().copied().chain([Role::Hunters]) {
+                if let Some(p) = s.path(role) {
+                    assert_eq!(by_path(&p), Some(s), "{p}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn names_are_unique_within_a_block() {
+        for (i, a) in SETTINGS.iter().enumerate() {
+            for b in &SETTINGS[i + 1..] {
+                if a.block == b.block {
+                    assert!(!b.is_called(a.name), "{} twice in {:?}", a.name, a.block);
+                    for alias in a.aliases {
+                        assert!(!b.is_called(alias), "{alias} twice in {:?}", a.block);
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_block_lists_only_what_its_team_accepts() {
+        let hunters: Vec<&str> = in_block(Block::Team, Some(Role::Hunters))
+            .map(|s| s.name)
+            .collect();
+        assert!(!hunters.contains(&"coordination"), "{hunters:?}");
+        assert!(hunters.contains(&"sensor"));
+        let gatherers: Vec<&str> = in_block(Block::Team, Some(Role::Gatherers))
+            .map(|s| s.name)
+            .collect();
+        assert!(gatherers.contains(&"coordination") && !gatherers.contains(&"sensor"));
+    }
+
+    #[test]
+    fn strategy_settings_belong_to_teams_that_may_use_the_strategy() {
+        for s in SETTINGS {
+            if let Block::Strategy(name) = s.block {
+                let st = strategy(name).expect("a known strategy");
+                assert!(s.teams.iter().all(|r| st.teams.contains(r)), "{}", s.name);
+            }
+        }
+    }
+}
