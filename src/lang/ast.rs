@@ -28,6 +28,10 @@ pub struct File {
     /// `start (1 1)` reads as `start` and broken text): lowering skips them, so that the
     /// syntax error is not followed by a second, misleading error about the same setting.
     pub broken_settings: std::collections::HashSet<usize>,
+    /// Start offsets of the misplaced blocks that a syntax error already explains (a block
+    /// of the scenario inside another because that one's `}` is missing): lowering skips
+    /// them without a diagnostic of their own.
+    pub explained_misplaced: std::collections::HashSet<usize>,
 }
 
 #[derive(Debug, Clone)]

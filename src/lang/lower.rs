@@ -97,6 +97,7 @@ pub(crate) fn lower(
         experiment_broken: false,
         syntax_ok,
         broken: &file.broken_settings,
+        explained_misplaced: &file.explained_misplaced,
     };
     let present = l.file(file);
     if !present {
@@ -142,6 +143,8 @@ struct Lowerer<'a> {
     syntax_ok: bool,
     /// Settings cut short by a syntax error (see [`File::broken_settings`]).
     broken: &'a std::collections::HashSet<usize>,
+    /// Misplaced blocks a syntax error already explains (see [`File::explained_misplaced`]).
+    explained_misplaced: &'a std::collections::HashSet<usize>,
 }
 
 /// Where a generic setting is read: the registry block, and the team for team and strategy
@@ -267,6 +270,10 @@ impl<'a> Lowerer<'a> {
 
     fn misplaced(&mut self, m: &Misplaced, inside: &str) {
         self.structure_ok = false;
+        if self.explained_misplaced.contains(&m.name.span.start) {
+            // The parser already said which `}` is missing (see `File::explained_misplaced`).
+            return;
+        }
         let name = m.name.node.as_str();
         let (message, help) = match (inside, name) {
             ("file", "map" | "tasks" | "knowledge" | "hunters" | "gatherers" | "generalists") => (
@@ -457,7 +464,20 @@ impl<'a> Lowerer<'a> {
                     let ValueKind::Word(w) = &values[i].kind else {
                         unreachable!()
                     };
-                    self.unknown_setting(&Spanned::new(w.clone(), values[i].span), label, known);
+                    if self.is_unit(values, i) {
+                        let d = super::parser::units_diagnostic(
+                            &canonical,
+                            w,
+                            self.loc(values[i].span),
+                        );
+                        self.error(d);
+                    } else {
+                        self.unknown_setting(
+                            &Spanned::new(w.clone(), values[i].span),
+                            label,
+                            known,
+                        );
+                    }
                     values = &values[..i];
                 }
             }
@@ -468,6 +488,22 @@ impl<'a> Lowerer<'a> {
         };
         let value = self.values(values)?;
         Some((canonical, value, span))
+    }
+
+    /// Whether the word `values[i]` is a unit after the number before it: written against it
+    /// (`1000s`) or a common unit word (`1000 s`, `3 cells`), not a misspelt setting.
+    fn is_unit(&self, values: &[ValueLit], i: usize) -> bool {
+        const UNITS: [&str; 12] = [
+            "s", "sec", "secs", "seconds", "ms", "m", "km", "cells", "cell", "units", "steps",
+            "ticks",
+        ];
+        let (Some(prev), ValueKind::Word(w)) =
+            (i.checked_sub(1).map(|p| &values[p]), &values[i].kind)
+        else {
+            return false;
+        };
+        matches!(prev.kind, ValueKind::Number(_))
+            && (prev.span.end == values[i].span.start || UNITS.contains(&w.as_str()))
     }
 
     /// Whether only blanks stand between the start of the line and `offset`.
@@ -1531,6 +1567,7 @@ pub(crate) fn literal_values(
         experiment_broken: false,
         syntax_ok: true,
         broken: &Default::default(),
+        explained_misplaced: &Default::default(),
     };
     match l.values(lits) {
         Some(v) if l.diags.is_empty() => Ok(v),

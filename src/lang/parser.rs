@@ -227,6 +227,29 @@ fn inside_point(text: &str, pos: usize) -> bool {
         .is_some_and(|open| !before[open..].contains(')'))
 }
 
+/// "numbers take no units", for the unit `unit` written after a value of `setting`; the help
+/// says what the setting is measured in, from the settings registry.
+pub(crate) fn units_diagnostic(setting: &str, unit: &str, at: Location) -> Diagnostic {
+    let measured = crate::model::settings::SETTINGS
+        .iter()
+        .find(|s| s.is_called(setting))
+        .and_then(|s| match s.kind {
+            crate::model::settings::Kind::Number { unit, .. } if !unit.is_empty() => Some(unit),
+            crate::model::settings::Kind::TimeOrOff => Some("time units"),
+            _ => None,
+        });
+    let help = match measured {
+        Some(u) => format!("write the number alone: `{setting}` is in {u}"),
+        None => "write the number alone".to_string(),
+    };
+    Diagnostic::error(
+        "hgs::syntax",
+        format!("numbers take no units (found `{unit}`)"),
+    )
+    .at(at, "a unit")
+    .with_help(help)
+}
+
 /// Joins "a, b or c".
 fn join_or(words: &[String]) -> String {
     match words {
@@ -340,13 +363,25 @@ pub(crate) fn parse_file(source: &Arc<SourceFile>) -> (File, Vec<Diagnostic>) {
             File::default()
         }
     };
+    let explained_misplaced = b.missing_close_before_block(&file);
     b.finish();
     let file = File {
         broken_settings: std::mem::take(&mut b.broken_settings),
+        explained_misplaced,
         ..file
     };
     (file, b.diags)
 }
+
+/// The blocks that sit side by side in a scenario.
+const SCENARIO_BLOCKS: [&str; 6] = [
+    "map",
+    "tasks",
+    "knowledge",
+    "hunters",
+    "gatherers",
+    "generalists",
+];
 
 /// Parses one or more values (the `VALUE` of `--set PATH=VALUE`) in `span` of `source`.
 pub(crate) fn parse_values(
@@ -451,6 +486,90 @@ impl<'s> Builder<'s> {
         }
     }
 
+    /// A block of the scenario found inside another block while some block is never closed:
+    /// the block it is in lacks its `}`, which then closes the scenario too early (or never).
+    /// That cause leads, as one diagnostic in place of the "never closed" ones, and the
+    /// misplaced blocks it explains are returned for lowering to pass over in silence.
+    fn missing_close_before_block(&mut self, file: &File) -> std::collections::HashSet<usize> {
+        let mut explained = std::collections::HashSet::new();
+        if self.unclosed.is_empty() || self.junk_ran_to_end || self.string_swallowed_brace.get() {
+            return explained;
+        }
+        let Some(scenario) = file.items.iter().find_map(|i| match i {
+            TopItem::Scenario(b) => Some(b),
+            _ => None,
+        }) else {
+            return explained;
+        };
+        let mut first: Option<(&Frame, &Misplaced)> = None;
+        for st in &scenario.stmts {
+            let (frame, misplaced): (&Frame, Vec<&Misplaced>) = match st {
+                ScenarioStmt::Map(m) => (
+                    &m.frame,
+                    m.stmts
+                        .iter()
+                        .filter_map(|s| match s {
+                            MapStmt::Misplaced(mp) => Some(mp),
+                            _ => None,
+                        })
+                        .collect(),
+                ),
+                ScenarioStmt::Settings(sb) => (
+                    &sb.frame,
+                    sb.stmts
+                        .iter()
+                        .filter_map(|s| match s {
+                            SettingsStmt::Misplaced(mp) => Some(mp),
+                            _ => None,
+                        })
+                        .collect(),
+                ),
+                ScenarioStmt::Team(t) => (
+                    &t.frame,
+                    t.stmts
+                        .iter()
+                        .filter_map(|s| match s {
+                            TeamStmt::Misplaced(mp) => Some(mp),
+                            _ => None,
+                        })
+                        .collect(),
+                ),
+                _ => continue,
+            };
+            for mp in misplaced {
+                if SCENARIO_BLOCKS.contains(&mp.name.node.as_str()) {
+                    first.get_or_insert((frame, mp));
+                    explained.insert(mp.name.span.start);
+                }
+            }
+        }
+        let Some((frame, mp)) = first else {
+            return explained;
+        };
+        self.unclosed.clear();
+        let outer = &frame.keyword.node;
+        let inner = &mp.name.node;
+        self.syntax_error(
+            Diagnostic::error(
+                "hgs::syntax",
+                format!("the `{outer}` block is not closed before `{inner}`"),
+            )
+            .at(
+                self.loc(frame.open),
+                format!("this `{{` of `{outer}` has no `}}` before `{inner}`"),
+            )
+            .with_related(
+                self.loc(mp.name.span),
+                format!("`{inner}` starts here, inside `{outer}`"),
+            )
+            .with_help(format!(
+                "is a `}}` missing before `{inner}`? Blocks of the scenario sit side by side, so \
+                 the `}}` that closes `{outer}` later closes the scenario instead"
+            )),
+        );
+        explained
+    }
+
     fn syntax_error(&mut self, d: Diagnostic) {
         self.syntax_errors += 1;
         if self.syntax_errors <= MAX_SYNTAX_DIAGNOSTICS {
@@ -531,6 +650,10 @@ impl<'s> Builder<'s> {
             Ok(_) => (junk.start, Vec::new()),
         };
         let pos = pos.clamp(junk.start, junk.end);
+        if let Some(d) = prev.as_ref().and_then(|p| self.number_syntax_error(p, pos)) {
+            self.syntax_error(d);
+            return;
+        }
         if let Some(d) = self.special_syntax_error(ctx, pos, junk) {
             self.syntax_error(d);
             return;
@@ -649,6 +772,62 @@ impl<'s> Builder<'s> {
         None
     }
 
+    /// A number written the way people write numbers, not the way `.hgs` does, where a
+    /// setting's values stop: a unit after it (`speed 1 m/s`) or a decimal comma
+    /// (`weight 0,2`). The error is at `pos`, just after the setting `prev`'s values.
+    fn number_syntax_error(&self, prev: &PrevSetting, pos: usize) -> Option<Diagnostic> {
+        let text = self.text;
+        let line_start = text[..pos].rfind('\n').map_or(0, |i| i + 1);
+        let before = &text[line_start..pos];
+        let rest = &text[pos..];
+        let value_end = |from: usize| {
+            from + text[from..]
+                .find(|c: char| c.is_whitespace() || c == '}')
+                .unwrap_or(text.len() - from)
+        };
+        // `0,2`: digits on both sides of the comma, outside a point.
+        if before.ends_with(|c: char| c.is_ascii_digit())
+            && rest.starts_with(',')
+            && rest[1..].starts_with(|c: char| c.is_ascii_digit())
+            && !inside_point(text, pos)
+        {
+            let digits = before.len() - before.trim_end_matches(|c: char| c.is_ascii_digit()).len();
+            let start = pos - digits;
+            let end = value_end(pos);
+            let written = &text[start..end];
+            return Some(
+                Diagnostic::error(
+                    "hgs::syntax",
+                    format!(
+                        "`{written}` is not a number: `.hgs` numbers use `.` as the decimal point"
+                    ),
+                )
+                .at(self.loc(Span::new(start, end)), "a decimal comma")
+                .with_help(format!(
+                    "use `.` as the decimal point: `{} {}`",
+                    prev.name,
+                    written.replace(',', ".")
+                )),
+            );
+        }
+        // `1 m/s`, `1m/s`, `5 km`: letters (read as a word value) then a `/`, after a number.
+        let letters = before.len() - before.trim_end_matches(|c: char| c.is_alphabetic()).len();
+        let head = &before[..before.len() - letters];
+        if letters > 0
+            && head.trim_end().ends_with(|c: char| c.is_ascii_digit())
+            && rest.starts_with('/')
+        {
+            let start = pos - letters;
+            Some(units_diagnostic(
+                &prev.name,
+                &text[start..value_end(pos)],
+                self.loc(Span::new(start, value_end(pos))),
+            ))
+        } else {
+            None
+        }
+    }
+
     /// An unterminated string or a bad escape in the string starting at `pos`.
     fn string_error(&self, pos: usize) -> Option<Diagnostic> {
         let text = self.text;
@@ -725,6 +904,7 @@ impl<'s> Builder<'s> {
         File {
             items,
             broken_settings: Default::default(),
+            explained_misplaced: Default::default(),
         }
     }
 

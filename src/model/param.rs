@@ -156,6 +156,9 @@ fn suggest_path(typo: &str) -> UnknownPath {
             .strip_suffix(setting.name)
             .expect("a path ends with its setting's name");
         for (spelling, alias) in setting.spellings() {
+            if !settings::comparable(typo, &format!("{prefix}{spelling}")) {
+                continue;
+            }
             let d = edit_distance(typo, &format!("{prefix}{spelling}"));
             let better = best
                 .as_ref()

@@ -664,6 +664,9 @@ pub fn nearest<'a>(
     let mut best: Option<(usize, &Setting, Option<&str>)> = None;
     for s in candidates {
         for (spelling, alias) in s.spellings() {
+            if !comparable(typo, spelling) {
+                continue;
+            }
             let d = super::param::edit_distance(typo, spelling);
             // Nearer wins; at equal distance the first name in alphabetical order, and a
             // name before its aliases.
@@ -674,6 +677,12 @@ pub fn nearest<'a>(
         }
     }
     best.map(|(_, s, alias)| (s, alias))
+}
+
+/// Whether a typo may be taken for `spelling`: a one-letter Greek alias is one edit from
+/// every one-letter word, so only a non-ASCII typo is compared with it (`x` is not `τ`).
+pub fn comparable(typo: &str, spelling: &str) -> bool {
+    spelling.chars().count() > 1 || !typo.is_ascii()
 }
 
 /// "did you mean …?" for a setting name `typo` among `candidates`; an alias is offered with
@@ -857,6 +866,16 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn a_one_letter_word_is_not_taken_for_a_greek_alias() {
+        // `horizon 1000s` once suggested `τ` for the `s`.
+        assert_eq!(did_you_mean("s", in_block(Block::Scenario, None)), None);
+        assert_eq!(
+            did_you_mean("ν", in_block(Block::Team, Some(Role::Gatherers))).as_deref(),
+            Some("did you mean `μ` (`coordination`)?")
+        );
     }
 
     #[test]
