@@ -1,13 +1,15 @@
 //! Decision rules, one module each behind [`crate::world::decision::Strategy`] (MODEL M4, M8).
 //!
-//! A rule only chooses; the engine applies the choice. [`for_agents`] builds one rule per agent
-//! from a scenario's team settings.
+//! A rule only chooses; the engine applies the choice. [`registry`] is the table of rules
+//! (name, teams, settings, constructor); [`for_agents`] builds one rule per agent from a
+//! scenario's team settings by looking each team's strategy up in it.
 
 pub mod eg;
 pub mod nearest;
 pub mod negotiation;
 pub mod partition;
 pub mod random_walk;
+pub mod registry;
 
 use crate::model::{Role, Scenario, StrategySpec};
 use crate::world::decision::Strategy;
@@ -17,6 +19,7 @@ pub use nearest::Nearest;
 pub use negotiation::QueueNearest;
 pub use partition::Partition;
 pub use random_walk::RandomWalk;
+pub use registry::{registry, Rule};
 
 /// One strategy per agent of the scenario, in agent order.
 pub fn for_agents(scenario: &Scenario) -> Result<Vec<Box<dyn Strategy>>, String> {
@@ -48,14 +51,11 @@ pub fn build_for(
     role: Role,
     larger_side: f64,
 ) -> Result<Box<dyn Strategy>, String> {
-    match spec {
-        StrategySpec::Negotiation(_) if role == Role::Gatherers => Ok(Box::new(QueueNearest)),
-        StrategySpec::Negotiation(_) => Ok(Box::new(Nearest)),
-        StrategySpec::Eg => Ok(Box::new(ExpectedGain)),
-        StrategySpec::Nearest => Ok(Box::new(Nearest)),
-        StrategySpec::Partition => Ok(Box::new(Partition)),
-        StrategySpec::RandomWalk { flight } => Ok(Box::new(RandomWalk {
-            max_flight: flight.unwrap_or(larger_side / 4.0).max(1.0),
-        })),
-    }
+    let rule = registry::rule(spec.name())
+        .ok_or_else(|| format!("no rule implements the strategy `{}`", spec.name()))?;
+    Ok((rule.build)(
+        spec,
+        role,
+        &registry::BuildCtx { larger_side },
+    ))
 }

@@ -1,8 +1,11 @@
 //! The stepping pipeline: runs one mission event by event (MODEL M1.5, M3, M5, M9).
 //!
-//! The pipeline holds no mission data of its own beyond the kernel's queue; it reads and
-//! changes the [`World`], asks each agent's [`Strategy`] for decisions, and reports every
-//! change through a [`Sink`]. Within one event (M9.1) it does the event's own work, then the
+//! Besides the [`World`] and the kernel's queue, a [`Mission`] keeps what one run needs
+//! while it runs: each agent's strategy and random stream, the pending detections, the
+//! running measures (gathered and detected counts, delays, the area series), the idle wakes
+//! of the current event, and the negotiation protocol's state when both teams negotiate. It
+//! reads and changes the world, asks each agent's [`Strategy`] for decisions, and reports
+//! every change through a [`Sink`]. Within one event (M9.1) it does the event's own work, then the
 //! acting agent's decision, then the wakes of idle agents in agent order.
 
 use std::collections::BTreeSet;

@@ -1,0 +1,116 @@
+//! The table of decision rules: for each strategy a `.hgs` file may name, the rule that
+//! implements it. Names, the teams that may use each strategy and their settings (kinds,
+//! ranges, defaults, docs) are declared once in [`crate::model::settings`], which checking
+//! reads; this table adds the constructor, so that building a team's rules is a lookup.
+//!
+//! ```
+//! use hgsim::strategy::registry;
+//! let walk = registry::rule("random-walk").unwrap();
+//! assert_eq!(walk.info().teams, &[hgsim::model::Role::Hunters]);
+//! let flight = walk.settings().next().unwrap();
+//! assert_eq!((flight.name, flight.default), ("flight", "the map's larger side / 4"));
+//! ```
+
+use super::{ExpectedGain, Nearest, Partition, QueueNearest, RandomWalk};
+use crate::model::settings::{self, Setting, StrategyInfo};
+use crate::model::{Role, StrategySpec};
+use crate::world::decision::Strategy;
+
+/// What a constructor may read besides the strategy's own settings.
+#[derive(Debug, Clone, Copy)]
+pub struct BuildCtx {
+    /// The map's larger side in cells (the random walk's default L_max is a quarter of it).
+    pub larger_side: f64,
+}
+
+/// One strategy's row: its name and the constructor of one agent's rule.
+pub struct Rule {
+    pub name: &'static str,
+    /// The rule for one agent of a team of `role`, from the team's strategy settings.
+    pub build: fn(&StrategySpec, Role, &BuildCtx) -> Box<dyn Strategy>,
+}
+
+impl Rule {
+    /// Its name, teams and documentation, as checking knows them.
+    pub fn info(&self) -> &'static StrategyInfo {
+        settings::strategy(self.name).expect("every rule is declared in model::settings")
+    }
+
+    /// Its settings with kinds and defaults, in the order files write them.
+    pub fn settings(&self) -> impl Iterator<Item = &'static Setting> {
+        self.info().settings()
+    }
+}
+
+/// The built-in rules, in the order of [`settings::STRATEGIES`].
+pub static RULES: &[Rule] = &[
+    Rule {
+        name: "eg",
+        build: |_, _, _| Box::new(ExpectedGain),
+    },
+    Rule {
+        name: "nearest",
+        build: |_, _, _| Box::new(Nearest),
+    },
+    Rule {
+        name: "random-walk",
+        build: |spec, _, ctx| {
+            let flight = match spec {
+                StrategySpec::RandomWalk { flight } => *flight,
+                _ => None,
+            };
+            Box::new(RandomWalk {
+                max_flight: flight.unwrap_or(ctx.larger_side / 4.0).max(1.0),
+            })
+        },
+    },
+    Rule {
+        name: "partition",
+        build: |_, _, _| Box::new(Partition),
+    },
+    Rule {
+        // Negotiating hunters explore by nearest frontier, negotiating gatherers walk their
+        // queues; the trading itself is the engine's protocol (MODEL M8.4).
+        name: "negotiation",
+        build: |_, role, _| match role {
+            Role::Gatherers => Box::new(QueueNearest),
+            _ => Box::new(Nearest),
+        },
+    },
+];
+
+/// The table of rules.
+pub fn registry() -> &'static [Rule] {
+    RULES
+}
+
+/// The rule called `name`.
+pub fn rule(name: &str) -> Option<&'static Rule> {
+    RULES.iter().find(|r| r.name == name)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_declared_strategy_has_exactly_one_rule_and_no_rule_is_undeclared() {
+        let declared: Vec<&str> = settings::STRATEGIES.iter().map(|s| s.name).collect();
+        let built: Vec<&str> = RULES.iter().map(|r| r.name).collect();
+        assert_eq!(declared, built);
+    }
+
+    #[test]
+    fn each_rule_builds_the_rule_of_its_name() {
+        let ctx = BuildCtx { larger_side: 100.0 };
+        for spec in [
+            StrategySpec::Eg,
+            StrategySpec::Nearest,
+            StrategySpec::RandomWalk { flight: None },
+            StrategySpec::Partition,
+        ] {
+            let r = rule(spec.name()).unwrap();
+            assert_eq!((r.build)(&spec, Role::Hunters, &ctx).name(), spec.name());
+        }
+    }
+}
