@@ -11,6 +11,34 @@
 //! - [`experiment`]: runs, seeds, statistics and sweeps;
 //! - [`report`]: text, JSON, RON and CSV reports;
 //! - [`app`]: the commands of the `hgsim` binary, as library functions.
+//!
+//! A mission from Rust: check a scenario (problems come back as [`diagnostic::Diagnostic`]s,
+//! never as panics), change a setting the way `--set` does, run one mission and read its
+//! measures (MODEL M6). Every setting and its path is listed in
+//! [`model::settings::SETTINGS`]; the rules are in `docs/model.md`.
+//!
+//! ```
+//! use hgsim::diagnostic::SourceFile;
+//! use hgsim::kernel::NullSink;
+//!
+//! let text = r#"scenario "tiny" {
+//!     horizon 200
+//!     map { size 16 x 16  wall (8, 0) to (8, 10) }
+//!     tasks { count 3 }
+//!     hunters { count 2 }
+//!     gatherers { count 1 }
+//! }"#;
+//! let checked = hgsim::lang::check_source(SourceFile::new("tiny.hgs", text), ".".as_ref());
+//! let mut scenario = checked.scenario.expect("the scenario checks");
+//! hgsim::lang::apply_set(&mut scenario, "gatherers.μ=0.6").expect("a valid setting");
+//!
+//! let outcome = hgsim::experiment::runner::run_one(&scenario, 0, &mut NullSink).unwrap();
+//! assert_eq!(outcome.agents.len(), 3);
+//! // The same scenario, seed and run give the same mission (MODEL M7.2).
+//! let again = hgsim::experiment::runner::run_one(&scenario, 0, &mut NullSink).unwrap();
+//! assert_eq!(outcome.eta_total, again.eta_total);
+//! println!("η_t = {:?} over C_t = {:.1}", outcome.eta_total, outcome.cost_total);
+//! ```
 
 pub mod app;
 pub mod diagnostic;
