@@ -10,7 +10,7 @@ use crate::kernel::{NullSink, Sink};
 use crate::model::Scenario;
 use crate::strategy;
 use crate::world::trace::Event;
-use crate::world::{run_mission, RunOutcome};
+use crate::world::{run_mission, Mission, RunOutcome, World};
 
 /// Runs run `run` of a scenario with its own strategies, reporting events to `sink`.
 pub fn run_one(
@@ -20,6 +20,22 @@ pub fn run_one(
 ) -> Result<RunOutcome, String> {
     let strategies = strategy::for_agents(scenario)?;
     Ok(run_mission(scenario, run, strategies, sink))
+}
+
+/// Runs run `run` of a scenario with its own strategies like [`run_one`], showing the world
+/// to `observe` after time 0 and after every kernel event (see [`Mission::run_observed`]):
+/// what replays and pictures record. Returns the outcome and the mission, whose world is the
+/// one at the end.
+pub fn run_watched(
+    scenario: &Scenario,
+    run: u32,
+    sink: &mut dyn Sink<Event>,
+    observe: impl FnMut(&World),
+) -> Result<(RunOutcome, Mission), String> {
+    let strategies = strategy::for_agents(scenario)?;
+    let mut mission = Mission::new(scenario, run, strategies);
+    let outcome = mission.run_observed(sink, observe);
+    Ok((outcome, mission))
 }
 
 /// Runs runs `0 .. runs` on `jobs` threads (0: one per core) and returns them in run order.

@@ -2,23 +2,25 @@
 //! (an HTML page) and `hgsim render` (an SVG picture) both show, so that the two agree.
 //!
 //! The trace has no events for sensing (observations change the board silently), so the
-//! recording watches the world itself: [`Mission::run_observed`] shows it after time 0 and after
-//! every kernel event, and each [`Step`] keeps what changed since the one before (board cells,
-//! agents, tasks) together with the trace events of that kernel event. A state is rebuilt by
-//! applying the steps in order ([`Recording::snapshot`]); the tests compare it with the engine's
-//! own world at the same point.
+//! recording watches the world itself: [`crate::world::Mission::run_observed`] shows it after
+//! time 0 and after every kernel event, and each [`Step`] keeps what changed since the one
+//! before (board cells, agents, tasks) together with the trace events of that kernel event. A
+//! state is rebuilt by applying the steps in order ([`Recording::snapshot`]); the tests compare
+//! it with the engine's own world at the same point. The mission itself is run by
+//! [`crate::experiment::runner::run_watched`], as `hgsim run` runs it; this module only
+//! records what it is shown.
 
 use std::cell::RefCell;
 use std::sync::Arc;
 
+use crate::experiment::runner;
 use crate::kernel::{Sink, Tick};
 use crate::model::{CellIndex, Grid, Moves, Role, Scenario, TICKS_PER_UNIT};
-use crate::strategy;
 use crate::world::agents::{Agent, AgentId, Job};
 use crate::world::board::Known;
 use crate::world::tasks::{Task, TaskId};
 use crate::world::trace::{Candidate, Event, JobRef, Margin};
-use crate::world::{Mission, RunOutcome, World};
+use crate::world::{RunOutcome, World};
 
 /// How many of a decision's candidates a recording keeps, the best first: enough to see why a
 /// job won, without the hundreds of frontiers a wide uncertainty margin can hold.
@@ -405,17 +407,15 @@ impl Recording {
     /// event. The mission is the one `hgsim run` runs (recording asks for decision detail,
     /// which never changes a result).
     pub fn record(scenario: &Scenario, run: u32) -> Result<Recording, String> {
-        let strategies = strategy::for_agents(scenario)?;
-        let mut mission = Mission::new(scenario, run, strategies);
         let grid = Arc::clone(&scenario.grid);
         let log = RefCell::new(Vec::new());
         let mut previous = Previous::new(grid.len());
         let mut steps: Vec<Step> = Vec::new();
         let mut failure: Option<String> = None;
         let mut agents = Vec::new();
-        let outcome = {
+        let (outcome, mission) = {
             let mut sink = Collect(&log);
-            mission.run_observed(&mut sink, |world| {
+            runner::run_watched(scenario, run, &mut sink, |world| {
                 if failure.is_some() {
                     return;
                 }
@@ -439,7 +439,7 @@ impl Recording {
                     }
                     Err(e) => failure = Some(e),
                 }
-            })
+            })?
         };
         if let Some(e) = failure {
             return Err(e);
@@ -610,9 +610,9 @@ mod tests {
 
     /// The world at each observation of run `run`, with the time it was taken at.
     fn observed_worlds(s: &Scenario, run: u32) -> (Vec<World>, RunOutcome) {
-        let mut mission = Mission::new(s, run, strategy::for_agents(s).unwrap());
         let mut worlds = Vec::new();
-        let outcome = mission.run_observed(&mut NullSink, |w| worlds.push(w.clone()));
+        let (outcome, _) =
+            runner::run_watched(s, run, &mut NullSink, |w| worlds.push(w.clone())).unwrap();
         (worlds, outcome)
     }
 
