@@ -1,0 +1,395 @@
+//! The stepping pipeline: runs one mission event by event (MODEL M1.5, M3, M5, M9).
+//!
+//! Besides the [`World`] and the kernel's queue, a [`Mission`] keeps what one run needs
+//! while it runs: each agent's strategy and random stream, the pending detections, the
+//! running measures (gathered and detected counts, delays, the area series), the idle wakes
+//! of the current event, and the negotiation protocol's state when both teams negotiate. It
+//! reads and changes the world, asks each agent's [`Strategy`] for decisions, and reports
+//! every change through a [`Sink`]. Within one event (M9.1) it does the event's own work, then
+//! the acting agent's decision, then the wakes of idle agents in agent order.
+//!
+//! This file holds the mission's state, the event loop, the invariant checks and the
+//! outcome; `start.rs` is time 0, `events.rs` the kernel's events, `sensing.rs` sensing,
+//! gathering and spawning, `motion.rs` decisions and steps, `negotiation.rs` the
+//! benchmark's protocol.
+
+use std::collections::BTreeSet;
+use std::sync::Arc;
+
+use crate::kernel::{Fired, LaneId, Scheduler, Sink, Tick};
+use crate::model::{
+    time_to_ticks, CellIndex, DistanceKind, Grid, Point, Role, Scenario, Start, StrategySpec,
+    TICKS_PER_UNIT,
+};
+use crate::rng::{self, RngExt, Stream, StreamRng};
+
+use super::agents::{step_ticks, Agent, AgentId, Job, JobTarget, Team};
+use super::board::{Board, Hold, HoldStatus, Known};
+use super::cache::{MapKind, PathCache};
+use super::decision::{Choice, DecisionCtx, Strategy};
+use super::measures::{AgentOutcome, RunOutcome};
+use super::negotiation::{nearest_first_tour, Economics, Phase, Protocol, Trade};
+use super::paths::{self, length_le, SQRT2};
+use super::sensing::Sensor;
+use super::tasks::{TaskId, Tasks};
+use super::trace::{Event, JobRef, Margin, Xy};
+use super::World;
+
+mod events;
+mod motion;
+mod negotiation;
+mod sensing;
+mod start;
+
+/// Keys of the kernel's keyed events.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+enum Key {
+    /// The agent's step in flight completes.
+    Arrival(AgentId),
+    /// The n-th detection (its tasks are kept in `Mission::detections`).
+    Detection(u32),
+    /// A negotiating hunter's next round (MODEL M8.4, M8.6).
+    Round(AgentId),
+}
+
+/// One mission, ready to run or running.
+///
+/// ```
+/// use hgsim::kernel::VecSink;
+/// use hgsim::world::Mission;
+///
+/// let checked = hgsim::lang::check_source(
+///     hgsim::diagnostic::SourceFile::new("s.hgs",
+///         r#"scenario "s" { horizon 50 map { size 12 x 12 } hunters { count 2 } gatherers { count 1 } }"#),
+///     std::path::Path::new("."),
+/// );
+/// let scenario = checked.scenario.expect("valid");
+/// let strategies = hgsim::strategy::for_agents(&scenario).unwrap();
+/// let mut mission = Mission::new(&scenario, 0, strategies);
+/// let mut trace = VecSink::default();
+/// let outcome = mission.run(&mut trace);
+/// assert_eq!(outcome.agents.len(), 3);
+/// assert!(outcome.events > 0 && !trace.events.is_empty());
+/// ```
+pub struct Mission {
+    world: World,
+    sched: Scheduler<Key>,
+    decay_lane: Option<LaneId>,
+    cache: PathCache,
+    strategies: Vec<Box<dyn Strategy>>,
+    rngs: Vec<StreamRng>,
+    task_rng: StreamRng,
+    detections: Vec<(AgentId, Vec<TaskId>)>,
+    horizon: Tick,
+    run: u32,
+    seed: u64,
+    events: u64,
+    tasks_gathered: u32,
+    tasks_detected: u32,
+    gather_delays: Vec<Tick>,
+    /// Idle agents to wake at the end of the current event (MODEL M5.7).
+    wake_hunters: bool,
+    wake_gatherers: bool,
+    area_series: Vec<f64>,
+    free_cells: usize,
+    observed: Vec<CellIndex>,
+    /// Check the world's invariants after every event (for tests; slow).
+    checking: bool,
+    /// The negotiation benchmark's protocol, when both teams negotiate (MODEL M8.4).
+    negotiation: Option<Protocol>,
+    /// Cells of the tasks placed by the scenario (`tasks { place … }`), in task order.
+    placed: Vec<CellIndex>,
+}
+
+/// Runs run `run` of a scenario with the given strategies (one per agent, in agent order) and
+/// returns its measures; every event goes to `sink`.
+pub fn run_mission(
+    scenario: &Scenario,
+    run: u32,
+    strategies: Vec<Box<dyn Strategy>>,
+    sink: &mut dyn Sink<Event>,
+) -> RunOutcome {
+    let mut m = Mission::new(scenario, run, strategies);
+    m.run(sink)
+}
+
+impl Mission {
+    /// Prepares run `run` of `scenario`; agents and tasks are placed when it starts.
+    pub fn new(scenario: &Scenario, run: u32, strategies: Vec<Box<dyn Strategy>>) -> Mission {
+        let grid: Arc<Grid> = Arc::clone(&scenario.grid);
+        let seed = rng::run_seed(scenario.seed, run as u64);
+        let mut teams = Vec::new();
+        let mut first = 0;
+        for spec in scenario.teams() {
+            let sensor = spec.role.senses().then(|| Sensor::new(spec.sensor));
+            teams.push(Team {
+                spec: spec.clone(),
+                first,
+                count: spec.count,
+                sensor,
+                step_ticks: (step_ticks(1.0, spec.speed), step_ticks(SQRT2, spec.speed)),
+            });
+            first += spec.count;
+        }
+        let agents_n = first as usize;
+        assert_eq!(strategies.len(), agents_n, "one strategy per agent");
+        let mut sched = Scheduler::new();
+        let decay = scenario.knowledge.decay.map(|d| time_to_ticks(d).max(1));
+        let decay_lane = decay.map(|_| sched.add_lane(grid.len()));
+        let world = World {
+            moves: scenario.map.moves,
+            metric: scenario.knowledge.distance,
+            board: Board::new(grid.width(), grid.height()),
+            tasks: Tasks::new(grid.width(), grid.height()),
+            agents: Vec::with_capacity(agents_n),
+            teams,
+            now: 0,
+            decay,
+            respawn: scenario.tasks.respawn,
+            task_count: scenario.tasks.count,
+            queues: vec![Vec::new(); agents_n],
+            grid: Arc::clone(&grid),
+        };
+        let cache = PathCache::new(&grid, world.moves, world.metric, agents_n);
+        Mission {
+            rngs: (0..agents_n as u32)
+                .map(|a| rng::stream(seed, Stream::Agent(a)))
+                .collect(),
+            task_rng: rng::stream(seed, Stream::Tasks),
+            free_cells: grid.free_count(),
+            world,
+            sched,
+            decay_lane,
+            cache,
+            strategies,
+            detections: Vec::new(),
+            horizon: scenario.horizon_ticks(),
+            run,
+            seed,
+            events: 0,
+            tasks_gathered: 0,
+            tasks_detected: 0,
+            gather_delays: Vec::new(),
+            wake_hunters: false,
+            wake_gatherers: false,
+            area_series: Vec::new(),
+            observed: Vec::new(),
+            checking: false,
+            placed: scenario
+                .tasks
+                .place
+                .iter()
+                .map(|&p| grid.index(p).expect("validated task cell"))
+                .collect(),
+            negotiation: match (
+                scenario.hunters.as_ref().map(|t| &t.strategy),
+                scenario.gatherers.as_ref().map(|t| &t.strategy),
+            ) {
+                (Some(StrategySpec::Negotiation(h)), Some(StrategySpec::Negotiation(g))) => {
+                    Some(Protocol::new(Economics::new(h, g), agents_n))
+                }
+                _ => None,
+            },
+        }
+    }
+
+    /// After every event, check the world's invariants and panic with the first violation.
+    /// For tests: it recomputes the frontier set each time.
+    pub fn set_checking(&mut self, on: bool) {
+        self.checking = on;
+    }
+
+    /// The invariants that hold between events: agents stand on free cells; the frontier set
+    /// is exactly the unknown cells with a known-free orthogonal neighbour (M2.3); every hold
+    /// belongs to an agent that has that job with that status, and no agent believes it
+    /// holds a locked job that another holds (M4.4); in the perpetual mode there are m tasks
+    /// (M3.4) unless the map has no room for them; steps in flight have arrivals scheduled.
+    pub fn check_invariants(&self) -> Result<(), String> {
+        let w = &self.world;
+        for a in &w.agents {
+            if !w.grid.is_free(a.pos) {
+                return Err(format!(
+                    "agent {} stands on an obstacle at {:?}",
+                    a.id,
+                    self.xy(a.pos)
+                ));
+            }
+            if a.in_flight.is_some() != self.sched.pending(&Key::Arrival(a.id)).is_some() {
+                return Err(format!(
+                    "agent {}: step in flight and scheduled arrival disagree",
+                    a.id
+                ));
+            }
+            if let Some(job) = a.job {
+                let holder = self.hold_of(job.target);
+                match holder {
+                    Some(h) if h.agent == a.id && h.status != job.status => {
+                        return Err(format!(
+                            "agent {}: job status {:?}, hold {:?}",
+                            a.id, job.status, h.status
+                        ))
+                    }
+                    Some(h) if h.agent != a.id && job.status == HoldStatus::Locked => {
+                        return Err(format!(
+                            "agent {} holds a locked job that agent {} holds",
+                            a.id, h.agent
+                        ))
+                    }
+                    _ => {}
+                }
+            }
+        }
+        let width = w.grid.width();
+        for c in 0..w.grid.len() as CellIndex {
+            let (x, y) = (c % width, c / width);
+            let free_neighbour = [
+                (y > 0).then(|| c - width),
+                (x > 0).then(|| c - 1),
+                (x + 1 < width).then(|| c + 1),
+                (y + 1 < w.grid.height()).then(|| c + width),
+            ]
+            .into_iter()
+            .flatten()
+            .any(|n| w.board.known(n) == Known::Free);
+            let should = w.board.known(c) == Known::Unknown && free_neighbour;
+            if should != w.board.is_frontier(c) {
+                return Err(format!("frontier set wrong at {:?}", self.xy(c)));
+            }
+            if let Some(h) = w.board.hold(c) {
+                let job = w.agents[h.agent as usize].job;
+                if job.is_none_or(|j| j.target != JobTarget::Frontier(c) || j.status != h.status) {
+                    return Err(format!(
+                        "hold at {:?} by agent {} who does not have that job",
+                        self.xy(c),
+                        h.agent
+                    ));
+                }
+            }
+        }
+        for t in w.tasks.all().iter().filter(|t| t.is_live()) {
+            if let Some(h) = t.hold {
+                let job = w.agents[h.agent as usize].job;
+                // A negotiated task is held by its gatherer while it waits in the queue.
+                let queued = w.queues[h.agent as usize].contains(&t.id);
+                if !queued
+                    && job.is_none_or(|j| j.target != JobTarget::Task(t.id) || j.status != h.status)
+                {
+                    return Err(format!(
+                        "task {} held by agent {} who does not have that job",
+                        t.id, h.agent
+                    ));
+                }
+            }
+        }
+        let room = w.grid.free_count() >= w.task_count as usize + w.agents.len();
+        if w.respawn && room && w.tasks.live() != w.task_count as usize {
+            return Err(format!(
+                "{} tasks in the perpetual mode, not {}",
+                w.tasks.live(),
+                w.task_count
+            ));
+        }
+        Ok(())
+    }
+
+    /// Turns the bit-parallel neighbourhood searches off or on. Results must not change; this
+    /// exists so that tests can check exactly that.
+    pub fn set_bit_parallel(&mut self, on: bool) {
+        self.cache.bit_parallel = on;
+    }
+
+    /// The mission's data (for inspection between or after runs).
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    fn xy(&self, cell: CellIndex) -> Xy {
+        Xy::of(&self.world.grid, cell)
+    }
+
+    fn job_ref(&self, target: JobTarget) -> JobRef {
+        match target {
+            JobTarget::Frontier(c) => JobRef::Frontier(self.xy(c)),
+            JobTarget::Task(t) => JobRef::Task(t),
+        }
+    }
+
+    /// Runs the mission to its end and returns its measures.
+    pub fn run(&mut self, sink: &mut dyn Sink<Event>) -> RunOutcome {
+        self.run_observed(sink, |_| {})
+    }
+
+    /// Runs the mission like [`Mission::run`], showing the world to `observe` after time 0's
+    /// placements and after every scheduled event has been handled (with all the trace events
+    /// it caused already in `sink`). Replays and pictures use it to see the board as it was;
+    /// the observer cannot change the mission.
+    pub fn run_observed(
+        &mut self,
+        sink: &mut dyn Sink<Event>,
+        mut observe: impl FnMut(&World),
+    ) -> RunOutcome {
+        self.start(sink);
+        observe(&self.world);
+        if self.checking {
+            self.check_invariants()
+                .unwrap_or_else(|e| panic!("after time 0: {e}"));
+        }
+        let checkpoints: Vec<Tick> = (0..=20)
+            .map(|k| self.horizon / 20 * k + (self.horizon % 20) * k / 20)
+            .collect();
+        let mut next_checkpoint = 0;
+        let all_gathered = |m: &Mission| !m.world.respawn && m.tasks_gathered >= m.world.task_count;
+        while !all_gathered(self) {
+            let Some(t) = self.sched.peek_time().filter(|&t| t <= self.horizon) else {
+                break;
+            };
+            while next_checkpoint < checkpoints.len() && checkpoints[next_checkpoint] < t {
+                self.area_series.push(self.area());
+                next_checkpoint += 1;
+            }
+            let (at, fired) = self.sched.pop_until(self.horizon).expect("peeked");
+            self.world.now = at;
+            self.events += 1;
+            match fired {
+                Fired::Keyed(Key::Arrival(a)) => {
+                    self.arrival(a, sink);
+                    self.wake_round(sink, Some(a));
+                }
+                Fired::Keyed(Key::Detection(id)) => {
+                    self.detection(id, sink);
+                    self.wake_round(sink, None);
+                }
+                Fired::Keyed(Key::Round(h)) => {
+                    self.round(h, sink);
+                    self.wake_round(sink, None);
+                }
+                Fired::Lane(_, cell) => {
+                    self.decay(cell as CellIndex, sink);
+                    self.wake_round(sink, None);
+                }
+            }
+            if self.checking {
+                self.check_invariants()
+                    .unwrap_or_else(|e| panic!("after event {} at tick {at}: {e}", self.events));
+            }
+            observe(&self.world);
+        }
+        let end = if all_gathered(self) {
+            self.world.now
+        } else {
+            self.horizon
+        };
+        while self.area_series.len() < checkpoints.len() {
+            self.area_series.push(self.area());
+        }
+        self.outcome(end)
+    }
+
+    fn area(&self) -> f64 {
+        if self.free_cells == 0 {
+            0.0
+        } else {
+            self.world.board.known_free() as f64 / self.free_cells as f64
+        }
+    }
+}
