@@ -2,11 +2,7 @@
 //! line on standard error (standard output is for `--explain`'s data only), exit 0 when all
 //! files are valid and 1 when any is not.
 
-use assert_cmd::Command;
-
-fn hgsim() -> Command {
-    Command::cargo_bin("hgsim").unwrap()
-}
+use crate::harness::command as hgsim;
 
 #[test]
 fn a_valid_file_prints_a_one_line_summary_and_exits_0() {

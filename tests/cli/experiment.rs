@@ -3,28 +3,21 @@
 //! shards merged equal to one unsharded run byte for byte, interrupted runs resumed equal to
 //! uninterrupted ones, and bad input.
 
+use crate::harness::{command as hgsim, text};
+
 use crate::harness;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::Output;
 
-use assert_cmd::Command;
 use serde_json::Value;
 
 const SWEEP: &str = "tests/experiments/sweep.hgs";
 const VARIANTS: &str = "tests/experiments/variants.hgs";
 
-fn hgsim() -> Command {
-    Command::cargo_bin("hgsim").unwrap()
-}
-
 fn experiment(args: &[&str]) -> Output {
     hgsim().arg("experiment").args(args).output().unwrap()
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
 }
 
 /// Every file under `dir` (relative path → bytes), except the shard journals, whose line

@@ -6,18 +6,29 @@ use std::process::Output;
 
 use assert_cmd::Command;
 
+/// The `hgsim` binary as a command to add arguments, input or a directory to.
+pub fn command() -> Command {
+    Command::cargo_bin("hgsim").unwrap()
+}
+
 /// Runs the `hgsim` binary with `args` and returns its status and output.
 pub fn hgsim(args: &[&str]) -> Output {
-    Command::cargo_bin("hgsim")
-        .unwrap()
-        .args(args)
-        .output()
-        .unwrap()
+    command().args(args).output().unwrap()
+}
+
+/// The standard output of a finished command, as text.
+pub fn stdout(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stdout).into_owned()
 }
 
 /// The standard error of a finished command, as text.
 pub fn stderr(out: &Output) -> String {
     String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+/// Bytes as text (lossy).
+pub fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
 }
 
 /// The names in `dir`, sorted: what a failed command must not have left behind.

@@ -1,27 +1,15 @@
 //! `hgsim map` as a command (LANGUAGE L4.6, L4.7): map facts, and shortest path lengths checked
 //! against the MovingAI benchmark's optimal lengths (MODEL M1.3) and against hand computations.
 
+use crate::harness::{command as hgsim, stderr, stdout};
+
 use std::path::{Path, PathBuf};
 use std::process::Output;
-
-use assert_cmd::Command;
-
-fn hgsim() -> Command {
-    Command::cargo_bin("hgsim").unwrap()
-}
 
 const MOVINGAI: &str = "tests/data/maps/movingai";
 
 fn map(args: &[&str]) -> Output {
     hgsim().arg("map").args(args).output().unwrap()
-}
-
-fn stdout(out: &Output) -> String {
-    String::from_utf8(out.stdout.clone()).unwrap()
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8(out.stderr.clone()).unwrap()
 }
 
 /// The length `hgsim map --distance A B` prints last, on the last line.

@@ -1,16 +1,13 @@
 //! `hgsim run` as a command (LANGUAGE L4.1–L4.3, L4.7): deterministic reports whatever the
 //! number of threads (MODEL M7.2), the report's shape and self-consistency, and bad input.
 
+use crate::harness::{command as hgsim, stderr, stdout};
+
 use std::path::Path;
 use std::process::Output;
 use std::sync::OnceLock;
 
-use assert_cmd::Command;
 use serde_json::Value;
-
-fn hgsim() -> Command {
-    Command::cargo_bin("hgsim").unwrap()
-}
 
 const SIMPLE: &str = "scenarios/paper/simple.hgs";
 /// A one-run scenario that runs in milliseconds.
@@ -18,14 +15,6 @@ const QUICK: &str = "tests/golden/cpm-lock.hgs";
 
 fn run(args: &[&str]) -> Output {
     hgsim().arg("run").args(args).output().unwrap()
-}
-
-fn stdout(out: &Output) -> String {
-    String::from_utf8(out.stdout.clone()).unwrap()
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8(out.stderr.clone()).unwrap()
 }
 
 /// Names of the entries of a directory, sorted.

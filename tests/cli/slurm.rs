@@ -6,6 +6,8 @@
 //! random moments and resumed, and a journal cut at random bytes of its last row.
 //! `tests/slurm/e2e.sh` runs the same on a real one-node cluster.
 
+use crate::harness::{command as hgsim, text};
+
 use crate::harness;
 
 use crate::harness::journal_units;
@@ -13,7 +15,6 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command as Process, Output};
 
-use assert_cmd::Command;
 use serde_json::Value;
 
 const SWEEP: &str = "tests/experiments/sweep.hgs";
@@ -27,16 +28,8 @@ const SETS: [&str; 3] = [
     "hunters.margins.certain = 6 # it's \"6\", `$HOME` & more",
 ];
 
-fn hgsim() -> Command {
-    Command::cargo_bin("hgsim").unwrap()
-}
-
 fn exe() -> PathBuf {
     assert_cmd::cargo::cargo_bin("hgsim")
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
 }
 
 fn repo() -> PathBuf {

@@ -1,27 +1,15 @@
 //! `hgsim trace` as a command (LANGUAGE L4.5, L4.7): recording a trace, checking a run against
 //! a golden trace (exit 1 at the first divergence), fingerprints, and bad input.
 
+use crate::harness::{command as hgsim, stderr, stdout};
+
 use std::path::Path;
 use std::process::Output;
-
-use assert_cmd::Command;
-
-fn hgsim() -> Command {
-    Command::cargo_bin("hgsim").unwrap()
-}
 
 const GOLDEN: &str = "tests/golden/cpm-lock.hgs";
 
 fn trace(args: &[&str]) -> Output {
     hgsim().arg("trace").args(args).output().unwrap()
-}
-
-fn stdout(out: &Output) -> String {
-    String::from_utf8(out.stdout.clone()).unwrap()
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8(out.stderr.clone()).unwrap()
 }
 
 /// Records the golden scenario's trace into `dir` and returns its path.

@@ -376,6 +376,43 @@ mod tests {
     use super::*;
 
     #[test]
+    fn contour_labels_never_overlap_even_where_many_levels_crowd_together() {
+        // Lines of twelve levels, a few pixels apart, all crossing the plot's middle: the
+        // densest place for labels (a steep ridge in a noisy sweep).
+        let bounds = (0, 0, 600, 400);
+        let mut placed = Vec::new();
+        for level in 0..12 {
+            let y = 180 + 3 * level;
+            let lines = vec![
+                (0..=60).map(|k| (10 * k, y)).collect::<Vec<_>>(),
+                (0..=40)
+                    .map(|k| (300 + 3 * level, 10 * k))
+                    .collect::<Vec<_>>(),
+            ];
+            place_labels(
+                &lines,
+                &format!("0.0{level}"),
+                draw::SMALL_FONT,
+                bounds,
+                &mut placed,
+            );
+        }
+        assert!(placed.len() >= 2, "some labels fit: {}", placed.len());
+        for (i, a) in placed.iter().enumerate() {
+            for b in &placed[i + 1..] {
+                let ((al, at), (ar, ab)) = a.rect;
+                let ((bl, bt), (br, bb)) = b.rect;
+                let apart = ar < bl || br < al || ab < bt || bb < at;
+                assert!(
+                    apart,
+                    "`{}` at {:?} overlaps `{}` at {:?}",
+                    a.text, a.rect, b.text, b.rect
+                );
+            }
+        }
+    }
+
+    #[test]
     fn edges_are_midpoints() {
         assert_eq!(edges(&[0.0, 1.0, 3.0]), [-0.5, 0.5, 2.0, 4.0]);
         assert_eq!(edges(&[3.0, 1.0]), [4.0, 2.0, 0.0]);
