@@ -10,6 +10,7 @@
 //! - [`strategy`]: the decision rules, one module each behind one trait;
 //! - [`experiment`]: runs, seeds, statistics and sweeps;
 //! - [`report`]: text, JSON, RON and CSV reports;
+//! - [`lsp`]: the language server for editors (diagnostics, hover, completion, formatting);
 //! - [`app`]: the commands of the `hgsim` binary, as library functions.
 
 pub mod app;
@@ -17,6 +18,7 @@ pub mod diagnostic;
 pub mod experiment;
 pub mod kernel;
 pub mod lang;
+pub mod lsp;
 pub mod model;
 pub mod report;
 pub mod rng;

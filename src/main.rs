@@ -173,6 +173,45 @@ enum Command {
         #[arg(long, num_args = 2, value_names = ["X,Y", "X,Y"], allow_hyphen_values = true)]
         distance: Option<Vec<String>>,
     },
+    #[command(flatten)]
+    Tooling(Tooling),
+}
+
+/// The language's tooling (issue 15): kept apart so that it moves as one piece.
+#[derive(Subcommand)]
+enum Tooling {
+    /// Put scenario files in the canonical layout (comments kept, meaning unchanged).
+    Fmt {
+        /// Scenario files (`.hgs`).
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// Write nothing: list the files that would change and exit 1 if any would.
+        #[arg(long)]
+        check: bool,
+    },
+    /// Run the language server (LSP over standard input and output) for editors.
+    Lsp,
+    /// Print a shell completion script.
+    Completions {
+        /// The shell.
+        shell: clap_complete::Shell,
+    },
+    /// Print the man page (roff).
+    Man,
+}
+
+fn tooling(command: Tooling, io: &mut Io) -> Exit {
+    use clap::CommandFactory;
+    match command {
+        Tooling::Fmt { files, check } => {
+            app::fmt::execute(&app::fmt::FmtOptions { files, check }, io)
+        }
+        Tooling::Lsp => app::lsp::execute(io),
+        Tooling::Completions { shell } => {
+            app::completions::completions(shell, &mut Cli::command(), io)
+        }
+        Tooling::Man => app::completions::man(Cli::command(), io),
+    }
 }
 
 fn overrides(flags: ScenarioFlags, runs: Option<u32>) -> app::load::Overrides {
@@ -202,6 +241,7 @@ fn main() -> ExitCode {
         color,
     };
     let exit = match cli.command {
+        Command::Tooling(command) => tooling(command, &mut io),
         Command::Check { files, explain } => {
             app::check::execute(&app::check::CheckOptions { files, explain }, &mut io)
         }

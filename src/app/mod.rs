@@ -6,8 +6,11 @@
 use std::io::Write;
 
 pub mod check;
+pub mod completions;
 pub mod experiment;
+pub mod fmt;
 pub mod load;
+pub mod lsp;
 pub mod map;
 pub mod merge;
 pub mod output;

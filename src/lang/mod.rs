@@ -11,6 +11,7 @@
 
 pub mod ast;
 mod explain;
+pub mod fmt;
 mod lower;
 pub mod movingai;
 mod parser;
@@ -113,6 +114,12 @@ pub fn check_source(source: Arc<SourceFile>, base_dir: &Path) -> Checked {
         scenario: if ok { scenario } else { None },
         diagnostics,
     }
+}
+
+/// The spanned syntax tree of a text and its syntax diagnostics, for editor tooling
+/// ([`crate::lsp`]), which needs to know where things are even in a file being typed.
+pub fn parse(source: &Arc<SourceFile>) -> (ast::File, Vec<Diagnostic>) {
+    parser::parse_file(source)
 }
 
 /// Reads and checks a `.hgs` file. The file's name in diagnostics is `path` as given;
