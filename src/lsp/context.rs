@@ -59,7 +59,6 @@ fn role_of(keyword: &str) -> Role {
 }
 
 /// The block around `offset`.
-#[cfg_attr(not(test), allow(dead_code))] // completion (next commit)
 pub fn place(file: &File, offset: usize) -> Place {
     locate(file, offset).0
 }

@@ -12,6 +12,7 @@
 
 mod context;
 mod diagnostics;
+mod docs;
 mod text;
 
 use std::collections::HashMap;
@@ -23,13 +24,16 @@ use lsp_server::{ErrorCode, Message, Notification, Request, RequestId, Response}
 use lsp_types::{
     notification::{self as note, Notification as _},
     request::{self as req, Request as _},
-    DocumentFormattingParams, GotoDefinitionParams, GotoDefinitionResponse, InitializeParams,
-    InitializeResult, Location, OneOf, PositionEncodingKind, PublishDiagnosticsParams,
-    ServerCapabilities, ServerInfo, TextDocumentSyncCapability, TextDocumentSyncKind, TextEdit,
-    Uri,
+    CompletionOptions, CompletionParams, CompletionResponse, DocumentFormattingParams,
+    GotoDefinitionParams, GotoDefinitionResponse, Hover, HoverContents, HoverParams,
+    HoverProviderCapability, InitializeParams, InitializeResult, Location, MarkupContent,
+    MarkupKind, OneOf, PositionEncodingKind, PublishDiagnosticsParams, ServerCapabilities,
+    ServerInfo, TextDocumentPositionParams, TextDocumentSyncCapability, TextDocumentSyncKind,
+    TextEdit, Uri,
 };
 
 use crate::diagnostic::SourceFile;
+use crate::lang::ast;
 use text::Encoding;
 
 /// Serves one session over `input` and `output` until `exit`, or the end of `input`.
@@ -109,6 +113,8 @@ impl Server {
             }
             req::Formatting::METHOD => params(r).and_then(|p| self.format(p)),
             req::GotoDefinition::METHOD => params(r).map(|p| to_json(self.definition(p))),
+            req::HoverRequest::METHOD => params(r).map(|p| to_json(self.hover(p))),
+            req::Completion::METHOD => params(r).map(|p| to_json(self.completion(p))),
             _ => Err((
                 ErrorCode::MethodNotFound,
                 format!("no method `{}`", r.method),
@@ -145,6 +151,11 @@ impl Server {
             text_document_sync: Some(TextDocumentSyncCapability::Kind(TextDocumentSyncKind::FULL)),
             document_formatting_provider: Some(OneOf::Left(true)),
             definition_provider: Some(OneOf::Left(true)),
+            hover_provider: Some(HoverProviderCapability::Simple(true)),
+            completion_provider: Some(CompletionOptions {
+                trigger_characters: Some(vec![" ".to_string(), ".".to_string()]),
+                ..CompletionOptions::default()
+            }),
             ..ServerCapabilities::default()
         };
         let result = InitializeResult {
@@ -289,11 +300,41 @@ impl Server {
         }
     }
 
-    fn definition(&self, p: GotoDefinitionParams) -> Option<GotoDefinitionResponse> {
-        let at = p.text_document_position_params;
+    /// The document and the byte offset of a position in it, with its syntax tree.
+    fn at(&self, at: &TextDocumentPositionParams) -> Option<(&Doc, usize, ast::File)> {
         let doc = self.docs.get(&at.text_document.uri)?;
         let offset = text::offset(&doc.text.text, at.position, self.enc());
         let (file, _) = crate::lang::parse(&doc.text);
+        Some((doc, offset, file))
+    }
+
+    fn hover(&self, p: HoverParams) -> Option<Hover> {
+        let (_, offset, file) = self.at(&p.text_document_position_params)?;
+        let value = docs::hover(&context::word(&file, offset)?)?;
+        Some(Hover {
+            contents: HoverContents::Markup(MarkupContent {
+                kind: MarkupKind::Markdown,
+                value,
+            }),
+            range: None,
+        })
+    }
+
+    fn completion(&self, p: CompletionParams) -> Option<CompletionResponse> {
+        let (doc, offset, file) = self.at(&p.text_document_position)?;
+        let text = &doc.text.text;
+        let line_start = text[..offset].rfind('\n').map_or(0, |i| i + 1);
+        let line = &text[line_start..offset];
+        // A comment has no completions.
+        if line.contains('#') {
+            return None;
+        }
+        let items = docs::completions(&context::place(&file, offset), line);
+        Some(CompletionResponse::Array(items))
+    }
+
+    fn definition(&self, p: GotoDefinitionParams) -> Option<GotoDefinitionResponse> {
+        let (doc, offset, file) = self.at(&p.text_document_position_params)?;
         let context::Word::MapFile(path) = context::word(&file, offset)? else {
             return None;
         };
