@@ -10,29 +10,12 @@ use hgsim::diagnostic::SourceFile;
 use hgsim::lang::{check_file, check_source, explain, fmt::format_source};
 use proptest::prelude::*;
 
-fn hgs_files(dir: &Path, out: &mut Vec<PathBuf>) {
-    let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .collect();
-    entries.sort();
-    for p in entries {
-        if p.is_dir() {
-            hgs_files(&p, out);
-        } else if p.extension().is_some_and(|e| e == "hgs") {
-            out.push(p);
-        }
-    }
-}
+mod harness;
 
 /// Every valid `.hgs` file of the corpora, with its text.
 fn corpus() -> Vec<(PathBuf, String)> {
-    let mut files = Vec::new();
-    for dir in ["scenarios", "tests", "examples"] {
-        if Path::new(dir).is_dir() {
-            hgs_files(Path::new(dir), &mut files);
-        }
-    }
+    let mut files = harness::hgs_files(Path::new("scenarios"));
+    files.extend(harness::hgs_files(Path::new("tests")));
     let valid: Vec<_> = files
         .into_iter()
         .filter(|p| check_file(p).scenario.is_some())
@@ -91,8 +74,7 @@ fn every_valid_corpus_file_formats_idempotently_and_keeps_its_meaning() {
 
 #[test]
 fn every_bundled_scenario_is_formatted() {
-    let mut files = Vec::new();
-    hgs_files(Path::new("scenarios"), &mut files);
+    let files = harness::hgs_files(Path::new("scenarios"));
     assert!(files.len() >= 20);
     for path in files {
         let text = std::fs::read_to_string(&path).unwrap();

@@ -17,6 +17,8 @@ use syntect::parsing::{
 };
 use syntect::util::LinesWithEndings;
 
+mod harness;
+
 const GRAMMAR: &str = "editors/vscode/syntaxes/hgs.tmLanguage.json";
 const TWIN: &str = "editors/hgs.sublime-syntax";
 
@@ -180,20 +182,8 @@ fn scope_at(spans: &[(usize, usize, String)], text: &str, needle: &str, skip: us
 }
 
 fn bundled() -> Vec<PathBuf> {
-    fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
-        for e in std::fs::read_dir(dir).unwrap() {
-            let p = e.unwrap().path();
-            if p.is_dir() {
-                walk(&p, out);
-            } else if p.extension().is_some_and(|e| e == "hgs") {
-                out.push(p);
-            }
-        }
-    }
-    let mut out = Vec::new();
-    walk(Path::new("scenarios"), &mut out);
-    walk(Path::new("tests/valid"), &mut out);
-    out.sort();
+    let mut out = harness::hgs_files(Path::new("scenarios"));
+    out.extend(harness::hgs_files(Path::new("tests/valid")));
     out
 }
 
