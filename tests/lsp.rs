@@ -239,6 +239,31 @@ fn an_editor_session_gets_diagnostics_hover_completion_formatting_and_definition
     );
     assert_eq!(edits[0]["range"]["end"], utf16_position(FIXED, FIXED.len()));
 
+    // Typing `strategy ` in a team block of a file that does not parse yet: the team's
+    // strategies, from the table.
+    let typing = "scenario \"s\" {\n  hunters {\n    strategy \n  }\n}\n";
+    c.notify(
+        "textDocument/didChange",
+        json!({"textDocument": {"uri": doc, "version": 3}, "contentChanges": [{"text": typing}]}),
+    );
+    assert!(!c.diagnostics_for(&doc).is_empty());
+    let items = c.request(
+        "textDocument/completion",
+        json!({"textDocument": {"uri": doc}, "position": {"line": 2, "character": 13}}),
+    );
+    let labels: Vec<&str> = items["result"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|i| i["label"].as_str().unwrap())
+        .collect();
+    let hunters: Vec<&str> = settings::STRATEGIES
+        .iter()
+        .filter(|s| s.teams.contains(&hgsim::model::Role::Hunters))
+        .map(|s| s.name)
+        .collect();
+    assert_eq!(labels, hunters);
+
     assert_eq!(c.request("shutdown", Value::Null)["result"], Value::Null);
     c.notify("exit", Value::Null);
     let status = wait(&mut c.child);
