@@ -10,12 +10,12 @@ use hgsim::diagnostic::SourceFile;
 use hgsim::lang::{check_file, check_source, explain, fmt::format_source};
 use proptest::prelude::*;
 
-mod harness;
+mod corpus;
 
 /// Every valid `.hgs` file of the corpora, with its text.
 fn corpus() -> Vec<(PathBuf, String)> {
-    let mut files = harness::hgs_files(Path::new("scenarios"));
-    files.extend(harness::hgs_files(Path::new("tests")));
+    let mut files = corpus::hgs_files(Path::new("scenarios"));
+    files.extend(corpus::hgs_files(Path::new("tests")));
     let valid: Vec<_> = files
         .into_iter()
         .filter(|p| check_file(p).scenario.is_some())
@@ -74,7 +74,7 @@ fn every_valid_corpus_file_formats_idempotently_and_keeps_its_meaning() {
 
 #[test]
 fn every_bundled_scenario_is_formatted() {
-    let files = harness::hgs_files(Path::new("scenarios"));
+    let files = corpus::hgs_files(Path::new("scenarios"));
     assert!(files.len() >= 20);
     for path in files {
         let text = std::fs::read_to_string(&path).unwrap();

@@ -17,7 +17,7 @@ use syntect::parsing::{
 };
 use syntect::util::LinesWithEndings;
 
-mod harness;
+mod corpus;
 
 const GRAMMAR: &str = "editors/vscode/syntaxes/hgs.tmLanguage.json";
 const TWIN: &str = "editors/hgs.sublime-syntax";
@@ -182,8 +182,8 @@ fn scope_at(spans: &[(usize, usize, String)], text: &str, needle: &str, skip: us
 }
 
 fn bundled() -> Vec<PathBuf> {
-    let mut out = harness::hgs_files(Path::new("scenarios"));
-    out.extend(harness::hgs_files(Path::new("tests/valid")));
+    let mut out = corpus::hgs_files(Path::new("scenarios"));
+    out.extend(corpus::hgs_files(Path::new("tests/valid")));
     out
 }
 

@@ -2,7 +2,7 @@
 //! [`crate::lang::fmt`].
 //!
 //! Without `--check`, each file whose layout differs is rewritten whole (a temporary file and
-//! a rename) and named on standard output. With `--check`, nothing is written: the files that
+//! a rename) and named on standard error. With `--check`, nothing is written: the files that
 //! would change are named and the exit code is 1, for CI. A file with errors is never touched:
 //! it gets `check`'s diagnostics on standard error and the exit code 1 (2 if unreadable).
 
@@ -13,9 +13,15 @@ use super::{output, Exit, Io};
 use crate::diagnostic::{render_all, RenderOptions};
 use crate::lang::fmt::format_file;
 
+/// Options of `hgsim fmt`, parsed from the command line by clap.
+#[derive(Debug, Clone, clap::Args)]
 pub struct FmtOptions {
+    /// Scenario files (`.hgs`).
+    #[arg(required = true, value_name = "FILE")]
     pub files: Vec<PathBuf>,
-    /// Only report the files that would change.
+    /// Write nothing: list the files that would change (standard output) and exit 1 if any
+    /// would.
+    #[arg(long)]
     pub check: bool,
 }
 
@@ -58,7 +64,7 @@ pub fn execute(options: &FmtOptions, io: &mut Io) -> Exit {
             }
             Ok((_, formatted)) => match output::write_whole(path, formatted.as_bytes()) {
                 Ok(()) => {
-                    let _ = writeln!(io.stdout, "{name}: formatted");
+                    let _ = writeln!(io.stderr, "{name}: formatted");
                 }
                 Err(e) => {
                     let _ = writeln!(io.stderr, "error: cannot write `{name}`: {e}");

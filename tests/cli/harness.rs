@@ -1,6 +1,5 @@
 //! The small harness the command-line tests share: run the `hgsim` binary and read what it
-//! left. Each test crate includes it with `mod harness;` and uses what it needs.
-#![allow(dead_code)]
+//! left. Every module of the `cli` test binary uses what it needs.
 
 use std::path::Path;
 use std::process::Output;
@@ -70,25 +69,4 @@ pub fn journal_units(path: &Path) -> Vec<(u64, u64)> {
         .collect();
     units.sort();
     units
-}
-
-/// The `.hgs` files under `dir`, recursively, in path order.
-pub fn hgs_files(dir: &Path) -> Vec<std::path::PathBuf> {
-    fn walk(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
-        let mut entries: Vec<_> = std::fs::read_dir(dir)
-            .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
-            .map(|e| e.unwrap().path())
-            .collect();
-        entries.sort();
-        for path in entries {
-            if path.is_dir() {
-                walk(&path, out);
-            } else if path.extension().is_some_and(|e| e == "hgs") {
-                out.push(path);
-            }
-        }
-    }
-    let mut out = Vec::new();
-    walk(dir, &mut out);
-    out
 }
