@@ -10,6 +10,7 @@
 //! - [`strategy`]: the decision rules, one module each behind one trait;
 //! - [`experiment`]: runs, seeds, statistics and sweeps;
 //! - [`report`]: text, JSON, RON and CSV reports;
+//! - [`lsp`]: the language server for editors (diagnostics, hover, completion, formatting);
 //! - [`app`]: the commands of the `hgsim` binary, as library functions.
 //!
 //! A mission from Rust: check a scenario (problems come back as [`diagnostic::Diagnostic`]s,
@@ -45,6 +46,7 @@ pub mod diagnostic;
 pub mod experiment;
 pub mod kernel;
 pub mod lang;
+pub mod lsp;
 pub mod model;
 pub mod report;
 pub mod rng;

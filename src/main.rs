@@ -106,6 +106,49 @@ Examples:
   hgsim map scenarios/maps/dadvar2020-map1.map
   hgsim map scenarios/maps/dadvar2020-map1.map --moves 4 --distance 0,0 99,99")]
     Map(app::map::MapOptions),
+    #[command(flatten)]
+    Tooling(Tooling),
+}
+
+/// The language's tooling (issue 15): kept apart so that it moves as one piece.
+#[derive(Subcommand)]
+enum Tooling {
+    /// Put scenario files in the canonical layout (comments kept, meaning unchanged).
+    #[command(after_long_help = "\
+Examples:
+  hgsim fmt scenarios/paper/*.hgs
+  hgsim fmt --check scenarios/**/*.hgs     # CI: list what would change, exit 1 if anything
+
+A file with errors is not touched: it gets check's diagnostics and exit status 1.")]
+    Fmt(app::fmt::FmtOptions),
+    /// Run the language server (LSP over standard input and output) for editors.
+    Lsp,
+    /// Print a shell completion script.
+    #[command(after_long_help = "\
+Examples:
+  hgsim completions bash > ~/.local/share/bash-completion/completions/hgsim
+  hgsim completions zsh > \"${fpath[1]}/_hgsim\"")]
+    Completions {
+        /// The shell.
+        shell: clap_complete::Shell,
+    },
+    /// Print the man page (roff).
+    #[command(after_long_help = "\
+Example:
+  hgsim man > ~/.local/share/man/man1/hgsim.1")]
+    Man,
+}
+
+fn tooling(command: Tooling, io: &mut Io) -> Exit {
+    use clap::CommandFactory;
+    match command {
+        Tooling::Fmt(options) => app::fmt::execute(&options, io),
+        Tooling::Lsp => app::lsp::execute(io),
+        Tooling::Completions { shell } => {
+            app::completions::completions(shell, &mut Cli::command(), io)
+        }
+        Tooling::Man => app::completions::man(Cli::command(), io),
+    }
 }
 
 fn main() -> ExitCode {
@@ -143,6 +186,7 @@ fn main() -> ExitCode {
         Command::Replay(options) => app::replay::execute(&options, &mut io),
         Command::Render(options) => app::render::execute(&options, &mut io),
         Command::Map(options) => app::map::execute(&options, &mut io),
+        Command::Tooling(command) => tooling(command, &mut io),
     };
     let mut code = match exit {
         Exit::Ok => 0,
