@@ -1,11 +1,13 @@
 //! The command-line tests: black-box runs of the `hgsim` binary, one module per command,
-//! in one test binary (one build and one link instead of nine; see docs/performance.md,
+//! in one test binary (one build and one link instead of eleven; see docs/performance.md,
 //! "Build time") with a small shared harness.
 
 mod harness;
 
 mod check;
+mod completions;
 mod experiment;
+mod lsp;
 mod map;
 mod render;
 mod replay;

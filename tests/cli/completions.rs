@@ -1,11 +1,7 @@
 //! `hgsim completions SHELL` and `hgsim man` (issue 15 item 5): generated from the binary's
 //! clap definition, so they name every subcommand and flag the binary has.
 
-use assert_cmd::Command;
-
-fn hgsim() -> Command {
-    Command::cargo_bin("hgsim").unwrap()
-}
+use crate::harness::command as hgsim;
 
 fn stdout(args: &[&str]) -> String {
     let out = hgsim().args(args).output().unwrap();
