@@ -63,6 +63,7 @@ fn line_chart(series: Vec<Series>) -> LineChart {
         x_label: "coordination factor μ".into(),
         y_label: "η_t (tasks per weighted distance)".into(),
         series,
+        fit: None,
     }
 }
 
@@ -239,6 +240,7 @@ fn user_text_is_escaped_and_non_ascii_survives() {
         x_label: "μ & ρ".into(),
         y_label: "η <1>".into(),
         series: vec![series(name, &[(0.0, 1.0)])],
+        fit: None,
     };
     let svg = line_svg(&chart).unwrap();
     assert!(has_text(&svg, name));
@@ -551,6 +553,7 @@ fn malformed_heat_maps_are_clear_errors() {
         ys: big,
         values: Vec::new(),
         contours: Vec::new(),
+        optimum: None,
     });
     assert!(e.contains("more than the 65536"), "{e}");
 }

@@ -449,6 +449,9 @@ pub fn finish(dir: &Path, plan: &Plan, rows: &BTreeMap<Unit, Row>, io: &mut Io) 
     for line in results.verdicts() {
         let _ = writeln!(io.stdout, "{line}");
     }
+    for line in results.fit_lines() {
+        let _ = writeln!(io.stdout, "{line}");
+    }
     let _ = writeln!(
         io.stdout,
         "wrote {} (runs.csv, summary.json, {} plot{})",

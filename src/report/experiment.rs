@@ -3,19 +3,26 @@
 //! alone, with no I/O, so an unsharded run and a merge of shards give the same bytes.
 //!
 //! Rows are ordered by unit (point, then run) whatever order they finished in. Every number
-//! and every piece of text a plot shows is also in the summary (`plots[].chart`).
+//! and every piece of text a plot shows is also in the summary (`plots[].chart`). A numeric
+//! sweep of one or two parameters also gets a fitted quadratic per plotted measure
+//! (`experiment::fit`, `fits[]`), drawn on its line chart or heat map.
 
 use std::collections::BTreeMap;
 
 use serde::Serialize;
 
+use crate::experiment::fit::{self, Fit, Kind as FitKind};
 use crate::experiment::journal::Row;
 use crate::experiment::plan::{Kind, Plan, Unit};
 use crate::experiment::stats::{self, Summary, TTest};
 use crate::model::{Alternative, Measure, ParamPath, TestMargin, TestSpec};
 use crate::world::RunOutcome;
 
-use super::plot::{self, Band, Bar, BarChart, BoxChart, BoxStats, HeatMap, LineChart, Series};
+use super::plot::{
+    self, Band, Bar, BarChart, BoxChart, BoxStats, CurveFit, HeatMap, LineChart, OptimumMark,
+    Series,
+};
+use super::svg::short;
 use super::Report;
 
 /// Columns of the measures in `runs.csv`, after the point's columns, `run` and `seed`.
@@ -90,6 +97,25 @@ pub struct ExperimentSummary {
     pub points: Vec<PointSummary>,
     pub tests: Vec<TestSummary>,
     pub plots: Vec<PlotSummary>,
+    /// Per plotted measure of a numeric sweep of one or two parameters, the fitted quadratic
+    /// and its optimum (absent for variants and other sweeps).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub fits: Vec<FitSummary>,
+}
+
+/// A quadratic response surface fitted to one measure's per-run values over a sweep.
+#[derive(Debug, Clone, Serialize)]
+pub struct FitSummary {
+    pub measure: String,
+    /// The fitted parameters: `x` first, then `y`. `x` is the last `vary` line, the line
+    /// chart's and heat map's horizontal axis; `y` the first, the heat map's vertical axis.
+    pub parameters: Vec<String>,
+    /// Runs left out because the measure is absent in them (e.g. η_t of a run that gathered
+    /// nothing at no cost, MODEL M6.1).
+    pub runs_without_value: usize,
+    /// The fit, or `null` when none could be made (`reason` says why).
+    pub fit: Option<Fit>,
+    pub reason: Option<String>,
 }
 
 /// A `vary` line.
@@ -140,8 +166,13 @@ impl Results {
             .collect();
         let mut plots = Vec::new();
         let mut svgs = Vec::new();
+        let mut fits = Vec::new();
         for measure in plan.plotted() {
-            for (file, chart) in charts(plan, &outcomes, measure) {
+            let fitted = fit_of(plan, &outcomes, measure);
+            for (file, mut chart) in charts(plan, &outcomes, measure) {
+                if let Some(f) = &fitted {
+                    draw_fit(&mut chart, f);
+                }
                 let svg = match &chart {
                     Chart::Line(c) => plot::line_svg(c),
                     Chart::Bar(c) => plot::bar_svg(c),
@@ -156,6 +187,7 @@ impl Results {
                     chart,
                 });
             }
+            fits.extend(fitted);
         }
         if plan.kind == Kind::Variants {
             for p in &plan.points {
@@ -195,6 +227,7 @@ impl Results {
             points,
             tests,
             plots,
+            fits,
         };
         Ok(Results {
             csv: runs_csv(plan, &outcomes),
@@ -225,6 +258,192 @@ impl Results {
             }
         }
         v
+    }
+}
+
+impl Results {
+    /// The lines printed for the fitted optima: one per fit, saying where the optimum is,
+    /// whether it lies inside the points run, and its 95% region (or why there is none).
+    pub fn fit_lines(&self) -> Vec<String> {
+        self.summary.fits.iter().map(fit_line).collect()
+    }
+}
+
+fn fit_line(f: &FitSummary) -> String {
+    let over = f.parameters.join(" × ");
+    let Some(fit) = &f.fit else {
+        return format!(
+            "fit of {} over {over}: none, {}",
+            f.measure,
+            f.reason.as_deref().unwrap_or("")
+        );
+    };
+    let coords = |v: &[f64]| {
+        f.parameters
+            .iter()
+            .zip(v)
+            .map(|(p, x)| format!("{p} = {}", short(*x)))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let lof = fit
+        .lack_of_fit
+        .as_ref()
+        .map(|l| format!(", lack of fit p = {}", short(l.p_value)))
+        .unwrap_or_default();
+    let head = format!(
+        "fit of {} over {over}: quadratic, {} runs at {} points, R² {:.3}{lof}",
+        f.measure, fit.runs, fit.points, fit.r_squared
+    );
+    let at = match &fit.stationary {
+        None => "no unique stationary point".to_string(),
+        Some(s) => format!(
+            "{} at {} (fitted {}), {} the points run",
+            s.kind.name(),
+            coords(&s.at),
+            short(s.value),
+            if s.inside { "inside" } else { "outside" }
+        ),
+    };
+    let region = match (&fit.region, &fit.region_note) {
+        (Some(r), _) => {
+            let spans = f
+                .parameters
+                .iter()
+                .zip(r.lo.iter().zip(&r.hi))
+                .map(|(p, (lo, hi))| format!("{p} {}–{}", short(*lo), short(*hi)))
+                .collect::<Vec<_>>()
+                .join(", ");
+            format!(
+                "; {:.0}% region {spans}{}",
+                r.level * 100.0,
+                if r.inside {
+                    ""
+                } else {
+                    " (reaches outside the points run)"
+                }
+            )
+        }
+        (None, Some(note)) if fit.optimum().is_some() => format!("; no 95% region: {note}"),
+        _ => String::new(),
+    };
+    format!("{head}; {at}{region}")
+}
+
+/// The quadratic fit of measure `m` over a numeric sweep of one or two parameters, from every
+/// run with a value; `None` for variants and for other sweeps.
+fn fit_of(plan: &Plan, outcomes: &[Vec<RunOutcome>], m: Measure) -> Option<FitSummary> {
+    let varies = &plan.experiment.varies;
+    let numeric_line = |k: usize| varies[k].values.iter().all(|v| numeric(v).is_some());
+    if plan.kind != Kind::Sweep
+        || !(1..=2).contains(&varies.len())
+        || !(0..varies.len()).all(numeric_line)
+    {
+        return None;
+    }
+    let (xl, yl) = (varies.len() - 1, 0);
+    let mut at = Vec::new();
+    let mut values = Vec::new();
+    let mut missing = 0;
+    for p in plan.points.iter().filter(|p| p.scenario.is_ok()) {
+        let idx = point_indices(plan, p.index);
+        let coord = |k: usize| numeric(&varies[k].values[idx[k]]).expect("numeric");
+        let (x, y) = (coord(xl), if varies.len() == 2 { coord(yl) } else { 0.0 });
+        for o in &outcomes[p.index] {
+            match measure_of(o, m) {
+                Some(v) => {
+                    at.push(nalgebra::Point2::new(x, y));
+                    values.push(v);
+                }
+                None => missing += 1,
+            }
+        }
+    }
+    let result = if varies.len() == 1 {
+        let xs: Vec<f64> = at.iter().map(|q| q.x).collect();
+        fit::fit_one(&xs, &values, fit::BOOTSTRAP_SEED)
+    } else {
+        fit::fit_two(&at, &values, fit::BOOTSTRAP_SEED)
+    };
+    let mut parameters = vec![varies[xl].path.to_string()];
+    if varies.len() == 2 {
+        parameters.push(varies[yl].path.to_string());
+    }
+    Some(FitSummary {
+        measure: m.name().to_string(),
+        parameters,
+        runs_without_value: missing,
+        reason: result.as_ref().err().map(|e| e.to_string()),
+        fit: result.ok(),
+    })
+}
+
+/// Puts a fit on its chart: the optimum and region on a heat map; the curve, optimum and
+/// interval on a one-parameter line chart.
+fn draw_fit(chart: &mut Chart, f: &FitSummary) {
+    let Some(fit) = &f.fit else { return };
+    let optimum = fit.optimum();
+    let what = |kind: FitKind| format!("fitted {}", kind.name());
+    match chart {
+        Chart::Heat(map) if fit.parameters == 2 => {
+            let Some(s) = optimum else { return };
+            let region = fit.region.as_ref();
+            map.optimum = Some(OptimumMark {
+                label: format!(
+                    "{} ({}, {}){}",
+                    what(s.kind),
+                    short(s.at[0]),
+                    short(s.at[1]),
+                    if region.is_some() {
+                        " and its 95% region"
+                    } else {
+                        "; no bounded 95% region"
+                    }
+                ),
+                at: (s.at[0], s.at[1]),
+                region: region
+                    .map(|r| r.outline.iter().map(|p| (p[0], p[1])).collect())
+                    .unwrap_or_default(),
+            });
+        }
+        Chart::Line(line) if fit.parameters == 1 && line.series.len() == 1 => {
+            let xs = line.series[0].points.iter().map(|b| b.x);
+            let lo = xs.clone().fold(f64::INFINITY, f64::min);
+            let hi = xs.fold(f64::NEG_INFINITY, f64::max);
+            if lo >= hi {
+                return;
+            }
+            const SAMPLES: usize = 64;
+            let curve = (0..=SAMPLES)
+                .map(|k| {
+                    let x = lo + (hi - lo) * k as f64 / SAMPLES as f64;
+                    (x, fit.value_at(&[x]))
+                })
+                .collect();
+            let interval = fit.region.as_ref().map(|r| (r.lo[0], r.hi[0]));
+            let label = match (optimum, interval) {
+                (Some(s), Some((a, b))) => format!(
+                    "quadratic fit, {} at {} (95%: {}–{})",
+                    s.kind.name(),
+                    short(s.at[0]),
+                    short(a),
+                    short(b)
+                ),
+                (Some(s), None) => format!(
+                    "quadratic fit, {} at {} (no bounded 95% interval)",
+                    s.kind.name(),
+                    short(s.at[0])
+                ),
+                (None, _) => "quadratic fit, no optimum".to_string(),
+            };
+            line.fit = Some(CurveFit {
+                label,
+                curve,
+                optimum: optimum.map(|s| s.at[0]),
+                interval: optimum.and(interval),
+            });
+        }
+        _ => {}
     }
 }
 
@@ -558,6 +777,7 @@ fn charts(plan: &Plan, outcomes: &[Vec<RunOutcome>], m: Measure) -> Vec<(String,
                     x_label: param_label(&varies[x_line].path),
                     y_label,
                     series,
+                    fit: None,
                 }),
             )]
         }

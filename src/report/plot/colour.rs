@@ -57,6 +57,10 @@ pub(crate) const BAR: RGBColor = SERIES[0];
 pub(crate) const SKIPPED: RGBColor = RGBColor(0xDD, 0xDD, 0xDD);
 /// The hatch drawn across skipped cells.
 pub(crate) const HATCH: RGBColor = RGBColor(0x88, 0x88, 0x88);
+/// A fitted optimum and its region: a red that no viridis cell and no series colour is.
+pub(crate) const FIT: RGBColor = RGBColor(0xE4, 0x1A, 0x1C);
+/// A fitted curve on a line chart.
+pub(crate) const FIT_CURVE: RGBColor = RGBColor(0x33, 0x33, 0x33);
 /// Grid lines and frames.
 pub(crate) const GRID: RGBColor = RGBColor(0xE4, 0xE4, 0xE4);
 

@@ -7,13 +7,16 @@
 //! Contours join the points themselves, so they end half a cell inside the coloured area.
 //! Apart from the white background and the white boxes behind contour labels, every `<rect>`
 //! in the SVG is a cell (the colour bar and the swatch are polygons), which the tests rely on.
+//! A fitted optimum (`HeatMap::optimum`) is a red ringed cross over the cells with its region's
+//! outline, clipped to the plot, and a legend entry under the colour bar.
 
+use nalgebra::{Point2, Vector2};
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, VPos};
 
 use super::contour::{level_decimals, polylines};
-use super::draw;
-use super::{colour, HeatMap, PlotError, MAX_HEAT_CELLS};
+use super::draw::{self, DrawErr, Root};
+use super::{colour, HeatMap, OptimumMark, PlotError, MAX_HEAT_CELLS};
 
 /// Width of the strip right of the plot holding the colour bar and its labels.
 const STRIP: i32 = 140;
@@ -231,6 +234,10 @@ pub fn heat_svg(map: &HeatMap) -> Result<String, PlotError> {
             ))?;
         }
 
+        if let Some(mark) = &map.optimum {
+            draw_optimum(root, &c, mark, (xr, yr))?;
+        }
+
         // The colour bar, aligned with the plot vertically, its ticks and z label on the right.
         let bar_area = strip.margin(0, 0, 12, 0);
         let mut bar = ChartBuilder::on(&bar_area)
@@ -297,8 +304,117 @@ pub fn heat_svg(map: &HeatMap) -> Result<String, PlotError> {
                 HPos::Left,
             )?;
         }
+        if let Some(mark) = &map.optimum {
+            let (x0, y0) = bar.backend_coord(&(0.0, zlo));
+            let sy = y0 + 14 + if skipped { 44 } else { 0 };
+            let (cx, cy) = (x0 + BAR_W / 2, sy + 8);
+            optimum_marker(root, (cx, cy))?;
+            let (xr, yr) = (range(&ex), range(&ey));
+            let shown =
+                mark.at.0 >= xr.0 && mark.at.0 <= xr.1 && mark.at.1 >= yr.0 && mark.at.1 <= yr.1;
+            let text = if shown {
+                mark.label.clone()
+            } else {
+                format!("{} (outside the plot)", mark.label)
+            };
+            let lines = draw::wrap(&draw::clean(&text), STRIP - BAR_W - 20, draw::SMALL_FONT);
+            draw::text_lines(
+                root,
+                &lines,
+                (x0 + BAR_W + 6, sy),
+                draw::SMALL_FONT,
+                HPos::Left,
+            )?;
+        }
         Ok(())
     })
+}
+
+/// A ringed cross: the fitted optimum's marker, on the plot and in the legend.
+fn optimum_marker(root: &Root<'_>, (x, y): (i32, i32)) -> Result<(), DrawErr> {
+    root.draw(&Circle::new((x, y), 7, WHITE.mix(0.9).filled()))?;
+    root.draw(&Circle::new((x, y), 7, colour::FIT.stroke_width(2)))?;
+    root.draw(&PathElement::new(
+        vec![(x - 4, y), (x + 4, y)],
+        colour::FIT.stroke_width(2),
+    ))?;
+    root.draw(&PathElement::new(
+        vec![(x, y - 4), (x, y + 4)],
+        colour::FIT.stroke_width(2),
+    ))?;
+    Ok(())
+}
+
+/// The optimum's region (clipped to the plot's data ranges) as a haloed red outline, and its
+/// marker if it lies on the plot.
+fn draw_optimum(
+    root: &Root<'_>,
+    c: &draw::Chart<'_, '_>,
+    mark: &OptimumMark,
+    ((x0, x1), (y0, y1)): ((f64, f64), (f64, f64)),
+) -> Result<(), DrawErr> {
+    let finite = |p: &(f64, f64)| p.0.is_finite() && p.1.is_finite();
+    let region: Vec<Point2<f64>> = mark
+        .region
+        .iter()
+        .filter(|p| finite(p))
+        .map(|&(x, y)| Point2::new(x, y))
+        .collect();
+    let clipped = clip_to_box(&region, Point2::new(x0, y0), Point2::new(x1, y1));
+    if clipped.len() >= 2 {
+        let mut line: Vec<(i32, i32)> = clipped
+            .iter()
+            .map(|p| c.backend_coord(&(p.x, p.y)))
+            .collect();
+        if clipped.len() >= 3 {
+            line.push(line[0]);
+        }
+        root.draw(&PathElement::new(
+            line.clone(),
+            WHITE.mix(0.8).stroke_width(4),
+        ))?;
+        root.draw(&PathElement::new(line, colour::FIT.stroke_width(2)))?;
+    }
+    let (x, y) = mark.at;
+    if finite(&mark.at) && x >= x0 && x <= x1 && y >= y0 && y <= y1 {
+        optimum_marker(root, c.backend_coord(&(x, y)))?;
+    }
+    Ok(())
+}
+
+/// A polygon clipped to the box from `lo` to `hi` (Sutherland–Hodgman: one half-plane per
+/// side). Fewer than three vertices are kept if inside the box and dropped otherwise.
+fn clip_to_box(polygon: &[Point2<f64>], lo: Point2<f64>, hi: Point2<f64>) -> Vec<Point2<f64>> {
+    if polygon.len() < 3 {
+        let inside = |p: &&Point2<f64>| p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y;
+        return polygon.iter().filter(inside).copied().collect();
+    }
+    // Each side as a point on it and its inward normal.
+    let sides = [
+        (lo, Vector2::new(1.0, 0.0)),
+        (hi, Vector2::new(-1.0, 0.0)),
+        (lo, Vector2::new(0.0, 1.0)),
+        (hi, Vector2::new(0.0, -1.0)),
+    ];
+    let mut out = polygon.to_vec();
+    for (on, normal) in sides {
+        let depth = |p: &Point2<f64>| (p - on).dot(&normal);
+        let input = std::mem::take(&mut out);
+        for (i, b) in input.iter().enumerate() {
+            let a = input[(i + input.len() - 1) % input.len()];
+            let (da, db) = (depth(&a), depth(b));
+            if (da >= 0.0) != (db >= 0.0) {
+                out.push(a + (b - a) * (da / (da - db)));
+            }
+            if db >= 0.0 {
+                out.push(*b);
+            }
+        }
+        if out.is_empty() {
+            break;
+        }
+    }
+    out
 }
 
 /// A contour label: its text, centre and background box in pixels.
@@ -329,9 +445,10 @@ fn place_labels(
     let arcs: Vec<Vec<f64>> = lines
         .iter()
         .map(|l| {
+            let px = |p: (i32, i32)| Point2::new(p.0 as f64, p.1 as f64);
             let mut acc = vec![0.0];
             for p in l.windows(2) {
-                let d = ((p[1].0 - p[0].0) as f64).hypot((p[1].1 - p[0].1) as f64);
+                let d = nalgebra::distance(&px(p[0]), &px(p[1]));
                 acc.push(acc[acc.len() - 1] + d);
             }
             acc
@@ -374,6 +491,19 @@ fn place_labels(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn clipping_a_square_to_a_box_keeps_the_overlap() {
+        let p = |x: f64, y: f64| Point2::new(x, y);
+        let square = [p(-1.0, -1.0), p(1.0, -1.0), p(1.0, 1.0), p(-1.0, 1.0)];
+        let got = clip_to_box(&square, p(0.0, 0.0), p(2.0, 2.0));
+        let mut corners: Vec<(f64, f64)> = got.iter().map(|q| (q.x, q.y)).collect();
+        corners.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        corners.dedup();
+        assert_eq!(corners, [(0.0, 0.0), (0.0, 1.0), (1.0, 0.0), (1.0, 1.0)]);
+        assert!(clip_to_box(&square, p(5.0, 5.0), p(6.0, 6.0)).is_empty());
+        assert_eq!(clip_to_box(&square, p(-9.0, -9.0), p(9.0, 9.0)), square);
+    }
 
     #[test]
     fn edges_are_midpoints() {

@@ -1,11 +1,13 @@
 //! Line charts: per series a mean line, a shaded band over its 95% interval and a marker at
-//! every point, with a legend of the series to the right of the plot.
+//! every point, with a legend of the series to the right of the plot. A fitted curve
+//! (`LineChart::fit`) is a dark line over the series, a vertical line at its optimum and a grey
+//! span over the optimum's interval, with its own entry under the legend.
 
 use plotters::prelude::*;
 use plotters::style::text_anchor::HPos;
 
 use super::draw::{self, DrawErr, Root};
-use super::{colour, LineChart, PlotError, Series};
+use super::{colour, CurveFit, LineChart, PlotError, Series};
 
 /// Space between the legend swatch's left edge and its text.
 const SWATCH: i32 = 34;
@@ -80,6 +82,7 @@ fn marker(root: &Root<'_>, i: usize, (x, y): (i32, i32), c: RGBColor) -> Result<
 ///         name: "EG".into(),
 ///         points: vec![Band::new(0.0, 1.0, 0.8, 1.2), Band::new(1.0, 2.0, 1.7, 2.3)],
 ///     }],
+///     fit: None,
 /// };
 /// let svg = line_svg(&chart).unwrap();
 /// assert!(svg.contains("coordination factor μ"));
@@ -104,9 +107,11 @@ pub fn line_svg(chart: &LineChart) -> Result<String, PlotError> {
         let (plot, legend_area) = body.split_horizontally(bw as i32 - legend_w);
 
         let (x, any_x) = draw::span(data.iter().flat_map(|(p, _)| p.iter().map(|q| q.0)));
+        let curve = chart.fit.iter().flat_map(|f| f.curve.iter().map(|p| p.1));
         let (y, _) = draw::span(
             data.iter()
-                .flat_map(|(p, _)| p.iter().flat_map(|q| [q.1, q.2, q.3])),
+                .flat_map(|(p, _)| p.iter().flat_map(|q| [q.1, q.2, q.3]))
+                .chain(curve),
         );
         let x_area =
             (draw::line_height(draw::LABEL_FONT) + draw::line_height(draw::DESC_FONT) + 22) as u32;
@@ -125,6 +130,9 @@ pub fn line_svg(chart: &LineChart) -> Result<String, PlotError> {
         }
 
         let px = |x: f64, y: f64| c.backend_coord(&(x, y));
+        if let Some(fit) = &chart.fit {
+            fit_span(root, &c, fit, x)?;
+        }
         for (i, (pts, _)) in data.iter().enumerate() {
             let col = colour::series(i);
             // Runs of consecutive drawable points: a skipped point breaks the line.
@@ -149,9 +157,93 @@ pub fn line_svg(chart: &LineChart) -> Result<String, PlotError> {
             }
         }
 
+        if let Some(fit) = &chart.fit {
+            fit_curve(root, &c, fit, x)?;
+            fit_legend(root, &legend_area, legend_w, fit)?;
+        }
         legend(root, &legend_area, legend_w, &names)?;
         Ok(())
     })
+}
+
+/// The grey span over the optimum's interval, clipped to the x range, behind the series.
+fn fit_span(
+    root: &Root<'_>,
+    c: &draw::Chart<'_, '_>,
+    fit: &CurveFit,
+    (x0, x1): (f64, f64),
+) -> Result<(), DrawErr> {
+    let Some((lo, hi)) = fit.interval.filter(|(a, b)| a.is_finite() && b.is_finite()) else {
+        return Ok(());
+    };
+    let (lo, hi) = (lo.min(hi).max(x0), hi.max(lo).min(x1));
+    if lo > hi {
+        return Ok(());
+    }
+    let (_, py) = c.plotting_area().get_pixel_range();
+    let (a, b) = (c.backend_coord(&(lo, 0.0)).0, c.backend_coord(&(hi, 0.0)).0);
+    root.draw(&Rectangle::new(
+        [(a.min(b), py.start), (a.max(b).max(a.min(b) + 1), py.end)],
+        colour::FIT_CURVE.mix(0.12).filled(),
+    ))?;
+    Ok(())
+}
+
+/// The fitted curve and a vertical line at its optimum if that lies in the x range.
+fn fit_curve(
+    root: &Root<'_>,
+    c: &draw::Chart<'_, '_>,
+    fit: &CurveFit,
+    (x0, x1): (f64, f64),
+) -> Result<(), DrawErr> {
+    let line: Vec<(i32, i32)> = fit
+        .curve
+        .iter()
+        .filter(|p| p.0.is_finite() && p.1.is_finite())
+        .map(|p| c.backend_coord(p))
+        .collect();
+    if line.len() >= 2 {
+        root.draw(&PathElement::new(line, colour::FIT_CURVE.stroke_width(1)))?;
+    }
+    if let Some(x) = fit
+        .optimum
+        .filter(|x| x.is_finite() && *x >= x0 && *x <= x1)
+    {
+        let (_, py) = c.plotting_area().get_pixel_range();
+        let px = c.backend_coord(&(x, 0.0)).0;
+        root.draw(&PathElement::new(
+            vec![(px, py.start), (px, py.end)],
+            colour::FIT.stroke_width(2),
+        ))?;
+    }
+    Ok(())
+}
+
+/// The fit's legend entry at the bottom of the legend area: a swatch of the curve, the
+/// optimum's line and its span, and the fit's label.
+fn fit_legend(root: &Root<'_>, area: &Root<'_>, width: i32, fit: &CurveFit) -> Result<(), DrawErr> {
+    let (lx, ly) = area.get_base_pixel();
+    let (_, ah) = area.dim_in_pixel();
+    let lines = draw::wrap(
+        &draw::clean(&fit.label),
+        width - SWATCH - 8,
+        draw::SMALL_FONT,
+    );
+    let lh = draw::line_height(draw::SMALL_FONT);
+    let y = ly + ah as i32 - 60 - lines.len() as i32 * lh;
+    root.draw(&Rectangle::new(
+        [(lx + 10, y - 2), (lx + 22, y + 14)],
+        colour::FIT_CURVE.mix(0.12).filled(),
+    ))?;
+    root.draw(&PathElement::new(
+        vec![(lx + 4, y + 10), (lx + 28, y + 2)],
+        colour::FIT_CURVE.stroke_width(1),
+    ))?;
+    root.draw(&PathElement::new(
+        vec![(lx + 16, y - 2), (lx + 16, y + 14)],
+        colour::FIT.stroke_width(2),
+    ))?;
+    draw::text_lines(root, &lines, (lx + SWATCH, y), draw::SMALL_FONT, HPos::Left)
 }
 
 /// Draws the legend top-aligned with the plot: per series a swatch (band, line, marker) and

@@ -1,5 +1,6 @@
 //! Experiment plots: line charts with 95% bands, bar charts with interval whiskers, box plots
-//! and heat maps with labelled contours, each rendered to an SVG string.
+//! and heat maps with labelled contours, each rendered to an SVG string; a fitted optimum
+//! (`experiment::fit`) can be drawn on line charts and heat maps.
 //!
 //! This module owns the chart data types and their rendering, and nothing else: no files, no
 //! statistics beyond the box-plot quantiles and the contour lines drawn. Every chart is a
@@ -110,6 +111,33 @@ pub struct LineChart {
     pub x_label: String,
     pub y_label: String,
     pub series: Vec<Series>,
+    /// A fitted quadratic drawn over the series, if the caller fitted one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fit: Option<CurveFit>,
+}
+
+/// A fitted curve on a line chart: the curve itself (a dark line), a vertical line at its
+/// optimum and a grey span over the optimum's confidence interval, with a legend entry.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CurveFit {
+    /// The legend text, e.g. `quadratic fit, maximum at 0.41 (95%: 0.32–0.50)`.
+    pub label: String,
+    /// The curve sampled across the x range, in increasing x.
+    pub curve: Vec<(f64, f64)>,
+    /// Where the optimum is, if the curve has one.
+    pub optimum: Option<f64>,
+    /// Its confidence interval, if bounded.
+    pub interval: Option<(f64, f64)>,
+}
+
+/// A fitted optimum on a heat map: a marker at `at` and the outline of its confidence region
+/// (a polygon in data coordinates; empty when the region is unbounded), with a legend entry.
+/// Both are clipped to the plot; the legend says when the marker lies outside it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct OptimumMark {
+    pub label: String,
+    pub at: (f64, f64),
+    pub region: Vec<(f64, f64)>,
 }
 
 /// One bar: a mean and its 95% interval. Skipped (labelled "no value") when the mean is
@@ -231,6 +259,9 @@ pub struct HeatMap {
     pub values: Vec<Vec<Option<f64>>>,
     /// The contour lines drawn; [`HeatMap::new`] computes them at [`nice_levels`] of the data.
     pub contours: Vec<Contour>,
+    /// A fitted optimum to mark, if the caller fitted one ([`HeatMap::new`] leaves it out).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub optimum: Option<OptimumMark>,
 }
 
 impl HeatMap {
@@ -264,6 +295,7 @@ impl HeatMap {
             ys,
             values,
             contours,
+            optimum: None,
         }
     }
 }
