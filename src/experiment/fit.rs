@@ -249,9 +249,12 @@ pub fn fit_two(at: &[Point2<f64>], values: &[f64], seed: u64) -> Result<Fit, Fit
 }
 
 /// The stationary point of a quadratic in scaled coordinates, from its coefficients, and what
-/// it is; `None` when the Hessian is singular (no unique stationary point).
-fn stationary_of(parameters: usize, c: &[f64]) -> Option<(Vector2<f64>, Kind)> {
-    let scale = c[1..].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+/// it is; `None` when the Hessian is singular (no unique stationary point). A curvature is
+/// zero when it is negligible beside the largest coefficient or beside `size`, the size of the
+/// values fitted: a measure that does not depend on the parameters at all fits a plane whose
+/// coefficients are rounding noise, and that noise has no stationary point worth reporting.
+fn stationary_of(parameters: usize, c: &[f64], size: f64) -> Option<(Vector2<f64>, Kind)> {
+    let scale = c[1..].iter().fold(size, |m, v| m.max(v.abs()));
     let flat = |l: f64| l.abs() <= FLAT_TOLERANCE * scale || scale == 0.0;
     if parameters == 1 {
         // f' = b₁ + 2 b₂ x.
@@ -399,7 +402,8 @@ fn fit(parameters: usize, at: &[Point2<f64>], values: &[f64], seed: u64) -> Resu
             hull_contains(&hull, &Point2::from(q), INSIDE_TOLERANCE)
         }
     };
-    let estimate = stationary_of(parameters, coef.as_slice());
+    let size = values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let estimate = stationary_of(parameters, coef.as_slice(), size);
     let stationary = estimate.map(|(q, kind)| {
         let pt = unscale(q);
         let at: Vec<f64> = pt.coords.iter().take(parameters).copied().collect();
@@ -439,7 +443,7 @@ fn fit(parameters: usize, at: &[Point2<f64>], values: &[f64], seed: u64) -> Resu
             noise[i] = if bits >> (i % 64) & 1 == 1 { *e } else { -*e };
         }
         let c = &coef + to_coefficients(&q.tr_mul(&noise));
-        let q = stationary_of(parameters, c.as_slice())
+        let q = stationary_of(parameters, c.as_slice(), size)
             .filter(|(_, k)| estimate.is_some_and(|(_, e)| e == *k))
             .map(|(q, _)| q);
         resampled.push(q);

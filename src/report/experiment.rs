@@ -389,15 +389,14 @@ fn draw_fit(chart: &mut Chart, f: &FitSummary) {
             let Some(s) = optimum else { return };
             let region = fit.region.as_ref();
             map.optimum = Some(OptimumMark {
+                // Short: it is wrapped into the colour bar's strip; the numbers are in `fits`.
                 label: format!(
-                    "{} ({}, {}){}",
+                    "{}, {}",
                     what(s.kind),
-                    short(s.at[0]),
-                    short(s.at[1]),
                     if region.is_some() {
-                        " and its 95% region"
+                        "95% region"
                     } else {
-                        "; no bounded 95% region"
+                        "no 95% region"
                     }
                 ),
                 at: (s.at[0], s.at[1]),

@@ -8,7 +8,7 @@
 //! Apart from the white background and the white boxes behind contour labels, every `<rect>`
 //! in the SVG is a cell (the colour bar and the swatch are polygons), which the tests rely on.
 //! A fitted optimum (`HeatMap::optimum`) is a red ringed cross over the cells with its region's
-//! outline, clipped to the plot, and a legend entry under the colour bar.
+//! outline, clipped to the plot, and a legend entry above the colour bar.
 
 use nalgebra::{Point2, Vector2};
 use plotters::prelude::*;
@@ -22,6 +22,8 @@ use super::{colour, HeatMap, OptimumMark, PlotError, MAX_HEAT_CELLS};
 const STRIP: i32 = 140;
 /// Width of the colour bar itself.
 const BAR_W: i32 = 22;
+/// Height kept above the colour bar for a fitted optimum's legend entry (three lines).
+const FIT_LEGEND_H: i32 = 50;
 /// Colour steps drawn in the colour bar.
 const RAMP_STEPS: usize = 64;
 
@@ -239,7 +241,13 @@ pub fn heat_svg(map: &HeatMap) -> Result<String, PlotError> {
         }
 
         // The colour bar, aligned with the plot vertically, its ticks and z label on the right.
-        let bar_area = strip.margin(0, 0, 12, 0);
+        // A fitted optimum's legend entry takes the top of the strip, above the bar.
+        let legend_top = if map.optimum.is_some() {
+            FIT_LEGEND_H
+        } else {
+            0
+        };
+        let bar_area = strip.margin(legend_top, 0, 12, 0);
         let mut bar = ChartBuilder::on(&bar_area)
             .margin_top(8)
             .margin_bottom(8)
@@ -305,8 +313,8 @@ pub fn heat_svg(map: &HeatMap) -> Result<String, PlotError> {
             )?;
         }
         if let Some(mark) = &map.optimum {
-            let (x0, y0) = bar.backend_coord(&(0.0, zlo));
-            let sy = y0 + 14 + if skipped { 44 } else { 0 };
+            let (x0, _) = bar.backend_coord(&(0.0, zlo));
+            let sy = strip.get_base_pixel().1 + 6;
             let (cx, cy) = (x0 + BAR_W / 2, sy + 8);
             optimum_marker(root, (cx, cy))?;
             let (xr, yr) = (range(&ex), range(&ey));
@@ -315,7 +323,7 @@ pub fn heat_svg(map: &HeatMap) -> Result<String, PlotError> {
             let text = if shown {
                 mark.label.clone()
             } else {
-                format!("{} (outside the plot)", mark.label)
+                format!("{} (off the plot)", mark.label)
             };
             let lines = draw::wrap(&draw::clean(&text), STRIP - BAR_W - 20, draw::SMALL_FONT);
             draw::text_lines(

@@ -132,7 +132,8 @@ pub struct CurveFit {
 
 /// A fitted optimum on a heat map: a marker at `at` and the outline of its confidence region
 /// (a polygon in data coordinates; empty when the region is unbounded), with a legend entry.
-/// Both are clipped to the plot; the legend says when the marker lies outside it.
+/// Both are clipped to the plot; the legend (above the colour bar) says when the marker lies
+/// off the plot.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct OptimumMark {
     pub label: String,
