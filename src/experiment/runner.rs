@@ -10,7 +10,7 @@ use crate::kernel::{NullSink, Sink};
 use crate::model::Scenario;
 use crate::strategy;
 use crate::world::trace::Event;
-use crate::world::{run_mission, RunOutcome};
+use crate::world::{run_mission, Mission, RunOutcome, World};
 
 /// Runs run `run` of a scenario with its own strategies, reporting events to `sink`.
 pub fn run_one(
@@ -20,6 +20,22 @@ pub fn run_one(
 ) -> Result<RunOutcome, String> {
     let strategies = strategy::for_agents(scenario)?;
     Ok(run_mission(scenario, run, strategies, sink))
+}
+
+/// Runs run `run` of a scenario with its own strategies like [`run_one`], showing the world
+/// to `observe` after time 0 and after every kernel event (see [`Mission::run_observed`]):
+/// what replays and pictures record. Returns the outcome and the mission, whose world is the
+/// one at the end.
+pub fn run_watched(
+    scenario: &Scenario,
+    run: u32,
+    sink: &mut dyn Sink<Event>,
+    observe: impl FnMut(&World),
+) -> Result<(RunOutcome, Mission), String> {
+    let strategies = strategy::for_agents(scenario)?;
+    let mut mission = Mission::new(scenario, run, strategies);
+    let outcome = mission.run_observed(sink, observe);
+    Ok((outcome, mission))
 }
 
 /// Runs runs `0 .. runs` on `jobs` threads (0: one per core) and returns them in run order.
@@ -35,6 +51,17 @@ pub fn run_one(
 /// assert_eq!(one, two, "the same whatever the thread count (MODEL M7.2)");
 /// ```
 pub fn run_all(scenario: &Scenario, runs: u32, jobs: usize) -> Result<Vec<RunOutcome>, String> {
+    run_all_observed(scenario, runs, jobs, &|| {})
+}
+
+/// [`run_all`], calling `finished` once after each run (from the worker that ran it), e.g. to
+/// advance a progress bar.
+pub fn run_all_observed(
+    scenario: &Scenario,
+    runs: u32,
+    jobs: usize,
+    finished: &(dyn Fn() + Sync),
+) -> Result<Vec<RunOutcome>, String> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs)
         .build()
@@ -42,7 +69,11 @@ pub fn run_all(scenario: &Scenario, runs: u32, jobs: usize) -> Result<Vec<RunOut
     pool.install(|| {
         (0..runs)
             .into_par_iter()
-            .map(|run| run_one(scenario, run, &mut NullSink))
+            .map(|run| {
+                let outcome = run_one(scenario, run, &mut NullSink);
+                finished();
+                outcome
+            })
             .collect()
     })
 }

@@ -1,6 +1,7 @@
 //! The fitted optimum of an experiment end to end (`hgsim experiment`, `experiment::fit`):
-//! `summary.json`'s `fits`, the printed line of each fit, and the marks on the heat map and
-//! line chart agree with each other; sweeps a quadratic cannot be fitted to say why.
+//! `summary.json`'s `fits`, the printed line of each fit (on standard error, with the
+//! verdicts), and the marks on the heat map and line chart agree with each other; sweeps a
+//! quadratic cannot be fitted to say why.
 
 use std::path::Path;
 
@@ -8,6 +9,7 @@ use assert_cmd::Command;
 use hgsim::report::plot::{heat_svg, HeatMap, OptimumMark};
 use serde_json::Value;
 
+/// Runs an experiment and returns what it printed on standard error.
 fn run(file: &str, dir: &Path) -> String {
     let out = Command::cargo_bin("hgsim")
         .unwrap()
@@ -20,7 +22,7 @@ fn run(file: &str, dir: &Path) -> String {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    String::from_utf8(out.stdout).unwrap()
+    String::from_utf8(out.stderr).unwrap()
 }
 
 fn summary(dir: &Path) -> Value {
@@ -65,7 +67,7 @@ fn red_strokes(svg: &str) -> usize {
 fn a_two_parameter_sweep_reports_its_fitted_optimum_on_the_heat_map_and_in_print() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("grid");
-    let stdout = run("tests/experiments/fit-grid.hgs", &dir);
+    let printed = run("tests/experiments/fit-grid.hgs", &dir);
     let s = summary(&dir);
 
     let eta = fit_for(&s, "eta_total");
@@ -113,8 +115,11 @@ fn a_two_parameter_sweep_reports_its_fitted_optimum_on_the_heat_map_and_in_print
     let svg = std::fs::read_to_string(dir.join("plots/tasks_gathered.svg")).unwrap();
     assert_eq!(red_strokes(&svg), 0);
 
-    let lines: Vec<&str> = stdout.lines().filter(|l| l.starts_with("fit of")).collect();
-    assert_eq!(lines.len(), 2, "{stdout}");
+    let lines: Vec<&str> = printed
+        .lines()
+        .filter(|l| l.starts_with("fit of"))
+        .collect();
+    assert_eq!(lines.len(), 2, "{printed}");
     assert!(lines[0].starts_with(
         "fit of eta_total over gatherers.weight × hunters.weight: quadratic, 75 runs at 25 points"
     ));
@@ -139,7 +144,7 @@ fn a_two_parameter_sweep_reports_its_fitted_optimum_on_the_heat_map_and_in_print
 fn a_one_parameter_sweep_draws_the_fitted_curve_and_its_interval() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("line");
-    let stdout = run("tests/experiments/fit-line.hgs", &dir);
+    let printed = run("tests/experiments/fit-line.hgs", &dir);
     let s = summary(&dir);
     let fit = &fit_for(&s, "eta_total")["fit"];
     assert_eq!(fit["terms"], serde_json::json!(["1", "x", "x²"]));
@@ -183,7 +188,7 @@ fn a_one_parameter_sweep_draws_the_fitted_curve_and_its_interval() {
     // The red vertical line at the optimum, and the one in the legend swatch.
     assert_eq!(red_strokes(&svg), 2);
 
-    let line = stdout
+    let line = printed
         .lines()
         .find(|l| l.starts_with("fit of eta_total"))
         .unwrap();
@@ -196,7 +201,7 @@ fn a_sweep_too_small_for_a_quadratic_says_why() {
     // M4.2): 4 points.
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("small");
-    let stdout = run("tests/experiments/sweep.hgs", &dir);
+    let printed = run("tests/experiments/sweep.hgs", &dir);
     let s = summary(&dir);
     let f = fit_for(&s, "eta_total");
     assert_eq!(f["fit"], Value::Null);
@@ -205,10 +210,10 @@ fn a_sweep_too_small_for_a_quadratic_says_why() {
         "only 4 distinct points with a value; a quadratic in 2 parameters needs at least 6";
     assert_eq!(f["reason"], reason);
     assert!(
-        stdout.contains(&format!(
+        printed.contains(&format!(
             "fit of eta_total over hunters.margins.certain × gatherers.coordination: none, {reason}"
         )),
-        "{stdout}"
+        "{printed}"
     );
 }
 
@@ -216,9 +221,9 @@ fn a_sweep_too_small_for_a_quadratic_says_why() {
 fn variants_get_no_fits() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("variants");
-    let stdout = run("tests/experiments/variants.hgs", &dir);
+    let printed = run("tests/experiments/variants.hgs", &dir);
     assert!(summary(&dir).get("fits").is_none());
-    assert!(!stdout.contains("fit of"));
+    assert!(!printed.contains("fit of"));
 }
 
 fn grid_map(mark: OptimumMark) -> HeatMap {
