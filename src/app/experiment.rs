@@ -448,6 +448,9 @@ pub fn finish(dir: &Path, plan: &Plan, rows: &BTreeMap<Unit, Row>, io: &mut Io) 
         let _ = writeln!(io.stderr, "{line}");
     }
     print_skipped(&results, io);
+    for line in results.fit_lines() {
+        let _ = writeln!(io.stderr, "{line}");
+    }
     let _ = writeln!(
         io.stderr,
         "wrote {} (runs.csv, summary.json, {} plot{})",

@@ -7,6 +7,7 @@ mod harness;
 mod check;
 mod completions;
 mod experiment;
+mod fit;
 mod lsp;
 mod map;
 mod render;
