@@ -60,7 +60,7 @@ impl Plan {
         let Some(experiment) = scenario.experiment.clone() else {
             return Err(format!(
                 "scenario \"{}\" has no `experiment {{ … }}` block: add one with `vary` lines or \
-                 `variant`s (LANGUAGE L2.5), or use `hgsim run` for the scenario alone",
+                 `variant`s (docs/language.md, “Experiments”), or use `hgsim run` for the scenario alone",
                 scenario.name
             ));
         };

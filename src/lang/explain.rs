@@ -61,7 +61,7 @@ impl Writer<'_> {
         );
         self.line(
             0,
-            "# `# default` marks what the file left to its default (LANGUAGE L2.3).",
+            "# `# default` marks what the file left to its default (docs/language.md, “Structure”).",
         );
         self.line(0, &format!("scenario {} {{", string(&s.name)));
         self.setting(1, &ParamPath::Seed, format!("seed {}", s.seed));
@@ -275,7 +275,7 @@ impl Writer<'_> {
                         self.line(
                             3,
                             &format!(
-                                "# flight {}: by default the map's larger side / 4 (MODEL M8.2)",
+                                "# flight {}: by default the map's larger side / 4 (docs/model.md, “Strategies”)",
                                 format_number(l)
                             ),
                         );

@@ -163,7 +163,7 @@ pub fn check_file(path: &Path) -> Checked {
                         Location::new(&source, Span::new(at, at + 1)),
                         "this byte is not UTF-8",
                     )
-                    .with_help("`.hgs` files are UTF-8 (LANGUAGE L1); save the file as UTF-8"),
+                    .with_help("`.hgs` files are UTF-8 (docs/language.md, “Lexical rules”); save the file as UTF-8"),
             );
         }
     };
@@ -213,7 +213,7 @@ fn read_flag(flag: &str) -> Result<SetAt, Vec<Diagnostic>> {
         Err(e) => {
             let help = match e.did_you_mean() {
                 Some(help) => help,
-                None => "see the parameter paths in LANGUAGE L2.4, e.g. `hunters.margins.certain`"
+                None => "see the parameter paths in docs/language.md, “Parameter paths”, e.g. `hunters.margins.certain`"
                     .to_string(),
             };
             Err(Diagnostic::error(
@@ -435,7 +435,7 @@ mod tests {
         let StrategySpec::Negotiation(g) = s.team(Role::Gatherers).unwrap().strategy else {
             panic!()
         };
-        assert_eq!(g.wait, 20.0, "the waiting limit is shared (MODEL M8.6)");
+        assert_eq!(g.wait, 20.0, "the waiting limit is shared (docs/model.md, “Strategies”)");
     }
 
     #[test]

@@ -206,7 +206,7 @@ pub fn completions(place: &Place, line: &str) -> Vec<CompletionItem> {
         }
         (Place::Experiment, Some("plot" | "on")) => {
             for m in Measure::ALL {
-                out.push(value_item(m.name(), "a measure (MODEL M6)".into(), None));
+                out.push(value_item(m.name(), "a measure (docs/model.md, “Measures”)".into(), None));
             }
         }
         (_, Some(name)) => {
@@ -247,15 +247,15 @@ fn statements(place: &Place) -> Vec<CompletionItem> {
         Place::Scenario => &[
             (
                 "map",
-                "the grid: size, moves and primitives (LANGUAGE L2.1)",
+                "the grid: size, moves and primitives (docs/language.md, “The map”)",
             ),
-            ("tasks", "how many tasks and where (MODEL M3)"),
-            ("knowledge", "decay and distances (MODEL M3.5, M4.1)"),
+            ("tasks", "how many tasks and where (docs/model.md, “Tasks”)"),
+            ("knowledge", "decay and distances (docs/model.md, “Tasks”, M4.1)"),
             ("hunters", "the team that explores and detects tasks"),
             ("gatherers", "the team that gathers detected tasks"),
             (
                 "generalists",
-                "one team that hunts and gathers (MODEL M8.5)",
+                "one team that hunts and gathers (docs/model.md, “Strategies”)",
             ),
         ],
         Place::Map => &[

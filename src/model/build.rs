@@ -191,7 +191,7 @@ pub fn build_grid(
             )
             .with_label(format!("{p} is outside"))
             .with_help(format!(
-                "cells run from (0, 0) to ({}, {}) (MODEL M1.1)",
+                "cells run from (0, 0) to ({}, {}) (docs/model.md, “Space and time”)",
                 w - 1,
                 h - 1
             )),

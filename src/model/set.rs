@@ -149,7 +149,7 @@ fn team_setting(
             if role == Role::Gatherers {
                 return Err(not_for_team(
                     name,
-                    "gatherers do not sense: they detect no task and reveal no cell (MODEL M2.5)",
+                    "gatherers do not sense: they detect no task and reveal no cell (docs/model.md, “Knowledge: the shared board”)",
                     "Remove it: only hunters and generalists have a sensor",
                 ));
             }
@@ -201,7 +201,7 @@ fn team_setting(
             if role == Role::Hunters {
                 return Err(not_for_team(
                     name,
-                    "μ is the gatherers' coordination factor, hunters have none (MODEL M4.6)",
+                    "μ is the gatherers' coordination factor, hunters have none (docs/model.md, “Margins, counters and expected gain”)",
                     "Remove it, or give it to `gatherers` or `generalists`",
                 ));
             }
@@ -210,14 +210,14 @@ fn team_setting(
                 return Err(negative(
                     name,
                     v,
-                    "the coordination factor μ is a number ≥ 0 (MODEL M4.6); the paper uses 0 to 1",
+                    "the coordination factor μ is a number ≥ 0 (docs/model.md, “Margins, counters and expected gain”); the paper uses 0 to 1",
                 ));
             }
             team.coordination = within(v, name, 0.0, MAX_AMOUNT, "")?;
         }
         TeamParam::Plan => {
             if role == Role::Generalists {
-                return Err(not_for_team(name, "generalists walk to frontiers on the board and to tasks on the true map (MODEL M8.6)", "Remove it: `plan` is a setting of hunters and gatherers"));
+                return Err(not_for_team(name, "generalists walk to frontiers on the board and to tasks on the true map (docs/model.md, “Strategies”)", "Remove it: `plan` is a setting of hunters and gatherers"));
             }
             team.plan = match word(value, name, &["board", "true"])? {
                 "board" => PlanOn::Board,
@@ -246,7 +246,7 @@ fn team_setting(
                 d = match closest(w, names().map(str::to_string)) {
                     Some(c) => d.with_help(format!("did you mean `{c}`?")),
                     None => d.with_help(format!(
-                        "the strategies are {} (MODEL M8)",
+                        "the strategies are {} (docs/model.md, “Strategies”)",
                         join_quoted(names(), "and")
                     )),
                 };
@@ -318,7 +318,7 @@ fn strategy_setting(
             if !(1.0..=MAX_RADIUS).contains(&l) {
                 return Err(Diagnostic::error("hgs::range", format!("`{name}` must be at least 1, not {}", format_number(l)))
                     .with_label("out of range")
-                    .with_help("L_max is the longest flight of the truncated power law, at least 1 cell (MODEL M8.2)"));
+                    .with_help("L_max is the longest flight of the truncated power law, at least 1 cell (docs/model.md, “Strategies”)"));
             }
             *flight = Some(l);
         }
@@ -331,7 +331,7 @@ fn strategy_setting(
             )?;
             for &i in &v {
                 if i < 0.0 {
-                    return Err(negative(name, i, "incomes are amounts ≥ 0 (MODEL M8.4)"));
+                    return Err(negative(name, i, "incomes are amounts ≥ 0 (docs/model.md, “Strategies”)"));
                 }
                 within(i, name, 0.0, MAX_AMOUNT, "")?;
             }
@@ -609,7 +609,7 @@ fn time_span(t: f64, name: &str, what: &str, max: f64) -> Result<f64, Diagnostic
             format!("`{name}` is shorter than one tick ({MIN_TIME} time units)"),
         )
         .with_label("shorter than a tick")
-        .with_help("times are kept in ticks of 1/1000 time unit (MODEL M1.4)"));
+        .with_help("times are kept in ticks of 1/1000 time unit (docs/model.md, “Space and time”)"));
     }
     within(t, name, MIN_TIME, max, "time units")
 }
@@ -626,7 +626,7 @@ fn decay(v: &Value, name: &str) -> Result<Option<f64>, Diagnostic> {
     if d <= 0.0 {
         return Err(Diagnostic::error("hgs::decay", format!("`{name}` must be positive, not {}", format_number(d)))
             .with_label("not positive")
-            .with_help("the decay D is the time after which an unobserved cell becomes unknown again, at least one tick (MODEL M3.5); leave it out (or write `off`) for permanent knowledge"));
+            .with_help("the decay D is the time after which an unobserved cell becomes unknown again, at least one tick (docs/model.md, “Tasks”); leave it out (or write `off`) for permanent knowledge"));
     }
     Ok(Some(time_span(d, name, "decay", MAX_HORIZON)?))
 }
@@ -646,7 +646,7 @@ fn moves(v: &Value, name: &str) -> Result<Moves, Diagnostic> {
         Value::Number(n) if *n == 8.0 => Ok(Moves::Eight),
         Value::Number(n) => Err(Diagnostic::error("hgs::range", format!("`{name}` must be 4 or 8, not {}", format_number(*n)))
             .with_label("not 4 or 8")
-            .with_help("write `4` for 4-connected moves (the default) or `8` for 8-connected octile moves (MODEL M1.3)")),
+            .with_help("write `4` for 4-connected moves (the default) or `8` for 8-connected octile moves (docs/model.md, “Space and time”)")),
         other => Err(kind_error(name, "`4` or `8`", other, "`4` or `8`")),
     }
 }
@@ -688,7 +688,7 @@ fn margin(v: f64, name: &str, which: &str) -> Result<f64, Diagnostic> {
         return Err(negative(
             name,
             v,
-            "margins are radii in cells ≥ 0 (MODEL M4.2)",
+            "margins are radii in cells ≥ 0 (docs/model.md, “Margins, counters and expected gain”)",
         ));
     }
     within(v, name, 0.0, MAX_RADIUS, "cells")

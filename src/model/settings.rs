@@ -257,7 +257,7 @@ pub static SETTINGS: &[Setting] = &[
         kind: Kind::Whole { min: 0, max: MAX_SEED },
         default: "1",
         target: Target::Fixed(ParamPath::Seed),
-        doc: "The scenario seed s; run k draws from its own stream of (s, k) (MODEL M7.1).",
+        doc: "The scenario seed s; run k draws from its own stream of (s, k) (docs/model.md, “Runs, seeds and statistics”).",
     },
     Setting {
         name: "horizon",
@@ -268,7 +268,7 @@ pub static SETTINGS: &[Setting] = &[
         kind: Kind::Number { min: MIN_TIME, max: MAX_HORIZON, unit: "time units" },
         default: "1000",
         target: Target::Fixed(ParamPath::Horizon),
-        doc: "The mission's horizon T = τ_max in time units; the mission stops there (MODEL M1.4).",
+        doc: "The mission's horizon T = τ_max in time units; the mission stops there (docs/model.md, “Space and time”).",
     },
     Setting {
         name: "runs",
@@ -279,7 +279,7 @@ pub static SETTINGS: &[Setting] = &[
         kind: Kind::Whole { min: 1, max: u32::MAX as u64 },
         default: "100",
         target: Target::Fixed(ParamPath::Runs),
-        doc: "How many missions `hgsim run` runs, run k with its own seed (MODEL M7.1).",
+        doc: "How many missions `hgsim run` runs, run k with its own seed (docs/model.md, “Runs, seeds and statistics”).",
     },
     // ---------------------------------------------------------------- map
     Setting {
@@ -291,7 +291,7 @@ pub static SETTINGS: &[Setting] = &[
         kind: Kind::Choice(&["4", "8"]),
         default: "4",
         target: Target::Fixed(ParamPath::MapMoves),
-        doc: "4-connected moves, or 8-connected octile moves (MODEL M1.3).",
+        doc: "4-connected moves, or 8-connected octile moves (docs/model.md, “Space and time”).",
     },
     // ---------------------------------------------------------------- tasks
     Setting {
@@ -303,7 +303,7 @@ pub static SETTINGS: &[Setting] = &[
         kind: Kind::Whole { min: 0, max: u32::MAX as u64 },
         default: "25",
         target: Target::Fixed(ParamPath::TasksCount),
-        doc: "m, the number of tasks on the map (MODEL M3.1).",
+        doc: "m, the number of tasks on the map (docs/model.md, “Tasks”).",
     },
     Setting {
         name: "respawn",
@@ -314,7 +314,7 @@ pub static SETTINGS: &[Setting] = &[
         kind: Kind::Switch,
         default: "on",
         target: Target::Fixed(ParamPath::TasksRespawn),
-        doc: "The perpetual mode: a gathered task reappears at a random free cell, so there are always m (MODEL M3.4).",
+        doc: "The perpetual mode: a gathered task reappears at a random free cell, so there are always m (docs/model.md, “Tasks”).",
     },
     Setting {
         name: "place",
@@ -325,7 +325,7 @@ pub static SETTINGS: &[Setting] = &[
         kind: Kind::Cells,
         default: "none: every task at a random free cell",
         target: Target::Fixed(ParamPath::TasksPlace),
-        doc: "Cells of the first tasks, placed as written; the rest and every respawn are drawn (MODEL M3.1).",
+        doc: "Cells of the first tasks, placed as written; the rest and every respawn are drawn (docs/model.md, “Tasks”).",
     },
     // ---------------------------------------------------------------- knowledge
     Setting {
@@ -337,7 +337,7 @@ pub static SETTINGS: &[Setting] = &[
         kind: Kind::TimeOrOff,
         default: "off",
         target: Target::Fixed(ParamPath::KnowledgeDecay),
-        doc: "D: a cell not observed for D time units becomes unknown again (MODEL M3.5).",
+        doc: "D: a cell not observed for D time units becomes unknown again (docs/model.md, “Tasks”).",
     },
     Setting {
         name: "distance",
@@ -348,7 +348,7 @@ pub static SETTINGS: &[Setting] = &[
         kind: Kind::Choice(&["path", "euclidean"]),
         default: "path",
         target: Target::Fixed(ParamPath::KnowledgeDistance),
-        doc: "The distance decisions use: shortest path length, or Euclidean (still infinite without a path) (MODEL M4.1, M9.10).",
+        doc: "The distance decisions use: shortest path length, or Euclidean (still infinite without a path) (docs/model.md, “Margins, counters and expected gain”, M9.10).",
     },
     // ---------------------------------------------------------------- teams
     Setting {
@@ -371,7 +371,7 @@ pub static SETTINGS: &[Setting] = &[
         kind: Kind::Start,
         default: "border",
         target: Target::Team(TeamParam::Start),
-        doc: "Where agents start: distinct random border cells, random cells, or given cells (MODEL M3.1, M9.2).",
+        doc: "Where agents start: distinct random border cells, random cells, or given cells (docs/model.md, “Tasks”, M9.2).",
     },
     Setting {
         name: "speed",
@@ -382,7 +382,7 @@ pub static SETTINGS: &[Setting] = &[
         kind: Kind::Number { min: MIN_SPEED, max: MAX_SPEED, unit: "cells per time unit" },
         default: "1",
         target: Target::Team(TeamParam::Speed),
-        doc: "Cells per time unit; a step takes 1/speed, rounded to ticks (MODEL M1.4, M9.11).",
+        doc: "Cells per time unit; a step takes 1/speed, rounded to ticks (docs/model.md, “Space and time”, M9.11).",
     },
     Setting {
         name: "sensor",
@@ -393,7 +393,7 @@ pub static SETTINGS: &[Setting] = &[
         kind: Kind::Number { min: 0.0, max: MAX_RADIUS, unit: "cells" },
         default: "3",
         target: Target::Team(TeamParam::Sensor),
-        doc: "Sensor radius in cells, by line of sight; gatherers do not sense (MODEL M2.4, M2.5).",
+        doc: "Sensor radius in cells, by line of sight; gatherers do not sense (docs/model.md, “Knowledge: the shared board”, M2.5).",
     },
     Setting {
         name: "margins",
@@ -404,7 +404,7 @@ pub static SETTINGS: &[Setting] = &[
         kind: Kind::Range,
         default: "hunters 10 .. 110, gatherers 30 .. 40, generalists 30 .. 110",
         target: Target::Team(TeamParam::Margins),
-        doc: "The certainty and uncertainty radii R_c .. R_u, with R_c ≤ R_u (MODEL M4.2).",
+        doc: "The certainty and uncertainty radii R_c .. R_u, with R_c ≤ R_u (docs/model.md, “Margins, counters and expected gain”).",
     },
     Setting {
         name: "margins.certain",
@@ -415,7 +415,7 @@ pub static SETTINGS: &[Setting] = &[
         kind: Kind::Number { min: 0.0, max: MAX_RADIUS, unit: "cells" },
         default: "hunters 10, gatherers 30, generalists 30",
         target: Target::Team(TeamParam::MarginsCertain),
-        doc: "R_c alone, for sweeps (MODEL M4.2).",
+        doc: "R_c alone, for sweeps (docs/model.md, “Margins, counters and expected gain”).",
     },
     Setting {
         name: "margins.uncertain",
@@ -426,7 +426,7 @@ pub static SETTINGS: &[Setting] = &[
         kind: Kind::Number { min: 0.0, max: MAX_RADIUS, unit: "cells" },
         default: "hunters 110, gatherers 40, generalists 110",
         target: Target::Team(TeamParam::MarginsUncertain),
-        doc: "R_u alone, for sweeps (MODEL M4.2).",
+        doc: "R_u alone, for sweeps (docs/model.md, “Margins, counters and expected gain”).",
     },
     Setting {
         name: "weight",
@@ -437,7 +437,7 @@ pub static SETTINGS: &[Setting] = &[
         kind: Kind::Number { min: 0.0, max: MAX_AMOUNT, unit: "" },
         default: "hunters 0.2, gatherers 1, generalists 1",
         target: Target::Team(TeamParam::Weight),
-        doc: "ρ, the team's cost weight per unit of path (MODEL M6.2).",
+        doc: "ρ, the team's cost weight per unit of path (docs/model.md, “Measures”).",
     },
     Setting {
         name: "coordination",
@@ -448,7 +448,7 @@ pub static SETTINGS: &[Setting] = &[
         kind: Kind::Number { min: 0.0, max: MAX_AMOUNT, unit: "" },
         default: "0.4",
         target: Target::Team(TeamParam::Coordination),
-        doc: "μ, the gatherers' coordination factor: a gatherer's gain is multiplied by 1 + μ λ_z, λ_z the frontiers near z (MODEL M4.6).",
+        doc: "μ, the gatherers' coordination factor: a gatherer's gain is multiplied by 1 + μ λ_z, λ_z the frontiers near z (docs/model.md, “Margins, counters and expected gain”).",
     },
     Setting {
         name: "plan",
@@ -459,7 +459,7 @@ pub static SETTINGS: &[Setting] = &[
         kind: Kind::Choice(&["board", "true"]),
         default: "hunters board, gatherers true",
         target: Target::Team(TeamParam::Plan),
-        doc: "The map paths are planned on: the online board (unknown counts as free) or the true map (MODEL M2.6).",
+        doc: "The map paths are planned on: the online board (unknown counts as free) or the true map (docs/model.md, “Knowledge: the shared board”).",
     },
     Setting {
         name: "strategy",
@@ -470,7 +470,7 @@ pub static SETTINGS: &[Setting] = &[
         kind: Kind::Strategy,
         default: "eg",
         target: Target::Team(TeamParam::Strategy),
-        doc: "The team's decision rule, `strategy NAME { settings }` (MODEL M4, M8).",
+        doc: "The team's decision rule, `strategy NAME { settings }` (docs/model.md, “Margins, counters and expected gain”, M8).",
     },
     // ---------------------------------------------------------------- strategies
     Setting {
@@ -482,7 +482,7 @@ pub static SETTINGS: &[Setting] = &[
         kind: Kind::Number { min: 1.0, max: MAX_RADIUS, unit: "cells" },
         default: "the map's larger side / 4",
         target: Target::StrategySetting,
-        doc: "L_max, the longest flight of the truncated power law (MODEL M8.2).",
+        doc: "L_max, the longest flight of the truncated power law (docs/model.md, “Strategies”).",
     },
     Setting {
         name: "incomes",
@@ -493,7 +493,7 @@ pub static SETTINGS: &[Setting] = &[
         kind: Kind::Numbers(3),
         default: "140 140 140",
         target: Target::StrategySetting,
-        doc: "I_h I_g I_ex, the incomes of hunting, gathering and exploring; shared by both teams (MODEL M8.4, M8.6).",
+        doc: "I_h I_g I_ex, the incomes of hunting, gathering and exploring; shared by both teams (docs/model.md, “Strategies”, M8.6).",
     },
     Setting {
         name: "margins",
@@ -504,7 +504,7 @@ pub static SETTINGS: &[Setting] = &[
         kind: Kind::Fractions(2),
         default: "hunters 0.1 0.1, gatherers 0.45 0.45",
         target: Target::StrategySetting,
-        doc: "α β, this team's bargaining margins (MODEL M8.4).",
+        doc: "α β, this team's bargaining margins (docs/model.md, “Strategies”).",
     },
     Setting {
         name: "wait",
@@ -515,7 +515,7 @@ pub static SETTINGS: &[Setting] = &[
         kind: Kind::Number { min: 0.0, max: MAX_HORIZON, unit: "time units" },
         default: "50",
         target: Target::StrategySetting,
-        doc: "t_h, how long a hunter waits for a gatherer to trade with; shared by both teams (MODEL M8.4, M8.6).",
+        doc: "t_h, how long a hunter waits for a gatherer to trade with; shared by both teams (docs/model.md, “Strategies”, M8.6).",
     },
     Setting {
         name: "queue",
@@ -526,7 +526,7 @@ pub static SETTINGS: &[Setting] = &[
         kind: Kind::Whole { min: 1, max: MAX_QUEUE as u64 },
         default: "1",
         target: Target::StrategySetting,
-        doc: "q_g, how many bought tasks a gatherer may queue; shared by both teams (MODEL M8.4, M8.6).",
+        doc: "q_g, how many bought tasks a gatherer may queue; shared by both teams (docs/model.md, “Strategies”, M8.6).",
     },
     // ---------------------------------------------------------------- experiment
     Setting {
@@ -538,7 +538,7 @@ pub static SETTINGS: &[Setting] = &[
         kind: Kind::Whole { min: 1, max: u32::MAX as u64 },
         default: "the scenario's `runs`",
         target: Target::None,
-        doc: "Runs per point or variant, with common random numbers across them (MODEL M7.1).",
+        doc: "Runs per point or variant, with common random numbers across them (docs/model.md, “Runs, seeds and statistics”).",
     },
     Setting {
         name: "alpha",
@@ -549,7 +549,7 @@ pub static SETTINGS: &[Setting] = &[
         kind: Kind::Level,
         default: "0.05",
         target: Target::None,
-        doc: "The significance level α of every interval and test (MODEL M7.3, M7.4).",
+        doc: "The significance level α of every interval and test (docs/model.md, “Runs, seeds and statistics”, M7.4).",
     },
 ];
 
@@ -580,31 +580,31 @@ pub static STRATEGIES: &[StrategyInfo] = &[
         name: "eg",
         teams: ALL_TEAMS,
         why_not: "",
-        doc: "The paper's expected-gain rule (MODEL M4).",
+        doc: "The paper's expected-gain rule (docs/model.md, “Margins, counters and expected gain”).",
     },
     StrategyInfo {
         name: "nearest",
         teams: ALL_TEAMS,
         why_not: "",
-        doc: "The nearest selectable job (MODEL M8.1).",
+        doc: "The nearest selectable job (docs/model.md, “Strategies”).",
     },
     StrategyInfo {
         name: "random-walk",
         teams: &[Role::Hunters],
-        why_not: "a random walk explores; it is a hunters' strategy (MODEL M8.2)",
-        doc: "Truncated power-law random walk of hunters (MODEL M8.2).",
+        why_not: "a random walk explores; it is a hunters' strategy (docs/model.md, “Strategies”)",
+        doc: "Truncated power-law random walk of hunters (docs/model.md, “Strategies”).",
     },
     StrategyInfo {
         name: "partition",
         teams: &[Role::Hunters],
-        why_not: "scene partitioning splits frontiers among hunters (MODEL M8.3)",
-        doc: "Voronoi scene partitioning of frontiers among hunters (MODEL M8.3).",
+        why_not: "scene partitioning splits frontiers among hunters (docs/model.md, “Strategies”)",
+        doc: "Voronoi scene partitioning of frontiers among hunters (docs/model.md, “Strategies”).",
     },
     StrategyInfo {
         name: "negotiation",
         teams: SPECIALISTS,
-        why_not: "generalists decide by the expected-gain rule or by nearest job (MODEL M8.5)",
-        doc: "The negotiation benchmark: hunters sell detected tasks to gatherers (MODEL M8.4).",
+        why_not: "generalists decide by the expected-gain rule or by nearest job (docs/model.md, “Strategies”)",
+        doc: "The negotiation benchmark: hunters sell detected tasks to gatherers (docs/model.md, “Strategies”).",
     },
 ];
 

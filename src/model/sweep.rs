@@ -281,7 +281,7 @@ pub fn check_experiment_structure(s: &Scenario) -> Vec<Diagnostic> {
         .or_located(locate(o, &[Subject::Vary(0)]))
         .with_label("a sweep")
         .with_help(
-            "split it: one file sweeps with `vary`, another compares `variant`s (LANGUAGE L2.5)",
+            "split it: one file sweeps with `vary`, another compares `variant`s (docs/language.md, “Experiments”)",
         );
         if let Some(l) = o.get(&Subject::Variant(0)) {
             d = d.with_related(l.clone(), "a variant");

@@ -162,14 +162,14 @@ fn check_teams(s: &Scenario, out: &mut Vec<Diagnostic>) {
             Diagnostic::error("hgs::team", "this scenario has no team")
                 .or_located(at(&[Subject::Scenario]))
                 .with_label("no `hunters`, `gatherers` or `generalists` block")
-                .with_help("add `hunters { … }` and `gatherers { … }` (the paper's teams), or one `generalists { … }` team (MODEL M8.5)"),
+                .with_help("add `hunters { … }` and `gatherers { … }` (the paper's teams), or one `generalists { … }` team (docs/model.md, “Strategies”)"),
         ),
         (h, g, Some(_)) if h.is_some() || g.is_some() => {
             let other = if h.is_some() { Role::Hunters } else { Role::Gatherers };
             let mut d = Diagnostic::error("hgs::team", format!("generalists cannot be mixed with {}", other.name()))
                 .or_located(at(&[Subject::Team(Role::Generalists)]))
                 .with_label("a generalist team")
-                .with_help("generalists form a single team that both hunts and gathers (MODEL M8.5, M8.6); remove either the `generalists` block or the hunters and gatherers");
+                .with_help("generalists form a single team that both hunts and gathers (docs/model.md, “Strategies”, M8.6); remove either the `generalists` block or the hunters and gatherers");
             if let Some(l) = o.get(&Subject::Team(other)) {
                 d = d.with_related(l.clone(), format!("the {} are here", other.name()));
             }
@@ -192,7 +192,7 @@ fn check_teams(s: &Scenario, out: &mut Vec<Diagnostic>) {
                     Diagnostic::error("hgs::team", "the gatherers have nobody to detect tasks")
                         .or_located(at(&subjects))
                         .with_label(label)
-                        .with_help("gatherers do not sense (MODEL M2.5): add hunters with at least one agent, e.g. `hunters { count 4 }`"),
+                        .with_help("gatherers do not sense (docs/model.md, “Knowledge: the shared board”): add hunters with at least one agent, e.g. `hunters { count 4 }`"),
                 );
             }
             if h.unwrap_or(0) > 0 && g.unwrap_or(0) == 0 {
@@ -204,7 +204,7 @@ fn check_teams(s: &Scenario, out: &mut Vec<Diagnostic>) {
                     Diagnostic::error("hgs::team", "the hunters have nobody to gather their tasks")
                         .or_located(at(&subjects))
                         .with_label(label)
-                        .with_help("only gatherers complete tasks (MODEL M3.3): add gatherers with at least one agent, e.g. `gatherers { count 2 }`"),
+                        .with_help("only gatherers complete tasks (docs/model.md, “Tasks”): add gatherers with at least one agent, e.g. `gatherers { count 2 }`"),
                 );
             }
             if h == Some(0) && g == Some(0) {
@@ -243,7 +243,7 @@ fn check_margins(s: &Scenario, out: &mut Vec<Diagnostic>) {
                 )
                 .or_located(locate(&s.origins, &subjects))
                 .with_label("R_c > R_u")
-                .with_help("the margins are `R_c .. R_u` with R_c ≤ R_u (MODEL M4.2), e.g. `margins 10 .. 110`"),
+                .with_help("the margins are `R_c .. R_u` with R_c ≤ R_u (docs/model.md, “Margins, counters and expected gain”), e.g. `margins 10 .. 110`"),
             );
         }
     }
@@ -277,7 +277,7 @@ fn check_negotiation(s: &Scenario, out: &mut Vec<Diagnostic>) {
                 )
                 .or_located(locate(&s.origins, &[subject(Role::Gatherers), subject(Role::Hunters), Subject::Team(Role::Gatherers)]))
                 .with_label("the gatherers' value")
-                .with_help(format!("`{setting}` is shared by both teams (MODEL M8.6): give it once, or give both teams the same value"));
+                .with_help(format!("`{setting}` is shared by both teams (docs/model.md, “Strategies”): give it once, or give both teams the same value"));
                 if let (Some(_), Some(l)) = (
                     s.origins.get(&subject(Role::Gatherers)),
                     s.origins.get(&subject(Role::Hunters)),
@@ -300,7 +300,7 @@ fn check_negotiation(s: &Scenario, out: &mut Vec<Diagnostic>) {
             .or_located(strategy_at(negotiating))
             .with_label("negotiation on one team only")
             .with_help(format!(
-                "the negotiation benchmark needs both teams (MODEL M8.4, M8.6): give the {} `strategy negotiation` too, or neither",
+                "the negotiation benchmark needs both teams (docs/model.md, “Strategies”, M8.6): give the {} `strategy negotiation` too, or neither",
                 role_other.name()
             ));
             if let Some(l) = s.origins.get(&Subject::Param(ParamPath::Team(
@@ -363,7 +363,7 @@ fn check_starts(s: &Scenario, facts: &GridFacts, out: &mut Vec<Diagnostic>) {
                             .or_located(at)
                             .with_label("outside the map")
                             .with_help(format!(
-                                "cells run from (0, 0) to ({}, {}) (MODEL M1.1)",
+                                "cells run from (0, 0) to ({}, {}) (docs/model.md, “Space and time”)",
                                 w - 1,
                                 h - 1
                             )),
@@ -373,7 +373,7 @@ fn check_starts(s: &Scenario, facts: &GridFacts, out: &mut Vec<Diagnostic>) {
                             Diagnostic::error("hgs::start", format!("the start cell {p} is an obstacle"))
                                 .or_located(at)
                                 .with_label("on an obstacle")
-                                .with_help("agents start on free cells (MODEL M3.1): move the start, or free the cell with `free A to B`"),
+                                .with_help("agents start on free cells (docs/model.md, “Tasks”): move the start, or free the cell with `free A to B`"),
                         );
                     } else {
                         fixed.push(*p);
@@ -407,7 +407,7 @@ fn check_starts(s: &Scenario, facts: &GridFacts, out: &mut Vec<Diagnostic>) {
             )
             .or_located(locate(&s.origins, &team_subjects(role, TeamParam::Start)))
             .with_label("`start border` (the default)")
-            .with_help("border starts take distinct free cells with x ∈ {0, W−1} or y ∈ {0, H−1} (MODEL M9.2): free some border cells, or write `start random` or `start (x, y)`"),
+            .with_help("border starts take distinct free cells with x ∈ {0, W−1} or y ∈ {0, H−1} (docs/model.md, “Order, ties and edge cases”): free some border cells, or write `start random` or `start (x, y)`"),
         );
     } else if (on_border + anywhere) as usize > free_for_starts {
         out.push(
@@ -436,7 +436,7 @@ fn check_starts(s: &Scenario, facts: &GridFacts, out: &mut Vec<Diagnostic>) {
             )
             .or_located(locate(&s.origins, &[Subject::Param(ParamPath::TasksCount), Subject::Map]))
             .with_label(format!("at most {room} tasks fit"))
-            .with_help("tasks go on distinct free cells that are not start cells (MODEL M3.1): use fewer tasks or a larger map"),
+            .with_help("tasks go on distinct free cells that are not start cells (docs/model.md, “Tasks”): use fewer tasks or a larger map"),
         );
     }
     check_placed_tasks(s, &fixed, out);
@@ -474,7 +474,7 @@ fn check_placed_tasks(s: &Scenario, fixed_starts: &[Point], out: &mut Vec<Diagno
                 format!("the task cell {p} is outside the {w} × {h} map"),
                 "outside the map",
                 format!(
-                    "cells run from (0, 0) to ({}, {}) (MODEL M1.1)",
+                    "cells run from (0, 0) to ({}, {}) (docs/model.md, “Space and time”)",
                     w - 1,
                     h - 1
                 ),
@@ -483,19 +483,19 @@ fn check_placed_tasks(s: &Scenario, fixed_starts: &[Point], out: &mut Vec<Diagno
             Some((
                 format!("the task cell {p} is an obstacle"),
                 "on an obstacle",
-                "tasks lie on free cells (MODEL M3.1): move the task, or free the cell with `free A to B`".to_string(),
+                "tasks lie on free cells (docs/model.md, “Tasks”): move the task, or free the cell with `free A to B`".to_string(),
             ))
         } else if fixed_starts.contains(p) {
             Some((
                 format!("the task cell {p} is an agent's start cell"),
                 "a start cell",
-                "tasks lie on cells that are no agent's start cell (MODEL M3.1): move the task or the start".to_string(),
+                "tasks lie on cells that are no agent's start cell (docs/model.md, “Tasks”): move the task or the start".to_string(),
             ))
         } else if place[..k].contains(p) {
             Some((
                 format!("the task cell {p} is placed twice"),
                 "placed before",
-                "each task has a cell of its own (MODEL M3.1): remove the repeat".to_string(),
+                "each task has a cell of its own (docs/model.md, “Tasks”): remove the repeat".to_string(),
             ))
         } else {
             None

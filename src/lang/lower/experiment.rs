@@ -126,7 +126,7 @@ impl Lowerer<'_> {
             Err(e) => {
                 let help = match e.did_you_mean() {
                     Some(help) => help,
-                    None => "paths are `seed`, `horizon`, `runs`, `tasks.count`, `tasks.respawn`, `knowledge.decay`, `knowledge.distance`, `map.moves` and `TEAM.count|start|speed|sensor|margins|margins.certain|margins.uncertain|weight|coordination|plan|strategy|strategy.SETTING` (LANGUAGE L2.4)".to_string(),
+                    None => "paths are `seed`, `horizon`, `runs`, `tasks.count`, `tasks.respawn`, `knowledge.decay`, `knowledge.distance`, `map.moves` and `TEAM.count|start|speed|sensor|margins|margins.certain|margins.uncertain|weight|coordination|plan|strategy|strategy.SETTING` (docs/language.md, “Parameter paths”)".to_string(),
                 };
                 let d = Diagnostic::error(
                     "hgs::path",
@@ -313,7 +313,7 @@ impl Lowerer<'_> {
                 if value < 0.0 {
                     let d = Diagnostic::error("hgs::test", "a test's margin D_0 is negative")
                         .at(self.loc(v.span), "negative")
-                        .with_help("D_0 ≥ 0 is the least difference to show; the direction is `>` or `<` (MODEL M7.4)");
+                        .with_help("D_0 ≥ 0 is the least difference to show; the direction is `>` or `<` (docs/model.md, “Runs, seeds and statistics”)");
                     self.error(d);
                     return None;
                 }

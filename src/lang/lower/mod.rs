@@ -223,7 +223,7 @@ impl<'a> Lowerer<'a> {
                         let d = Diagnostic::error("hgs::structure", "this file has a second `scenario` block")
                             .at(self.loc(b.frame.keyword.span), "a second scenario")
                             .with_related(self.loc(first.frame.keyword.span), "the first scenario")
-                            .with_help("a file holds exactly one scenario (LANGUAGE L2); put the other in its own file");
+                            .with_help("a file holds exactly one scenario (docs/language.md, “Structure”); put the other in its own file");
                         self.error(d);
                     }
                 },
@@ -233,7 +233,7 @@ impl<'a> Lowerer<'a> {
                         let d = Diagnostic::error("hgs::structure", "this file has a second `experiment` block")
                             .at(self.loc(b.frame.keyword.span), "a second experiment")
                             .with_related(self.loc(first.frame.keyword.span), "the first experiment")
-                            .with_help("a file holds at most one experiment (LANGUAGE L2); merge them or split the file");
+                            .with_help("a file holds at most one experiment (docs/language.md, “Structure”); merge them or split the file");
                         self.error(d);
                     }
                 },
@@ -348,7 +348,7 @@ impl<'a> Lowerer<'a> {
         if v.fract() != 0.0 {
             let d = Diagnostic::error("hgs::kind", format!("cell coordinates are whole numbers, not {}", format_number(v)))
                 .at(self.loc(n.span), "not whole")
-                .with_help("a point names a cell: `(x, y)` with x the column and y the row, from 0 (MODEL M1.1)");
+                .with_help("a point names a cell: `(x, y)` with x the column and y the row, from 0 (docs/model.md, “Space and time”)");
             self.error(d);
             return None;
         }
