@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use crate::kernel::Tick;
 use crate::model::time_to_ticks;
+use crate::report::budget::{RecordBudget, DEFAULT_MAX_EVENTS};
 use crate::report::replay::Recording;
 use crate::report::svg::{self, time_units};
 
@@ -20,6 +21,16 @@ pub struct RenderOptions {
     /// The time shown, in time units; the mission's end when absent.
     pub at: Option<f64>,
     pub out: PathBuf,
+    /// The most kernel events the recording behind the picture holds; `None`:
+    /// [`crate::report::budget::DEFAULT_MAX_EVENTS`]. (Flag to wire: `--max-events N`.)
+    pub max_events: Option<u64>,
+}
+
+/// What `record` makes: the file, what it is (for messages) and the recording's budget.
+pub(crate) struct Output<'a> {
+    pub path: &'a std::path::Path,
+    pub what: &'a str,
+    pub max_events: Option<u64>,
 }
 
 /// Checks the scenario, the run number and the output path, then records the run: the steps
@@ -29,8 +40,7 @@ pub(crate) fn record(
     file: &std::path::Path,
     overrides: &Overrides,
     run: u32,
-    out: &std::path::Path,
-    what: &str,
+    out: &Output,
     check: impl FnOnce(&crate::model::Scenario, &mut Io) -> Result<(), Exit>,
     io: &mut Io,
 ) -> Result<(Recording, Pending), Exit> {
@@ -44,6 +54,11 @@ pub(crate) fn record(
         return Err(Exit::Invalid);
     }
     check(&scenario, io)?;
+    let Output {
+        path: out,
+        what,
+        max_events,
+    } = *out;
     // Reserve the output before the work: an unwritable path fails at once, and the file
     // appears whole or not at all (LANGUAGE L4.7).
     let pending = match Pending::create(out) {
@@ -57,7 +72,8 @@ pub(crate) fn record(
             return Err(Exit::Failed);
         }
     };
-    match Recording::record(&scenario, run) {
+    let mut budget = RecordBudget::new(max_events.unwrap_or(DEFAULT_MAX_EVENTS));
+    match Recording::record_within(&scenario, run, &mut budget, &format!("a {what}")) {
         Ok(rec) => Ok((rec, pending)),
         Err(e) => {
             let _ = writeln!(io.stderr, "error: {e}");
@@ -110,8 +126,11 @@ pub fn execute(options: &RenderOptions, io: &mut Io) -> Exit {
         &options.file,
         &options.overrides,
         options.run,
-        &options.out,
-        "picture",
+        &Output {
+            path: &options.out,
+            what: "picture",
+            max_events: options.max_events,
+        },
         check,
         io,
     ) {

@@ -5,12 +5,8 @@ use std::path::PathBuf;
 use crate::report::html;
 
 use super::load::Overrides;
-use super::render::{finish, record};
+use super::render::{finish, record, Output};
 use super::{Exit, Io};
-
-/// The most kernel events a replay holds: a page beyond this would be too large to open
-/// comfortably (the paper's standard mission has about 8 000).
-pub const MAX_EVENTS: u64 = 2_000_000;
 
 /// Validated options of `hgsim replay`.
 #[derive(Debug, Clone)]
@@ -19,6 +15,9 @@ pub struct ReplayOptions {
     pub overrides: Overrides,
     pub run: u32,
     pub out: PathBuf,
+    /// The most kernel events the replay records; `None`:
+    /// [`crate::report::budget::DEFAULT_MAX_EVENTS`]. (Flag to wire: `--max-events N`.)
+    pub max_events: Option<u64>,
 }
 
 pub fn execute(options: &ReplayOptions, io: &mut Io) -> Exit {
@@ -26,22 +25,17 @@ pub fn execute(options: &ReplayOptions, io: &mut Io) -> Exit {
         &options.file,
         &options.overrides,
         options.run,
-        &options.out,
-        "replay",
+        &Output {
+            path: &options.out,
+            what: "replay",
+            max_events: options.max_events,
+        },
         |_, _| Ok(()),
         io,
     ) {
         Ok(r) => r,
         Err(exit) => return exit,
     };
-    if rec.outcome.events > MAX_EVENTS {
-        let _ = writeln!(
-            io.stderr,
-            "error: run {} of \"{}\" has {} events, more than a replay holds ({MAX_EVENTS}); shorten it, e.g. --set horizon=…",
-            rec.run, rec.scenario, rec.outcome.events
-        );
-        return Exit::Invalid;
-    }
     let page = html::page(&rec);
     let exit = finish(pending, page.as_bytes(), "replay", io);
     if exit == Exit::Ok {

@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use crate::experiment::runner;
-use crate::report::trace::{self, TraceRecorder};
+use crate::report::trace::TraceStream;
 use crate::report::{Format, Report};
 
 use super::load::{self, Overrides};
@@ -79,18 +79,23 @@ pub fn execute(options: &RunOptions, io: &mut Io) -> Exit {
     let report = Report::new(&scenario, &outcomes);
     let text = report.render(options.format);
     if let Some(file) = trace_file.as_mut() {
-        let mut recorder = TraceRecorder::default();
-        if let Err(e) = runner::run_one(&scenario, options.trace_run, &mut recorder) {
-            let _ = writeln!(io.stderr, "error: {e}");
-            return Exit::Failed;
-        }
         let header = super::trace::header(
             &scenario,
             &options.file,
             options.trace_run,
             &options.overrides,
         );
-        if let Err(e) = file.write(trace::file(&header, &recorder.lines).as_bytes()) {
+        // Streamed into the pending file: a long run's trace is never held in memory.
+        let (run, write_error) = {
+            let mut stream = TraceStream::default().with_output(&header, file);
+            let run = runner::run_one(&scenario, options.trace_run, &mut stream);
+            (run, stream.take_write_error())
+        };
+        if let Err(e) = run {
+            let _ = writeln!(io.stderr, "error: {e}");
+            return Exit::Failed;
+        }
+        if let Some(e) = write_error {
             let _ = writeln!(
                 io.stderr,
                 "error: cannot write the trace to {}: {e}",

@@ -5,10 +5,10 @@ use std::path::{Path, PathBuf};
 
 use crate::experiment::runner;
 use crate::model::Scenario;
-use crate::report::trace::{self, TraceRecorder};
+use crate::report::trace::{self, TraceStream};
 
 use super::load::{self, Overrides};
-use super::output::write_whole;
+use super::output::Pending;
 use super::{Exit, Io};
 
 /// What `hgsim trace` does with the trace.
@@ -58,20 +58,15 @@ pub fn execute(options: &TraceOptions, io: &mut Io) -> Exit {
         );
         return Exit::Invalid;
     }
-    let mut recorder = TraceRecorder::default();
-    if let Err(e) = runner::run_one(&scenario, options.run, &mut recorder) {
-        let _ = writeln!(io.stderr, "error: {e}");
-        return Exit::Failed;
-    }
-    let mut exit = Exit::Ok;
+    // Everything streams (issue 12): the trace goes to its pending file, the fingerprint and
+    // the golden comparison take it a line at a time, and nothing holds the whole trace.
+    let mut record: Option<Pending> = None;
+    let mut golden: Option<(&Path, std::fs::File)> = None;
     for action in &options.actions {
         match action {
-            TraceAction::Record(path) => {
-                let text = trace::file(
-                    &header(&scenario, &options.file, options.run, &options.overrides),
-                    &recorder.lines,
-                );
-                if let Err(e) = write_whole(path, text.as_bytes()) {
+            TraceAction::Record(path) if record.is_none() => match Pending::create(path) {
+                Ok(p) => record = Some(p),
+                Err(e) => {
                     let _ = writeln!(
                         io.stderr,
                         "error: cannot write the trace to {}: {e}",
@@ -79,42 +74,107 @@ pub fn execute(options: &TraceOptions, io: &mut Io) -> Exit {
                     );
                     return Exit::Failed;
                 }
-                let _ = writeln!(
-                    io.stdout,
-                    "wrote {} events to {}",
-                    recorder.lines.len(),
-                    path.display()
-                );
+            },
+            TraceAction::Check(path) if golden.is_none() => match std::fs::File::open(path) {
+                Ok(f) => golden = Some((path, f)),
+                Err(e) => {
+                    let _ = writeln!(
+                        io.stderr,
+                        "error: cannot read the golden trace {}: {e}",
+                        path.display()
+                    );
+                    return Exit::Failed;
+                }
+            },
+            _ => {}
+        }
+    }
+    let only_checking = options
+        .actions
+        .iter()
+        .all(|a| matches!(a, TraceAction::Check(_)));
+    let header = header(&scenario, &options.file, options.run, &options.overrides);
+    let (events, fingerprint, comparison, write_error, run) = {
+        let mut stream = TraceStream::default();
+        if options
+            .actions
+            .iter()
+            .any(|a| matches!(a, TraceAction::Fingerprint))
+        {
+            stream = stream.with_fingerprint();
+        }
+        if let Some(p) = record.as_mut() {
+            stream = stream.with_output(&header, p);
+        }
+        if let Some((_, f)) = golden.take() {
+            stream = stream.with_comparison(Box::new(std::io::BufReader::new(f)));
+            if only_checking {
+                stream = stream.stopping_when_decided();
+            }
+        }
+        let run = runner::run_one(&scenario, options.run, &mut stream);
+        (
+            stream.events,
+            stream.fingerprint,
+            stream.finish_comparison(),
+            stream.take_write_error(),
+            run,
+        )
+    };
+    if let Err(e) = run {
+        let _ = writeln!(io.stderr, "error: {e}");
+        return Exit::Failed;
+    }
+    let mut exit = Exit::Ok;
+    for action in &options.actions {
+        match action {
+            TraceAction::Record(path) => {
+                let Some(pending) = record.take() else {
+                    continue; // The same --out twice: written once.
+                };
+                if let Some(e) = write_error {
+                    let _ = writeln!(
+                        io.stderr,
+                        "error: cannot write the trace to {}: {e}",
+                        path.display()
+                    );
+                    return Exit::Failed;
+                }
+                if let Err(e) = pending.commit() {
+                    let _ = writeln!(
+                        io.stderr,
+                        "error: cannot write the trace to {}: {e}",
+                        path.display()
+                    );
+                    return Exit::Failed;
+                }
+                let _ = writeln!(io.stdout, "wrote {events} events to {}", path.display());
             }
             TraceAction::Fingerprint => {
-                let _ = writeln!(
-                    io.stdout,
-                    "{}",
-                    trace::fingerprint(recorder.lines.iter().map(String::as_str))
-                );
+                if let Some(f) = fingerprint {
+                    let _ = writeln!(io.stdout, "{}", f.hex());
+                }
             }
             TraceAction::Check(path) => {
-                let golden = match std::fs::read_to_string(path) {
-                    Ok(g) => g,
+                let Some(outcome) = &comparison else { continue };
+                match outcome {
                     Err(e) => {
-                        let _ = writeln!(
-                            io.stderr,
-                            "error: cannot read the golden trace {}: {e}",
-                            path.display()
-                        );
-                        return Exit::Failed;
+                        let _ =
+                            writeln!(io.stderr, "error: the golden trace {}: {e}", path.display());
+                        return if e.starts_with("cannot read") {
+                            Exit::Failed
+                        } else {
+                            Exit::Invalid
+                        };
                     }
-                };
-                match trace::compare(&golden, &recorder.lines) {
-                    None => {
+                    Ok(None) => {
                         let _ = writeln!(
                             io.stdout,
-                            "trace matches {} ({} events)",
-                            path.display(),
-                            recorder.lines.len()
+                            "trace matches {} ({events} events)",
+                            path.display()
                         );
                     }
-                    Some(d) => {
+                    Ok(Some(d)) => {
                         let tick = d.tick().map_or("?".to_string(), |t| t.to_string());
                         let _ = writeln!(
                             io.stderr,
@@ -124,17 +184,18 @@ pub fn execute(options: &TraceOptions, io: &mut Io) -> Exit {
                             d.golden_line
                         );
                         for c in &d.context {
-                            let _ = writeln!(io.stderr, "    {c}");
+                            let _ = writeln!(io.stderr, "    {}", trace::shown(c));
                         }
+                        let end = "(end of trace)".to_string();
                         let _ = writeln!(
                             io.stderr,
                             "  expected: {}",
-                            d.expected.as_deref().unwrap_or("(end of trace)")
+                            d.expected.as_deref().map_or(end.clone(), trace::shown)
                         );
                         let _ = writeln!(
                             io.stderr,
                             "  actual:   {}",
-                            d.actual.as_deref().unwrap_or("(end of trace)")
+                            d.actual.as_deref().map_or(end, trace::shown)
                         );
                         exit = Exit::Invalid;
                     }

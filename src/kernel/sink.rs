@@ -11,6 +11,13 @@ pub trait Sink<E> {
     fn wants_detail(&self) -> bool {
         false
     }
+
+    /// Whether the sink cannot take more (a recording's budget is spent, an output failed):
+    /// the producer then stops early, and what it returns is incomplete and to be
+    /// discarded. Asked after each kernel event; never true for a sink that keeps up.
+    fn wants_stop(&self) -> bool {
+        false
+    }
 }
 
 /// Discards everything; the sink of plain runs.
@@ -64,5 +71,9 @@ impl<E, S: Sink<E> + ?Sized> Sink<E> for &mut S {
 
     fn wants_detail(&self) -> bool {
         (**self).wants_detail()
+    }
+
+    fn wants_stop(&self) -> bool {
+        (**self).wants_stop()
     }
 }

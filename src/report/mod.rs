@@ -4,6 +4,7 @@
 //! statistic in it can be recomputed from the report. It renders as text for people, or as
 //! JSON, RON and CSV for programs.
 
+pub mod budget;
 pub mod experiment;
 pub mod html;
 pub mod plot;

@@ -13,6 +13,7 @@ use std::sync::Arc;
 
 use crate::kernel::{Sink, Tick};
 use crate::model::{CellIndex, Grid, Moves, Role, Scenario, TICKS_PER_UNIT};
+use crate::report::budget::RecordBudget;
 use crate::strategy;
 use crate::world::agents::{Agent, AgentId, Job};
 use crate::world::board::Known;
@@ -233,7 +234,8 @@ impl Snapshot {
 
 /// Keeps every trace event of a kernel event until the observer takes them, and asks for the
 /// candidates of every decision.
-struct Collect<'a>(&'a RefCell<Vec<Event>>);
+/// Stops the mission once the recording's budget is spent (the flag).
+struct Collect<'a>(&'a RefCell<Vec<Event>>, &'a std::cell::Cell<bool>);
 
 impl Sink<Event> for Collect<'_> {
     fn record(&mut self, _at: Tick, event: &Event) {
@@ -242,6 +244,10 @@ impl Sink<Event> for Collect<'_> {
 
     fn wants_detail(&self) -> bool {
         true
+    }
+
+    fn wants_stop(&self) -> bool {
+        self.1.get()
     }
 }
 
@@ -405,6 +411,17 @@ impl Recording {
     /// event. The mission is the one `hgsim run` runs (recording asks for decision detail,
     /// which never changes a result).
     pub fn record(scenario: &Scenario, run: u32) -> Result<Recording, String> {
+        Recording::record_within(scenario, run, &mut RecordBudget::unlimited(), "a recording")
+    }
+
+    /// [`Recording::record`] within a budget: the mission stops when it is spent, and the
+    /// error says so (`what` names the output in the message, e.g. "a replay").
+    pub fn record_within(
+        scenario: &Scenario,
+        run: u32,
+        budget: &mut RecordBudget,
+        what: &str,
+    ) -> Result<Recording, String> {
         let strategies = strategy::for_agents(scenario)?;
         let mut mission = Mission::new(scenario, run, strategies);
         let grid = Arc::clone(&scenario.grid);
@@ -413,12 +430,14 @@ impl Recording {
         let mut steps: Vec<Step> = Vec::new();
         let mut failure: Option<String> = None;
         let mut agents = Vec::new();
+        let stop = std::cell::Cell::new(false);
         let outcome = {
-            let mut sink = Collect(&log);
+            let mut sink = Collect(&log, &stop);
             mission.run_observed(&mut sink, |world| {
                 if failure.is_some() {
                     return;
                 }
+
                 if agents.is_empty() {
                     agents = world
                         .agents
@@ -435,14 +454,24 @@ impl Recording {
                     Ok(mut step) => {
                         step.events = std::mem::take(&mut *log.borrow_mut());
                         step.decisions = take_decisions(&mut step.events, grid.width());
-                        steps.push(step);
+                        if budget.admit(&step) {
+                            steps.push(step);
+                        } else {
+                            stop.set(true);
+                        }
                     }
-                    Err(e) => failure = Some(e),
+                    Err(e) => {
+                        failure = Some(e);
+                        stop.set(true);
+                    }
                 }
             })
         };
         if let Some(e) = failure {
             return Err(e);
+        }
+        if budget.is_spent() {
+            return Err(budget.refusal(&scenario.name, run, scenario.horizon_ticks(), what));
         }
         let world = mission.world();
         let teams = world

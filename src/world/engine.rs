@@ -308,7 +308,8 @@ impl Mission {
     /// Runs the mission like [`Mission::run`], showing the world to `observe` after time 0's
     /// placements and after every scheduled event has been handled (with all the trace events
     /// it caused already in `sink`). Replays and pictures use it to see the board as it was;
-    /// the observer cannot change the mission.
+    /// the observer cannot change the mission. A sink that [`Sink::wants_stop`] ends it early
+    /// (an incomplete outcome, for the caller to discard).
     pub fn run_observed(
         &mut self,
         sink: &mut dyn Sink<Event>,
@@ -359,6 +360,9 @@ impl Mission {
                     .unwrap_or_else(|e| panic!("after event {} at tick {at}: {e}", self.events));
             }
             observe(&self.world);
+            if sink.wants_stop() {
+                break; // The caller discards a stopped mission's outcome.
+            }
         }
         let end = if all_gathered(self) {
             self.world.now
