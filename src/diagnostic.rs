@@ -445,9 +445,36 @@ pub fn render_all(diagnostics: &[Diagnostic], options: RenderOptions) -> String 
         .join("\n")
 }
 
+/// `text` with control characters escaped (`\u{1b}`), for printing names that come from a
+/// file onto a terminal: an escape sequence in a scenario or variant name must not reach it
+/// raw (issue 12).
+pub fn escape_controls(text: &str) -> std::borrow::Cow<'_, str> {
+    if !text.chars().any(char::is_control) {
+        return std::borrow::Cow::Borrowed(text);
+    }
+    let mut out = String::with_capacity(text.len() + 8);
+    for c in text.chars() {
+        if c.is_control() {
+            out.extend(c.escape_default());
+        } else {
+            out.push(c);
+        }
+    }
+    std::borrow::Cow::Owned(out)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn control_characters_are_escaped_and_plain_text_is_kept() {
+        assert_eq!(escape_controls("a\u{1b}[31mb\n"), "a\\u{1b}[31mb\\n");
+        assert!(matches!(
+            escape_controls("confined μ"),
+            std::borrow::Cow::Borrowed("confined μ")
+        ));
+    }
 
     #[test]
     fn line_col_counts_characters_not_bytes() {

@@ -43,11 +43,7 @@ pub fn execute(options: &CheckOptions, io: &mut Io) -> Exit {
                 } else if exit == Exit::Ok {
                     exit = Exit::Invalid;
                 }
-                let _ = writeln!(
-                    io.stderr,
-                    "{name}: {}",
-                    counts(checked.error_count(), checked.warning_count())
-                );
+                let _ = writeln!(io.stderr, "{name}: {}", counts_of(&checked));
             }
         }
     }
@@ -58,14 +54,36 @@ fn plural(n: u64, one: &str, many: &str) -> String {
     format!("{n} {}", if n == 1 { one } else { many })
 }
 
+/// A count with thousands separated by commas (`49,999`).
+pub fn grouped(n: u64) -> String {
+    let digits = n.to_string();
+    let mut out = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i).is_multiple_of(3) {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
+}
+
+/// [`counts`] of a checked file, saying how many were shown when not all were.
+pub fn counts_of(checked: &lang::Checked) -> String {
+    let mut s = counts(checked.error_count(), checked.warning_count());
+    if checked.hidden_errors + checked.hidden_warnings > 0 {
+        s.push_str(&format!(", the first {} shown", checked.shown_count()));
+    }
+    s
+}
+
 /// `N errors[, M warnings]`, as the last line after a file's diagnostics.
 pub fn counts(errors: usize, warnings: usize) -> String {
-    let mut s = plural(errors as u64, "error", "errors");
+    let count = |n: usize, one: &str, many: &str| {
+        format!("{} {}", grouped(n as u64), if n == 1 { one } else { many })
+    };
+    let mut s = count(errors, "error", "errors");
     if warnings > 0 {
-        s.push_str(&format!(
-            ", {}",
-            plural(warnings as u64, "warning", "warnings")
-        ));
+        s.push_str(&format!(", {}", count(warnings, "warning", "warnings")));
     }
     s
 }
@@ -92,7 +110,7 @@ pub fn summary(s: &Scenario) -> String {
     );
     let mut line = format!(
         "scenario \"{}\", map {} × {} with {} free cells, {}, {}, {}",
-        s.name,
+        crate::diagnostic::escape_controls(&s.name),
         g.width(),
         g.height(),
         g.free_count(),
@@ -160,5 +178,27 @@ mod tests {
         assert!(out.is_empty());
         assert!(err.contains("cannot read `no/such/file.hgs`"), "{err}");
         assert!(err.contains("no/such/file.hgs: 1 error"), "{err}");
+    }
+
+    /// Regression (issue 12): 49,999 errors were summed up as "101 errors".
+    #[test]
+    fn the_summary_counts_every_error_and_says_how_many_were_shown() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("many.hgs");
+        let mut text = String::from("scenario \"s\" {\n");
+        for k in 0..49_999 {
+            text.push_str(&format!("  bogus{k} 1\n"));
+        }
+        text.push_str("  map { size 20 x 20 } hunters { count 1 } gatherers { count 1 }\n}\n");
+        std::fs::write(&path, text).unwrap();
+        let (exit, _, err) = run(&[path.to_str().unwrap()], false);
+        assert_eq!(exit, Exit::Invalid);
+        let last = err.lines().last().unwrap();
+        assert!(
+            last.ends_with("many.hgs: 49,999 errors, the first 100 shown"),
+            "{last}"
+        );
+        assert_eq!(grouped(1_234_567), "1,234,567");
+        assert_eq!(grouped(999), "999");
     }
 }

@@ -22,8 +22,9 @@ use serde::{Deserialize, Serialize};
 use crate::experiment::journal::{self, Journal, Row};
 use crate::experiment::plan::{Plan, Unit};
 use crate::experiment::runner;
-use crate::experiment::shard::Shard;
+use crate::experiment::shard::{Shard, MAX_SHARDS};
 use crate::kernel::NullSink;
+use crate::model::limits::MAX_RUN_UNITS;
 use crate::report::experiment::Results;
 
 use super::load::{self, Overrides};
@@ -117,6 +118,18 @@ pub fn prepare(
             return Err(Exit::Invalid);
         }
     };
+    if plan.unit_count() > MAX_RUN_UNITS {
+        let _ = writeln!(
+            io.stderr,
+            "error: {}: {} runs of each of {} points are {} runs, more than the {MAX_RUN_UNITS} \
+             one experiment may do: use fewer --runs",
+            file.display(),
+            plan.runs,
+            plan.unit_count() / plan.runs.max(1) as u64,
+            plan.unit_count()
+        );
+        return Err(Exit::Invalid);
+    }
     let absolute = std::fs::canonicalize(file).unwrap_or_else(|_| file.to_path_buf());
     let bytes = std::fs::read(file).map_err(|e| {
         let _ = writeln!(io.stderr, "error: cannot read {}: {e}", file.display());
@@ -148,7 +161,7 @@ pub fn prepare(
         fingerprint,
         points: plan.points.len(),
         runs_per_point: plan.runs,
-        units: plan.units().count() as u64,
+        units: plan.unit_count(),
         shards,
     };
     Ok(Prepared { plan, manifest })
@@ -158,9 +171,21 @@ pub fn prepare(
 pub fn read_manifest(dir: &Path) -> Result<Option<Manifest>, String> {
     let path = dir.join("manifest.json");
     match std::fs::read(&path) {
-        Ok(bytes) => serde_json::from_slice(&bytes)
-            .map(Some)
-            .map_err(|e| format!("{} is not an hgsim manifest: {e}", path.display())),
+        Ok(bytes) => {
+            let m: Manifest = serde_json::from_slice(&bytes)
+                .map_err(|e| format!("{} is not an hgsim manifest: {e}", path.display()))?;
+            // Checked before anything loops over them (issue 12: `"shards": 4000000000`
+            // made `merge` allocate without bound).
+            if m.shards == 0 || m.shards > MAX_SHARDS {
+                return Err(format!(
+                    "{} is not an hgsim manifest: it names {} shards, and there are 1 to \
+                     {MAX_SHARDS}",
+                    path.display(),
+                    m.shards
+                ));
+            }
+            Ok(Some(m))
+        }
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
         Err(e) => Err(format!("cannot read {}: {e}", path.display())),
     }
@@ -199,12 +224,9 @@ pub fn execute(options: &ExperimentOptions, io: &mut Io) -> Exit {
             return Exit::Failed;
         }
     };
-    let mine = shard.units(&prepared.plan);
-    if let Some(stray) = contents
-        .rows
-        .keys()
-        .find(|u| !prepared.plan.contains(**u) || mine.binary_search(u).is_err())
-    {
+    let plan = &prepared.plan;
+    let mine = shard.unit_count(plan);
+    if let Some(stray) = contents.rows.keys().find(|u| !shard.contains(plan, **u)) {
         let _ = writeln!(
             io.stderr,
             "error: {} holds run {} of point {}, which is not part of shard {shard}: \
@@ -215,11 +237,9 @@ pub fn execute(options: &ExperimentOptions, io: &mut Io) -> Exit {
         );
         return Exit::Failed;
     }
-    let todo: Vec<Unit> = mine
-        .iter()
-        .copied()
-        .filter(|u| !contents.rows.contains_key(u))
-        .collect();
+    // Made as they run: a shard of millions of units never lists them (issue 12).
+    let todo = shard.units(plan).filter(|u| !contents.rows.contains_key(u));
+    let todo_count = mine - contents.rows.len() as u64;
     if contents.torn {
         let _ = writeln!(
             io.stderr,
@@ -230,20 +250,18 @@ pub fn execute(options: &ExperimentOptions, io: &mut Io) -> Exit {
     if !contents.rows.is_empty() {
         let _ = writeln!(
             io.stderr,
-            "resuming shard {shard}: {} of {} runs already done",
+            "resuming shard {shard}: {} of {mine} runs already done",
             contents.rows.len(),
-            mine.len()
         );
     }
-    if let Err(message) = run_units(&prepared.plan, &todo, journal, options) {
+    if let Err(message) = run_units(plan, todo, todo_count, journal, options) {
         let _ = writeln!(io.stderr, "error: {message}");
         return Exit::Failed;
     }
     if shard.count > 1 {
         let _ = writeln!(
             io.stdout,
-            "shard {shard} done: {} runs in {}; when every shard is done: hgsim merge {}",
-            mine.len(),
+            "shard {shard} done: {mine} runs in {}; when every shard is done: hgsim merge {}",
             journal_file.display(),
             dir.display()
         );
@@ -347,38 +365,42 @@ pub fn claim_dir(
 /// Runs `todo` in parallel, appending each finished run to the journal at once.
 fn run_units(
     plan: &Plan,
-    todo: &[Unit],
+    todo: impl Iterator<Item = Unit> + Send,
+    todo_count: u64,
     journal: Journal,
     options: &ExperimentOptions,
 ) -> Result<(), String> {
-    let bar = progress_bar(todo.len() as u64, options.progress);
+    let bar = progress_bar(todo_count, options.progress);
     let journal = Mutex::new(journal);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(options.jobs)
         .build()
         .map_err(|e| format!("cannot start {} worker threads: {e}", options.jobs))?;
     let result = pool.install(|| {
-        todo.par_iter().try_for_each(|&unit| -> Result<(), String> {
-            let scenario = plan.points[unit.point]
-                .scenario
-                .as_ref()
-                .expect("units are of points that run");
-            let outcome = runner::run_one(scenario, unit.run, &mut NullSink)?;
-            let row = Row {
-                point: unit.point,
-                run: unit.run,
-                outcome,
-            };
-            journal
-                .lock()
-                .expect("no writer panics")
-                .append(&row)
-                .map_err(|e| e.to_string())?;
-            if let Some(b) = &bar {
-                b.inc(1);
-            }
-            Ok(())
-        })
+        // Bridged from the lazy unit order: which thread takes which unit varies, the
+        // results do not (rows are sorted by unit when the results are made).
+        todo.par_bridge()
+            .try_for_each(|unit| -> Result<(), String> {
+                let scenario = plan.points[unit.point]
+                    .scenario
+                    .as_ref()
+                    .expect("units are of points that run");
+                let outcome = runner::run_one(scenario, unit.run, &mut NullSink)?;
+                let row = Row {
+                    point: unit.point,
+                    run: unit.run,
+                    outcome,
+                };
+                journal
+                    .lock()
+                    .expect("no writer panics")
+                    .append(&row)
+                    .map_err(|e| e.to_string())?;
+                if let Some(b) = &bar {
+                    b.inc(1);
+                }
+                Ok(())
+            })
     });
     if let Some(b) = bar {
         b.finish_and_clear();
@@ -423,6 +445,17 @@ pub fn finish(dir: &Path, plan: &Plan, rows: &BTreeMap<Unit, Row>, io: &mut Io) 
     for (name, svg) in &results.svgs {
         files.push((dir.join(name), svg.clone().into_bytes()));
     }
+    // Two outputs under one name would overwrite each other: refuse before writing any.
+    let mut names: Vec<&PathBuf> = files.iter().map(|(p, _)| p).collect();
+    names.sort();
+    if let Some(w) = names.windows(2).find(|w| w[0] == w[1]) {
+        let _ = writeln!(
+            io.stderr,
+            "error: two of the results would be written to {}; nothing was written",
+            w[0].display()
+        );
+        return Exit::Failed;
+    }
     let mut pending = Vec::new();
     for (path, bytes) in &files {
         let reserved = path
@@ -438,12 +471,23 @@ pub fn finish(dir: &Path, plan: &Plan, rows: &BTreeMap<Unit, Row>, io: &mut Io) 
             }
         }
     }
+    // All of them or none: a failed rename takes back the ones already in place, so a
+    // resume never finds half a set of results.
+    let mut committed: Vec<PathBuf> = Vec::new();
     for p in pending {
         let path = p.path().to_path_buf();
         if let Err(e) = p.commit() {
-            let _ = writeln!(io.stderr, "error: cannot write {}: {e}", path.display());
+            for done in &committed {
+                let _ = std::fs::remove_file(done);
+            }
+            let _ = writeln!(
+                io.stderr,
+                "error: cannot write {}: {e}; none of the results were kept",
+                path.display()
+            );
             return Exit::Failed;
         }
+        committed.push(path);
     }
     print_points(&results, io);
     for line in results.verdicts() {
@@ -465,7 +509,7 @@ fn print_points(results: &Results, io: &mut Io) {
     let _ = writeln!(
         io.stdout,
         "experiment \"{}\": {} {}, {} runs each",
-        s.scenario,
+        crate::diagnostic::escape_controls(&s.scenario),
         s.points.len(),
         if s.kind == "sweep" {
             "points"
@@ -482,6 +526,10 @@ fn print_points(results: &Results, io: &mut Io) {
             (Some(m), None) => format!("η_t {m:.5}"),
             _ => "η_t —".to_string(),
         };
-        let _ = writeln!(io.stdout, "  {}: {text}", p.label);
+        let _ = writeln!(
+            io.stdout,
+            "  {}: {text}",
+            crate::diagnostic::escape_controls(&p.label)
+        );
     }
 }

@@ -46,7 +46,7 @@ pub fn scenario(path: &Path, overrides: &Overrides, io: &mut Io) -> Result<Scena
             io.stderr,
             "{}: {}",
             path.display(),
-            super::check::counts(checked.error_count(), checked.warning_count())
+            super::check::counts_of(&checked)
         );
         return Err(if checked.is_unreadable() {
             Exit::Failed

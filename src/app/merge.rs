@@ -80,20 +80,20 @@ pub fn execute(options: &MergeOptions, io: &mut Io) -> Exit {
                 continue;
             }
         };
-        let units = shard.units(plan);
-        let missing = units
-            .iter()
-            .filter(|u| !contents.rows.contains_key(u))
-            .count();
         let stray = contents
             .rows
             .keys()
-            .filter(|u| units.binary_search(u).is_err())
+            .filter(|u| !shard.contains(plan, **u))
             .count();
+        // Rows are only of this shard's units once the strays are counted out.
+        let missing = shard.unit_count(plan) - (contents.rows.len() - stray) as u64;
         if missing > 0 || contents.torn || stray > 0 {
             let mut what = Vec::new();
             if missing > 0 {
-                what.push(format!("{missing} of {} runs missing", units.len()));
+                what.push(format!(
+                    "{missing} of {} runs missing",
+                    shard.unit_count(plan)
+                ));
             }
             if contents.torn {
                 what.push("a torn last line".to_string());

@@ -146,7 +146,7 @@ pub fn execute(options: &RenderOptions, io: &mut Io) -> Exit {
             io.stdout,
             "wrote run {} of \"{}\" at t = {} to {}",
             rec.run,
-            rec.scenario,
+            crate::diagnostic::escape_controls(&rec.scenario),
             time_units(t),
             options.out.display()
         );

@@ -43,7 +43,7 @@ pub fn execute(options: &ReplayOptions, io: &mut Io) -> Exit {
             io.stdout,
             "wrote a replay of run {} of \"{}\" ({} events, {}) to {}",
             rec.run,
-            rec.scenario,
+            crate::diagnostic::escape_controls(&rec.scenario),
             rec.outcome.events,
             html::size_words(page.len()),
             options.out.display()

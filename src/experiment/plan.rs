@@ -43,6 +43,9 @@ pub struct Plan {
     pub points: Vec<Point>,
     /// Runs per point.
     pub runs: u32,
+    /// For each point, how many points before it run (not skipped): a unit's position in
+    /// the unit order without walking the units.
+    running_before: Vec<u64>,
 }
 
 /// A unit of work: one run of one point.
@@ -96,16 +99,39 @@ impl Plan {
                 }
             })
             .collect();
+        let points: Vec<Point> = points;
+        let running_before = points
+            .iter()
+            .scan(0u64, |before, p| {
+                let here = *before;
+                *before += p.scenario.is_ok() as u64;
+                Some(here)
+            })
+            .collect();
         Ok(Plan {
             kind,
             experiment,
             base: scenario.clone(),
             points,
             runs,
+            running_before,
         })
     }
 
-    /// Every unit, in order.
+    /// How many units there are: runs × the points that run.
+    pub fn unit_count(&self) -> u64 {
+        let running = self.points.iter().filter(|p| p.scenario.is_ok()).count() as u64;
+        running * self.runs as u64
+    }
+
+    /// The position of `unit` in [`Plan::units`]' order, if it is a unit of this plan.
+    pub fn position(&self, unit: Unit) -> Option<u64> {
+        self.contains(unit)
+            .then(|| self.running_before[unit.point] * self.runs as u64 + unit.run as u64)
+    }
+
+    /// Every unit, in order, made as it is asked for (an experiment of millions of runs
+    /// never holds a list of them).
     pub fn units(&self) -> impl Iterator<Item = Unit> + '_ {
         self.points
             .iter()
@@ -204,6 +230,11 @@ mod tests {
         let units: Vec<(usize, u32)> = p.units().map(|u| (u.point, u.run)).collect();
         assert_eq!(units, [(0, 0), (0, 1), (1, 0), (1, 1)]);
         assert_eq!(p.number(Unit { point: 1, run: 1 }), 3);
+        assert_eq!(p.unit_count(), 4);
+        for (k, u) in p.units().enumerate() {
+            assert_eq!(p.position(u), Some(k as u64));
+        }
+        assert_eq!(p.position(Unit { point: 2, run: 0 }), None);
         assert!(!p.contains(Unit { point: 2, run: 0 }));
     }
 

@@ -25,13 +25,28 @@ impl Shard {
     /// The whole experiment as one shard.
     pub const WHOLE: Shard = Shard { index: 1, count: 1 };
 
-    /// This shard's units, in plan order.
-    pub fn units(self, plan: &Plan) -> Vec<Unit> {
+    /// This shard's units, in plan order, made as they are asked for (issue 12: a list of
+    /// every unit of `runs 4000000000` aborted).
+    pub fn units(self, plan: &Plan) -> impl Iterator<Item = Unit> + '_ {
         plan.units()
-            .enumerate()
-            .filter(|(i, _)| (*i as u64 % self.count as u64) == (self.index - 1) as u64)
-            .map(|(_, u)| u)
-            .collect()
+            .skip((self.index - 1) as usize)
+            .step_by(self.count as usize)
+    }
+
+    /// How many units this shard has.
+    pub fn unit_count(self, plan: &Plan) -> u64 {
+        let (total, skip) = (plan.unit_count(), (self.index - 1) as u64);
+        if total <= skip {
+            0
+        } else {
+            (total - skip).div_ceil(self.count as u64)
+        }
+    }
+
+    /// Whether `unit` is one of this shard's.
+    pub fn contains(self, plan: &Plan, unit: Unit) -> bool {
+        plan.position(unit)
+            .is_some_and(|k| k % self.count as u64 == (self.index - 1) as u64)
     }
 
     /// A file-name-safe name, `I-of-N`.
@@ -109,10 +124,37 @@ mod tests {
             let mut seen: Vec<Unit> = (1..=n)
                 .flat_map(|i| Shard { index: i, count: n }.units(&plan))
                 .collect();
+            for i in 1..=n {
+                let shard = Shard { index: i, count: n };
+                assert_eq!(shard.units(&plan).count() as u64, shard.unit_count(&plan));
+                for u in &all {
+                    assert_eq!(
+                        shard.contains(&plan, *u),
+                        shard.units(&plan).any(|v| v == *u)
+                    );
+                }
+            }
             seen.sort();
             assert_eq!(seen, all, "{n} shards cover every unit exactly once");
         }
-        let first = Shard { index: 1, count: 4 }.units(&plan);
-        assert_eq!(first.len(), 4, "15 units over 4 shards: 4, 4, 4, 3");
+        let first = Shard { index: 1, count: 4 }.units(&plan).count();
+        assert_eq!(first, 4, "15 units over 4 shards: 4, 4, 4, 3");
+        assert_eq!(Shard { index: 4, count: 4 }.unit_count(&plan), 3);
+        assert_eq!(
+            Shard {
+                index: 7,
+                count: 20
+            }
+            .unit_count(&plan),
+            1
+        );
+        assert_eq!(
+            Shard {
+                index: 16,
+                count: 20
+            }
+            .unit_count(&plan),
+            0
+        );
     }
 }

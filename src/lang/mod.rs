@@ -33,14 +33,20 @@ pub const MAX_SOURCE_BYTES: usize = 1 << 20;
 /// At most this many diagnostics are reported for one file; the rest are counted in one
 /// last diagnostic.
 pub const MAX_DIAGNOSTICS: usize = 100;
+/// The code of the line that stands for the diagnostics beyond [`MAX_DIAGNOSTICS`].
+pub const MORE_CODE: &str = "hgs::more";
 
 /// The outcome of checking a scenario file.
 #[derive(Debug, Clone)]
 pub struct Checked {
     /// The scenario, `Some` iff no diagnostic is an error (warnings may be present).
     pub scenario: Option<Scenario>,
-    /// Every problem found, errors and warnings, in the order found.
+    /// Every problem found, errors and warnings, in the order found (the first
+    /// [`MAX_DIAGNOSTICS`], then one `hgs::more` line for the rest).
     pub diagnostics: Vec<Diagnostic>,
+    /// The errors and warnings beyond [`MAX_DIAGNOSTICS`], counted but not kept.
+    pub hidden_errors: usize,
+    pub hidden_warnings: usize,
 }
 
 impl Checked {
@@ -48,6 +54,8 @@ impl Checked {
         Checked {
             scenario: None,
             diagnostics: vec![diagnostic],
+            hidden_errors: 0,
+            hidden_warnings: 0,
         }
     }
 
@@ -57,14 +65,24 @@ impl Checked {
         self.diagnostics.iter().any(|d| d.code == "hgs::io")
     }
 
-    /// How many diagnostics are errors.
+    /// How many problems are errors, shown or not (issue 12: the summary once said "101
+    /// errors" for 49,999).
     pub fn error_count(&self) -> usize {
-        self.diagnostics.iter().filter(|d| d.is_error()).count()
+        self.shown().filter(|d| d.is_error()).count() + self.hidden_errors
     }
 
-    /// How many diagnostics are warnings.
+    /// How many problems are warnings, shown or not.
     pub fn warning_count(&self) -> usize {
-        self.diagnostics.len() - self.error_count()
+        self.shown().filter(|d| !d.is_error()).count() + self.hidden_warnings
+    }
+
+    /// How many problems are shown (without the `hgs::more` line).
+    pub fn shown_count(&self) -> usize {
+        self.shown().count()
+    }
+
+    fn shown(&self) -> impl Iterator<Item = &Diagnostic> {
+        self.diagnostics.iter().filter(|d| d.code != MORE_CODE)
     }
 }
 
@@ -93,18 +111,21 @@ pub fn check_source(source: Arc<SourceFile>, base_dir: &Path) -> Checked {
     let (scenario, more) = lower::lower(&file, &source, base_dir, syntax_ok);
     diagnostics.extend(more);
     let ok = !diagnostics.iter().any(Diagnostic::is_error);
+    let (mut hidden_errors, mut hidden_warnings) = (0, 0);
     if diagnostics.len() > MAX_DIAGNOSTICS {
         let rest = diagnostics.split_off(MAX_DIAGNOSTICS);
         let errors = rest.iter().filter(|d| d.is_error()).count();
+        hidden_errors = errors;
+        hidden_warnings = rest.len() - errors;
         let message = format!(
             "{} more problems ({errors} errors) are not shown",
             rest.len()
         );
         diagnostics.push(
             if errors > 0 {
-                Diagnostic::error("hgs::more", message)
+                Diagnostic::error(MORE_CODE, message)
             } else {
-                Diagnostic::warning("hgs::more", message)
+                Diagnostic::warning(MORE_CODE, message)
             }
             .with_help("fix the problems above and check again"),
         );
@@ -112,6 +133,8 @@ pub fn check_source(source: Arc<SourceFile>, base_dir: &Path) -> Checked {
     Checked {
         scenario: if ok { scenario } else { None },
         diagnostics,
+        hidden_errors,
+        hidden_warnings,
     }
 }
 

@@ -2,8 +2,10 @@
 //! allocate or work without bound). Documented in `docs/language.md`; the grid's own limits
 //! are [`super::grid::MAX_SIDE`] and [`super::grid::MAX_CELLS`].
 
-/// Seeds are kept exact in the f64 values of the language: at most 2^53.
-pub const MAX_SEED: u64 = 1 << 53;
+/// Seeds are kept exact in the f64 values of the language: at most 2^53 − 1. Every whole
+/// number up to it is exact, and any larger literal rounds to 2^53 or more, so a seed that
+/// would be silently rounded (2^53 + 1 reads as 2^53) is refused instead (issue 12).
+pub const MAX_SEED: u64 = (1 << 53) - 1;
 /// Largest horizon in time units (10^12 ticks).
 pub const MAX_HORIZON: f64 = 1e9;
 /// One tick, the smallest positive time (MODEL M1.4): decays and horizons are at least this.
@@ -31,3 +33,13 @@ pub const MAX_SCATTER_BLOCKS: u64 = 1_000_000;
 pub const SCATTER_TRIES: u32 = 100;
 /// The work budget of building one map, in cell writes and start-cell tests: 2^28.
 pub const MAX_MAP_WORK: u64 = 1 << 28;
+/// Most runs one command may do: a scenario's `runs` for `hgsim run`, and runs × points (or
+/// variants) for `hgsim experiment`. Every run's outcome is kept for the report (about 1 KB
+/// with the paper's teams, more with large teams), so this bounds a report at about 1 GB;
+/// past it `check` says so (issue 12: `runs 4000000000` passed `check` and then aborted).
+pub const MAX_RUN_UNITS: u64 = 1_000_000;
+/// The work `check` may spend rebuilding maps for a sweep's points (in estimated cell writes,
+/// see `model::sweep::rebuild_work`): about eight times a map at [`MAX_MAP_WORK`], a few
+/// seconds. A sweep over the seed or the starts rebuilds a scattered map for every point
+/// (issue 12: 100 000 points of a 4096² map would have taken two hours).
+pub const MAX_CHECK_WORK: u64 = 1 << 31;

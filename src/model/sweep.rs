@@ -13,7 +13,7 @@ use std::sync::Arc;
 use crate::diagnostic::{Diagnostic, Location};
 
 use super::grid::Grid;
-use super::limits::{MAX_SWEEP_POINTS, MAX_VARIANTS};
+use super::limits::{MAX_CHECK_WORK, MAX_RUN_UNITS, MAX_SWEEP_POINTS, MAX_VARIANTS};
 use super::param::TeamParam;
 use super::set::{self, SHARED_NEGOTIATION};
 use super::validate::{self, locate, GridFacts};
@@ -222,12 +222,45 @@ impl Experiment {
     }
 }
 
+/// The estimated work of rebuilding `s`'s map for one sweep point, in cell writes: 0 when
+/// no point rebuilds it (the map depends on the seed and the fixed starts only through
+/// `scatter`), else the grid's cells plus every scatter block at its largest.
+pub fn rebuild_work(s: &Scenario, exp: &Experiment) -> u64 {
+    let scatter: u64 = s
+        .map
+        .ops
+        .iter()
+        .map(|op| match op {
+            MapOp::Scatter { count, max, .. } => {
+                (*count as u64).saturating_mul(*max as u64 * *max as u64)
+            }
+            _ => 0,
+        })
+        .fold(0, u64::saturating_add);
+    let has_scatter = s
+        .map
+        .ops
+        .iter()
+        .any(|op| matches!(op, MapOp::Scatter { .. }));
+    let rebuilds = exp.varies.iter().any(|v| {
+        matches!(
+            v.path,
+            ParamPath::Seed | ParamPath::Team(_, TeamParam::Start)
+        )
+    });
+    if has_scatter && rebuilds {
+        (s.grid.len() as u64).saturating_add(scatter)
+    } else {
+        0
+    }
+}
+
 /// How many sweep points of `s`'s experiment break a rule and will be skipped (0 without a
-/// sweep, or when the sweep is beyond [`MAX_SWEEP_POINTS`]).
+/// sweep, or when the sweep is beyond [`MAX_SWEEP_POINTS`] or `check`'s work budget).
 pub fn skipped_points(s: &Scenario) -> u64 {
     let Some(exp) = &s.experiment else { return 0 };
     let count = exp.point_count();
-    if count > MAX_SWEEP_POINTS {
+    if count > MAX_SWEEP_POINTS || count.saturating_mul(rebuild_work(s, exp)) > MAX_CHECK_WORK {
         return 0;
     }
     let mut cache = FactsCache::default();
@@ -244,6 +277,43 @@ pub fn skipped_points(s: &Scenario) -> u64 {
                 .any(Diagnostic::is_error)
         })
         .count() as u64
+}
+
+/// A variant name as a file-name part: lowercase ASCII letters and digits, other runs of
+/// characters as one `-` (`"Walk fast!"` → `walk-fast`; `variant` when nothing is left).
+fn slug(label: &str) -> String {
+    let mut out = String::new();
+    for c in label.chars() {
+        if c.is_ascii_alphanumeric() {
+            out.push(c.to_ascii_lowercase());
+        } else if !out.ends_with('-') {
+            out.push('-');
+        }
+    }
+    let out = out.trim_matches('-').to_string();
+    if out.is_empty() {
+        "variant".into()
+    } else {
+        out
+    }
+}
+
+/// The file-name stems of variants' plots, one per name, all different: a name's slug, or
+/// for a name whose slug an earlier variant already has (`"a b"` after `"a-b"`), the slug
+/// and `_N` with N its 1-based place (slugs never hold `_`, so this cannot clash).
+pub fn variant_file_stems(names: &[&str]) -> Vec<String> {
+    let slugs: Vec<String> = names.iter().map(|n| slug(n)).collect();
+    slugs
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            if slugs[..i].contains(s) {
+                format!("{s}_{}", i + 1)
+            } else {
+                s.clone()
+            }
+        })
+        .collect()
 }
 
 /// Describes a point for messages: `a = 1, b = 2`.
@@ -298,6 +368,30 @@ pub fn check_experiment_structure(s: &Scenario) -> Vec<Diagnostic> {
             ),
         );
     }
+    // Runs × points within what one command may do (issue 12).
+    let points = if exp.variants.is_empty() {
+        exp.point_count()
+    } else {
+        exp.variants.len() as u64
+    };
+    let runs = exp.runs.unwrap_or(s.runs) as u64;
+    // (Too many points or variants are an error of their own, below.)
+    let countable = points <= MAX_SWEEP_POINTS && exp.variants.len() <= MAX_VARIANTS;
+    if countable && points.saturating_mul(runs) > MAX_RUN_UNITS {
+        out.push(
+            Diagnostic::error(
+                "hgs::runs",
+                format!(
+                    "this experiment does {runs} runs of each of {points} {}: {} runs, more than the {MAX_RUN_UNITS} one experiment may do",
+                    if exp.variants.is_empty() { "points" } else { "variants" },
+                    points.saturating_mul(runs)
+                ),
+            )
+            .or_located(locate(o, &[Subject::Experiment]))
+            .with_label("runs × points")
+            .with_help("use fewer runs or points, or split the experiment into several files (see the limits in docs/language.md)"),
+        );
+    }
     // Variants: not too many, with distinct names.
     if exp.variants.len() > MAX_VARIANTS {
         out.push(
@@ -328,6 +422,36 @@ pub fn check_experiment_structure(s: &Scenario) -> Vec<Diagnostic> {
             }
             out.push(d);
         }
+    }
+    // Names that differ but read the same as file names (issue 12: their plots once
+    // overwrote each other and failed the experiment at its very end).
+    let slugs: Vec<String> = exp.variants.iter().map(|v| slug(&v.name)).collect();
+    let names: Vec<&str> = exp.variants.iter().map(|v| v.name.as_str()).collect();
+    let stems = variant_file_stems(&names);
+    for (i, v) in exp.variants.iter().enumerate() {
+        let Some(j) = (0..i).find(|&j| slugs[j] == slugs[i]) else {
+            continue;
+        };
+        if exp.variants[j].name == v.name {
+            continue; // A repeated name, reported above.
+        }
+        let mut d = Diagnostic::warning(
+            "hgs::variant-files",
+            format!(
+                "the variants \"{}\" and \"{}\" have the same file name, `{}`",
+                exp.variants[j].name, v.name, slugs[i]
+            ),
+        )
+        .or_located(locate(o, &[Subject::Variant(i)]))
+        .with_label("this one's plots are named with `_N`")
+        .with_help(format!(
+            "its plots are plots/agents-{}-TEAM.svg instead; rename it to choose the name",
+            stems[i]
+        ));
+        if let Some(l) = o.get(&Subject::Variant(j)) {
+            d = d.with_related(l.clone(), "the first of that file name");
+        }
+        out.push(d);
     }
     for (i, t) in exp.tests.iter().enumerate() {
         for name in [&t.a, &t.b] {
@@ -412,6 +536,23 @@ fn check_sweep(s: &Scenario, exp: &Experiment) -> Vec<Diagnostic> {
             .or_located(locate(o, &[Subject::Vary(0), Subject::Experiment]))
             .with_label("the product of these `vary` lines")
             .with_help("use fewer values or a larger step, or split the sweep into several files"),
+        );
+        return out;
+    }
+    let per_point = rebuild_work(s, exp);
+    if count.saturating_mul(per_point) > MAX_CHECK_WORK {
+        out.push(
+            Diagnostic::error(
+                "hgs::check-work",
+                format!(
+                    "checking this sweep rebuilds the map for each of its {count} points (about \
+                     {per_point} cell writes each, as `scatter` depends on the varied setting): \
+                     more than the {MAX_CHECK_WORK} `check` spends on a sweep"
+                ),
+            )
+            .or_located(locate(o, &[Subject::Vary(0), Subject::Experiment]))
+            .with_label("every point of this sweep rebuilds the map")
+            .with_help("use fewer points, a smaller map or fewer `scatter` blocks, or a map `file` (which does not depend on the seed); see the limits in docs/language.md"),
         );
         return out;
     }
@@ -638,5 +779,24 @@ mod tests {
         assert_eq!(d.len(), 1, "{d:#?}");
         assert!(d[0].is_error());
         assert_eq!(d[0].code, "hgs::negative");
+    }
+}
+
+#[cfg(test)]
+mod file_name_tests {
+    use super::*;
+
+    /// Regression (issue 12): `variant "a b"` and `variant "a-b"` wrote the same plot file.
+    #[test]
+    fn variant_file_stems_are_unique_even_when_names_slug_alike() {
+        let stems = variant_file_stems(&["a-b", "a b", "A_B", "eg", "", "!"]);
+        assert_eq!(
+            stems,
+            ["a-b", "a-b_2", "a-b_3", "eg", "variant", "variant_6"]
+        );
+        let mut unique = stems.clone();
+        unique.sort();
+        unique.dedup();
+        assert_eq!(unique.len(), stems.len());
     }
 }

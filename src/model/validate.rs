@@ -137,6 +137,7 @@ pub fn finish(s: &mut Scenario) -> Vec<Diagnostic> {
 /// that need the map are then skipped.
 pub fn check(s: &Scenario, facts: Option<&GridFacts>) -> Vec<Diagnostic> {
     let mut out = Vec::new();
+    check_runs(s, &mut out);
     check_teams(s, &mut out);
     check_margins(s, &mut out);
     check_negotiation(s, &mut out);
@@ -144,6 +145,22 @@ pub fn check(s: &Scenario, facts: Option<&GridFacts>) -> Vec<Diagnostic> {
         check_starts(s, facts, &mut out);
     }
     out
+}
+
+/// A scenario's runs within [`super::limits::MAX_RUN_UNITS`] (`hgsim run` keeps them all).
+fn check_runs(s: &Scenario, out: &mut Vec<Diagnostic>) {
+    use super::limits::MAX_RUN_UNITS;
+    if s.runs as u64 > MAX_RUN_UNITS {
+        out.push(
+            Diagnostic::error(
+                "hgs::runs",
+                format!("{} runs are more than the {MAX_RUN_UNITS} one command may do", s.runs),
+            )
+            .or_located(locate(&s.origins, &[Subject::Param(ParamPath::Runs), Subject::Scenario]))
+            .with_label("too many runs")
+            .with_help("every run's outcome is kept for the report: use fewer runs, or split them over several seeds (see the limits in docs/language.md)"),
+        );
+    }
 }
 
 fn team_subjects(role: Role, param: TeamParam) -> Vec<Subject> {

@@ -118,8 +118,9 @@ impl RecordBudget {
             )
         };
         format!(
-            "run {run} of \"{scenario}\" is too long to record: by t = {} of its horizon of {} \
+            "run {run} of \"{}\" is too long to record: by t = {} of its horizon of {} \
              time units it has {budget}; shorten it, e.g. --set horizon={}",
+            crate::diagnostic::escape_controls(scenario),
             time_units(at),
             time_units(horizon),
             time_units((at / 2 / 1000 * 1000).max(1000)),

@@ -12,6 +12,7 @@ use serde::Serialize;
 use crate::experiment::journal::Row;
 use crate::experiment::plan::{Kind, Plan, Unit};
 use crate::experiment::stats::{self, Summary, TTest};
+use crate::model::sweep::variant_file_stems;
 use crate::model::{Alternative, Measure, ParamPath, TestMargin, TestSpec};
 use crate::world::RunOutcome;
 
@@ -158,10 +159,12 @@ impl Results {
             }
         }
         if plan.kind == Kind::Variants {
+            let labels: Vec<&str> = plan.points.iter().map(|p| p.label.as_str()).collect();
+            let stems = variant_file_stems(&labels);
             for p in &plan.points {
                 let Ok(scenario) = &p.scenario else { continue };
                 for (team, c) in agents_charts(plan, scenario, &p.label, &outcomes[p.index]) {
-                    let file = format!("plots/agents-{}-{team}.svg", slug(&p.label));
+                    let file = format!("plots/agents-{}-{team}.svg", stems[p.index]);
                     let svg = plot::box_svg(&c).map_err(|e| format!("cannot draw {file}: {e}"))?;
                     svgs.push((file.clone(), svg));
                     plots.push(PlotSummary {
@@ -251,6 +254,18 @@ pub fn measure_of(o: &RunOutcome, m: Measure) -> Option<f64> {
     o.measure(m)
 }
 
+/// A text cell as spreadsheets should read it: one that begins with `=`, `+`, `-`, `@`, a
+/// tab or a carriage return would be taken for a formula, so it gets a leading `'` (the
+/// OWASP advice; issue 12). Only names written by the user are text cells: numbers,
+/// negative ones included, are written as they are.
+pub fn spreadsheet_safe(text: &str) -> String {
+    if text.starts_with(['=', '+', '-', '@', '\t', '\r']) {
+        format!("'{text}")
+    } else {
+        text.to_string()
+    }
+}
+
 fn runs_csv(plan: &Plan, outcomes: &[Vec<RunOutcome>]) -> String {
     let mut w = csv::Writer::from_writer(Vec::new());
     let mut header = vec!["point".to_string()];
@@ -267,7 +282,7 @@ fn runs_csv(plan: &Plan, outcomes: &[Vec<RunOutcome>]) -> String {
         for o in &outcomes[p.index] {
             let mut row = vec![p.index.to_string()];
             match plan.kind {
-                Kind::Variants => row.push(p.label.clone()),
+                Kind::Variants => row.push(spreadsheet_safe(&p.label)),
                 Kind::Sweep => row.extend(p.sets.iter().map(|(_, v)| v.to_string())),
             }
             row.push(o.run.to_string());
@@ -574,24 +589,6 @@ fn point_indices(plan: &Plan, mut k: usize) -> Vec<usize> {
         k /= n;
     }
     idx
-}
-
-/// A file-name-safe form of a label: lower-case letters, digits and dashes.
-fn slug(label: &str) -> String {
-    let mut out = String::new();
-    for c in label.chars() {
-        if c.is_ascii_alphanumeric() {
-            out.push(c.to_ascii_lowercase());
-        } else if !out.ends_with('-') {
-            out.push('-');
-        }
-    }
-    let out = out.trim_matches('-').to_string();
-    if out.is_empty() {
-        "variant".into()
-    } else {
-        out
-    }
 }
 
 /// Each agent's η over the runs of one variant, one chart per team: the fairness picture

@@ -330,7 +330,10 @@ impl Report {
         let _ = writeln!(
             s,
             "scenario \"{}\": {runs}, seed {}, horizon {} (hgsim {})",
-            self.scenario, self.seed, self.horizon, self.version
+            crate::diagnostic::escape_controls(&self.scenario),
+            self.seed,
+            self.horizon,
+            self.version
         );
         let _ = writeln!(s);
         let _ = writeln!(
