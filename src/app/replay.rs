@@ -8,15 +8,23 @@ use super::load::Overrides;
 use super::render::{finish, record, Output};
 use super::{Exit, Io};
 
-/// Validated options of `hgsim replay`.
-#[derive(Debug, Clone)]
+/// Options of `hgsim replay`, parsed from the command line by clap.
+#[derive(Debug, Clone, clap::Args)]
 pub struct ReplayOptions {
+    /// A scenario file (`.hgs`).
+    #[arg(value_name = "FILE")]
     pub file: PathBuf,
+    #[command(flatten)]
     pub overrides: Overrides,
+    /// Which run (from 0).
+    #[arg(long, value_name = "K", default_value_t = 0)]
     pub run: u32,
+    /// The HTML file to write (whole or not at all; `-`: standard output).
+    #[arg(short, long, value_name = "FILE")]
     pub out: PathBuf,
-    /// The most kernel events the replay records; `None`:
-    /// [`crate::report::budget::DEFAULT_MAX_EVENTS`]. (Flag to wire: `--max-events N`.)
+    /// The most kernel events the replay records (default 2000000, and at most 256 MiB of
+    /// recorded steps); a longer run is refused with a message.
+    #[arg(long, value_name = "N")]
     pub max_events: Option<u64>,
 }
 
@@ -40,13 +48,13 @@ pub fn execute(options: &ReplayOptions, io: &mut Io) -> Exit {
     let exit = finish(pending, page.as_bytes(), "replay", io);
     if exit == Exit::Ok {
         let _ = writeln!(
-            io.stdout,
+            io.stderr,
             "wrote a replay of run {} of \"{}\" ({} events, {}) to {}",
             rec.run,
             crate::diagnostic::escape_controls(&rec.scenario),
             rec.outcome.events,
             html::size_words(page.len()),
-            options.out.display()
+            super::console::describe(&options.out)
         );
     }
     exit

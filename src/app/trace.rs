@@ -7,6 +7,7 @@ use crate::experiment::runner;
 use crate::model::Scenario;
 use crate::report::trace::{self, TraceStream};
 
+use super::console;
 use super::load::{self, Overrides};
 use super::output::Pending;
 use super::{Exit, Io};
@@ -22,12 +23,45 @@ pub enum TraceAction {
     Fingerprint,
 }
 
-#[derive(Debug, Clone)]
+/// Options of `hgsim trace`, parsed from the command line by clap: at least one of
+/// `--out`, `--check` and `--fingerprint`, done in that order.
+#[derive(Debug, Clone, clap::Args)]
+#[command(group(clap::ArgGroup::new("action").required(true).multiple(true).args(["out", "check", "fingerprint"])))]
 pub struct TraceOptions {
+    /// A scenario file (`.hgs`).
+    #[arg(value_name = "FILE")]
     pub file: PathBuf,
+    #[command(flatten)]
     pub overrides: Overrides,
+    /// Which run (from 0).
+    #[arg(long, value_name = "K", default_value_t = 0)]
     pub run: u32,
-    pub actions: Vec<TraceAction>,
+    /// Write the trace to this file (`-`: standard output).
+    #[arg(short, long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Compare the trace with this golden trace; exit 1 at the first difference.
+    #[arg(long, value_name = "GOLDEN")]
+    pub check: Option<PathBuf>,
+    /// Print a short hash of the whole trace.
+    #[arg(long)]
+    pub fingerprint: bool,
+}
+
+impl TraceOptions {
+    /// What to do with the trace, in order.
+    pub fn actions(&self) -> Vec<TraceAction> {
+        let mut actions = Vec::new();
+        if let Some(p) = &self.out {
+            actions.push(TraceAction::Record(p.clone()));
+        }
+        if let Some(p) = &self.check {
+            actions.push(TraceAction::Check(p.clone()));
+        }
+        if self.fingerprint {
+            actions.push(TraceAction::Fingerprint);
+        }
+        actions
+    }
 }
 
 /// The header comment of a trace file: what it is a trace of. Not compared.
@@ -58,13 +92,17 @@ pub fn execute(options: &TraceOptions, io: &mut Io) -> Exit {
         );
         return Exit::Invalid;
     }
-    // Everything streams (issue 12): the trace goes to its pending file, the fingerprint and
-    // the golden comparison take it a line at a time, and nothing holds the whole trace.
+    // Everything streams (issue 12): the trace goes to its pending file (or standard
+    // output), the fingerprint and the golden comparison take it a line at a time, and
+    // nothing holds the whole trace.
+    let actions = options.actions();
     let mut record: Option<Pending> = None;
-    let mut golden: Option<(&Path, std::fs::File)> = None;
-    for action in &options.actions {
+    let mut to_stdout = false;
+    let mut golden: Option<std::fs::File> = None;
+    for action in &actions {
         match action {
-            TraceAction::Record(path) if record.is_none() => match Pending::create(path) {
+            TraceAction::Record(path) if console::is_stdout(path) => to_stdout = true,
+            TraceAction::Record(path) => match Pending::create(path) {
                 Ok(p) => record = Some(p),
                 Err(e) => {
                     let _ = writeln!(
@@ -75,8 +113,8 @@ pub fn execute(options: &TraceOptions, io: &mut Io) -> Exit {
                     return Exit::Failed;
                 }
             },
-            TraceAction::Check(path) if golden.is_none() => match std::fs::File::open(path) {
-                Ok(f) => golden = Some((path, f)),
+            TraceAction::Check(path) => match std::fs::File::open(path) {
+                Ok(f) => golden = Some(f),
                 Err(e) => {
                     let _ = writeln!(
                         io.stderr,
@@ -86,27 +124,22 @@ pub fn execute(options: &TraceOptions, io: &mut Io) -> Exit {
                     return Exit::Failed;
                 }
             },
-            _ => {}
+            TraceAction::Fingerprint => {}
         }
     }
-    let only_checking = options
-        .actions
-        .iter()
-        .all(|a| matches!(a, TraceAction::Check(_)));
+    let only_checking = actions.iter().all(|a| matches!(a, TraceAction::Check(_)));
     let header = header(&scenario, &options.file, options.run, &options.overrides);
     let (events, fingerprint, comparison, write_error, run) = {
         let mut stream = TraceStream::default();
-        if options
-            .actions
-            .iter()
-            .any(|a| matches!(a, TraceAction::Fingerprint))
-        {
+        if options.fingerprint {
             stream = stream.with_fingerprint();
         }
         if let Some(p) = record.as_mut() {
             stream = stream.with_output(&header, p);
+        } else if to_stdout {
+            stream = stream.with_output(&header, &mut *io.stdout);
         }
-        if let Some((_, f)) = golden.take() {
+        if let Some(f) = golden.take() {
             stream = stream.with_comparison(Box::new(std::io::BufReader::new(f)));
             if only_checking {
                 stream = stream.stopping_when_decided();
@@ -126,29 +159,28 @@ pub fn execute(options: &TraceOptions, io: &mut Io) -> Exit {
         return Exit::Failed;
     }
     let mut exit = Exit::Ok;
-    for action in &options.actions {
+    for action in &actions {
         match action {
             TraceAction::Record(path) => {
-                let Some(pending) = record.take() else {
-                    continue; // The same --out twice: written once.
-                };
                 if let Some(e) = write_error {
                     let _ = writeln!(
                         io.stderr,
                         "error: cannot write the trace to {}: {e}",
-                        path.display()
+                        console::describe(path)
                     );
                     return Exit::Failed;
                 }
-                if let Err(e) = pending.commit() {
-                    let _ = writeln!(
-                        io.stderr,
-                        "error: cannot write the trace to {}: {e}",
-                        path.display()
-                    );
-                    return Exit::Failed;
+                if let Some(pending) = record.take() {
+                    if let Err(e) = pending.commit() {
+                        let _ = writeln!(
+                            io.stderr,
+                            "error: cannot write the trace to {}: {e}",
+                            path.display()
+                        );
+                        return Exit::Failed;
+                    }
+                    let _ = writeln!(io.stderr, "wrote {events} events to {}", path.display());
                 }
-                let _ = writeln!(io.stdout, "wrote {events} events to {}", path.display());
             }
             TraceAction::Fingerprint => {
                 if let Some(f) = fingerprint {
@@ -169,7 +201,7 @@ pub fn execute(options: &TraceOptions, io: &mut Io) -> Exit {
                     }
                     Ok(None) => {
                         let _ = writeln!(
-                            io.stdout,
+                            io.stderr,
                             "trace matches {} ({events} events)",
                             path.display()
                         );

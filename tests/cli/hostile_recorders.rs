@@ -61,7 +61,7 @@ fn trace_streams_its_fingerprint_and_its_file_in_constant_memory() {
         hgsim::report::trace::fingerprint(events.iter().map(|(_, l)| *l)),
         "the streamed fingerprint is the file's"
     );
-    assert!(text(&rec.stdout).contains(&format!("wrote {} events", events.len())));
+    assert!(text(&rec.stderr).contains(&format!("wrote {} events", events.len())));
 }
 
 fn in_process(run: impl FnOnce(&mut Io) -> Exit) -> (Exit, String, String) {
@@ -70,6 +70,8 @@ fn in_process(run: impl FnOnce(&mut Io) -> Exit) -> (Exit, String, String) {
         stdout: &mut out,
         stderr: &mut err,
         color: false,
+        terminal: false,
+        verbose: false,
     });
     (exit, text(&out), text(&err))
 }
@@ -150,7 +152,7 @@ fn a_run_within_the_budget_is_replayed() {
         )
     });
     assert_eq!(exit, Exit::Ok, "{err}");
-    assert!(out.contains("wrote a replay of run 0"), "{out}");
+    assert!(err.contains("wrote a replay of run 0"), "{out}{err}");
     assert!(page.exists());
 }
 
