@@ -29,8 +29,9 @@ pub struct RenderOptions {
     /// The SVG file to write (whole or not at all; `-`: standard output).
     #[arg(short, long, value_name = "FILE")]
     pub out: PathBuf,
-    /// The most kernel events the recording behind the picture holds; `None`:
-    /// [`crate::report::budget::DEFAULT_MAX_EVENTS`]. (Flag to wire: `--max-events N`.)
+    /// The most kernel events the recording behind the picture holds (default 2000000, and
+    /// at most 256 MiB of recorded steps); a longer run is refused with a message.
+    #[arg(long, value_name = "N")]
     pub max_events: Option<u64>,
 }
 
