@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use crate::kernel::Tick;
 use crate::model::time_to_ticks;
+use crate::report::budget::{RecordBudget, DEFAULT_MAX_EVENTS};
 use crate::report::replay::Recording;
 use crate::report::svg::{self, time_units};
 
@@ -28,6 +29,17 @@ pub struct RenderOptions {
     /// The SVG file to write (whole or not at all; `-`: standard output).
     #[arg(short, long, value_name = "FILE")]
     pub out: PathBuf,
+    /// The most kernel events the recording behind the picture holds (default 2000000, and
+    /// at most 256 MiB of recorded steps); a longer run is refused with a message.
+    #[arg(long, value_name = "N")]
+    pub max_events: Option<u64>,
+}
+
+/// What `record` makes: the file, what it is (for messages) and the recording's budget.
+pub(crate) struct Output<'a> {
+    pub path: &'a std::path::Path,
+    pub what: &'a str,
+    pub max_events: Option<u64>,
 }
 
 /// Checks the scenario, the run number and the output path, then records the run: the steps
@@ -37,8 +49,7 @@ pub(crate) fn record(
     file: &std::path::Path,
     overrides: &Overrides,
     run: u32,
-    out: &std::path::Path,
-    what: &str,
+    out: &Output,
     check: impl FnOnce(&crate::model::Scenario, &mut Io) -> Result<(), Exit>,
     io: &mut Io,
 ) -> Result<(Recording, Destination), Exit> {
@@ -52,6 +63,11 @@ pub(crate) fn record(
         return Err(Exit::Invalid);
     }
     check(&scenario, io)?;
+    let Output {
+        path: out,
+        what,
+        max_events,
+    } = *out;
     // Reserve the output before the work: an unwritable path fails at once, and the file
     // appears whole or not at all (LANGUAGE L4.7).
     let pending = match Destination::reserve(out) {
@@ -65,7 +81,8 @@ pub(crate) fn record(
             return Err(Exit::Failed);
         }
     };
-    match Recording::record(&scenario, run) {
+    let mut budget = RecordBudget::new(max_events.unwrap_or(DEFAULT_MAX_EVENTS));
+    match Recording::record_within(&scenario, run, &mut budget, &format!("a {what}")) {
         Ok(rec) => Ok((rec, pending)),
         Err(e) => {
             let _ = writeln!(io.stderr, "error: {e}");
@@ -114,8 +131,11 @@ pub fn execute(options: &RenderOptions, io: &mut Io) -> Exit {
         &options.file,
         &options.overrides,
         options.run,
-        &options.out,
-        "picture",
+        &Output {
+            path: &options.out,
+            what: "picture",
+            max_events: options.max_events,
+        },
         check,
         io,
     ) {
@@ -131,7 +151,7 @@ pub fn execute(options: &RenderOptions, io: &mut Io) -> Exit {
             io.stderr,
             "wrote run {} of \"{}\" at t = {} to {}",
             rec.run,
-            rec.scenario,
+            crate::diagnostic::escape_controls(&rec.scenario),
             time_units(t),
             super::console::describe(&options.out)
         );

@@ -5,12 +5,8 @@ use std::path::PathBuf;
 use crate::report::html;
 
 use super::load::Overrides;
-use super::render::{finish, record};
+use super::render::{finish, record, Output};
 use super::{Exit, Io};
-
-/// The most kernel events a replay holds: a page beyond this would be too large to open
-/// comfortably (the paper's standard mission has about 8 000).
-pub const MAX_EVENTS: u64 = 2_000_000;
 
 /// Options of `hgsim replay`, parsed from the command line by clap.
 #[derive(Debug, Clone, clap::Args)]
@@ -26,6 +22,10 @@ pub struct ReplayOptions {
     /// The HTML file to write (whole or not at all; `-`: standard output).
     #[arg(short, long, value_name = "FILE")]
     pub out: PathBuf,
+    /// The most kernel events the replay records (default 2000000, and at most 256 MiB of
+    /// recorded steps); a longer run is refused with a message.
+    #[arg(long, value_name = "N")]
+    pub max_events: Option<u64>,
 }
 
 pub fn execute(options: &ReplayOptions, io: &mut Io) -> Exit {
@@ -33,22 +33,17 @@ pub fn execute(options: &ReplayOptions, io: &mut Io) -> Exit {
         &options.file,
         &options.overrides,
         options.run,
-        &options.out,
-        "replay",
+        &Output {
+            path: &options.out,
+            what: "replay",
+            max_events: options.max_events,
+        },
         |_, _| Ok(()),
         io,
     ) {
         Ok(r) => r,
         Err(exit) => return exit,
     };
-    if rec.outcome.events > MAX_EVENTS {
-        let _ = writeln!(
-            io.stderr,
-            "error: run {} of \"{}\" has {} events, more than a replay holds ({MAX_EVENTS}); shorten it, e.g. --set horizon=…",
-            rec.run, rec.scenario, rec.outcome.events
-        );
-        return Exit::Invalid;
-    }
     let page = html::page(&rec);
     let exit = finish(pending, page.as_bytes(), "replay", io);
     if exit == Exit::Ok {
@@ -56,7 +51,7 @@ pub fn execute(options: &ReplayOptions, io: &mut Io) -> Exit {
             io.stderr,
             "wrote a replay of run {} of \"{}\" ({} events, {}) to {}",
             rec.run,
-            rec.scenario,
+            crate::diagnostic::escape_controls(&rec.scenario),
             rec.outcome.events,
             html::size_words(page.len()),
             super::console::describe(&options.out)

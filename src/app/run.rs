@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use crate::experiment::runner;
-use crate::report::trace::{self, TraceRecorder};
+use crate::report::trace::TraceStream;
 use crate::report::{Format, Report};
 
 use super::console::{self, Destination};
@@ -119,18 +119,28 @@ pub fn execute(options: &RunOptions, io: &mut Io) -> Exit {
     let text = report.render(options.format);
     let mut trace_events = None;
     if let Some(file) = trace_file.as_mut() {
-        let mut recorder = TraceRecorder::default();
-        if let Err(e) = runner::run_one(&scenario, options.trace_run, &mut recorder) {
-            let _ = writeln!(io.stderr, "error: {e}");
-            return Exit::Failed;
-        }
         let header = super::trace::header(
             &scenario,
             &options.file,
             options.trace_run,
             &options.overrides,
         );
-        if let Err(e) = file.write(trace::file(&header, &recorder.lines).as_bytes(), io) {
+        // Streamed into the pending file (or standard output): a long run's trace is never
+        // held in memory (issue 12).
+        let (run, write_error, events) = {
+            let out: &mut dyn std::io::Write = match file {
+                Destination::File(p) => p,
+                Destination::Stdout => &mut *io.stdout,
+            };
+            let mut stream = TraceStream::default().with_output(&header, out);
+            let run = runner::run_one(&scenario, options.trace_run, &mut stream);
+            (run, stream.take_write_error(), stream.events)
+        };
+        if let Err(e) = run {
+            let _ = writeln!(io.stderr, "error: {e}");
+            return Exit::Failed;
+        }
+        if let Some(e) = write_error {
             let _ = writeln!(
                 io.stderr,
                 "error: cannot write the trace to {}: {e}",
@@ -138,7 +148,7 @@ pub fn execute(options: &RunOptions, io: &mut Io) -> Exit {
             );
             return Exit::Failed;
         }
-        trace_events = Some(recorder.lines.len());
+        trace_events = Some(events);
     }
     if let Err(e) = out_file.write(text.as_bytes(), io) {
         let _ = writeln!(

@@ -5,11 +5,11 @@ use std::path::{Path, PathBuf};
 
 use crate::experiment::runner;
 use crate::model::Scenario;
-use crate::report::trace::{self, TraceRecorder};
+use crate::report::trace::{self, TraceStream};
 
 use super::console;
 use super::load::{self, Overrides};
-use super::output::write_whole;
+use super::output::Pending;
 use super::{Exit, Io};
 
 /// What `hgsim trace` does with the trace.
@@ -92,24 +92,19 @@ pub fn execute(options: &TraceOptions, io: &mut Io) -> Exit {
         );
         return Exit::Invalid;
     }
-    let mut recorder = TraceRecorder::default();
-    if let Err(e) = runner::run_one(&scenario, options.run, &mut recorder) {
-        let _ = writeln!(io.stderr, "error: {e}");
-        return Exit::Failed;
-    }
-    let mut exit = Exit::Ok;
-    for action in &options.actions() {
+    // Everything streams (issue 12): the trace goes to its pending file (or standard
+    // output), the fingerprint and the golden comparison take it a line at a time, and
+    // nothing holds the whole trace.
+    let actions = options.actions();
+    let mut record: Option<Pending> = None;
+    let mut to_stdout = false;
+    let mut golden: Option<std::fs::File> = None;
+    for action in &actions {
         match action {
-            TraceAction::Record(path) => {
-                let text = trace::file(
-                    &header(&scenario, &options.file, options.run, &options.overrides),
-                    &recorder.lines,
-                );
-                if console::is_stdout(path) {
-                    let _ = io.stdout.write_all(text.as_bytes());
-                    continue;
-                }
-                if let Err(e) = write_whole(path, text.as_bytes()) {
+            TraceAction::Record(path) if console::is_stdout(path) => to_stdout = true,
+            TraceAction::Record(path) => match Pending::create(path) {
+                Ok(p) => record = Some(p),
+                Err(e) => {
                     let _ = writeln!(
                         io.stderr,
                         "error: cannot write the trace to {}: {e}",
@@ -117,42 +112,101 @@ pub fn execute(options: &TraceOptions, io: &mut Io) -> Exit {
                     );
                     return Exit::Failed;
                 }
-                let _ = writeln!(
-                    io.stderr,
-                    "wrote {} events to {}",
-                    recorder.lines.len(),
-                    path.display()
-                );
+            },
+            TraceAction::Check(path) => match std::fs::File::open(path) {
+                Ok(f) => golden = Some(f),
+                Err(e) => {
+                    let _ = writeln!(
+                        io.stderr,
+                        "error: cannot read the golden trace {}: {e}",
+                        path.display()
+                    );
+                    return Exit::Failed;
+                }
+            },
+            TraceAction::Fingerprint => {}
+        }
+    }
+    let only_checking = actions.iter().all(|a| matches!(a, TraceAction::Check(_)));
+    let header = header(&scenario, &options.file, options.run, &options.overrides);
+    let (events, fingerprint, comparison, write_error, run) = {
+        let mut stream = TraceStream::default();
+        if options.fingerprint {
+            stream = stream.with_fingerprint();
+        }
+        if let Some(p) = record.as_mut() {
+            stream = stream.with_output(&header, p);
+        } else if to_stdout {
+            stream = stream.with_output(&header, &mut *io.stdout);
+        }
+        if let Some(f) = golden.take() {
+            stream = stream.with_comparison(Box::new(std::io::BufReader::new(f)));
+            if only_checking {
+                stream = stream.stopping_when_decided();
             }
-            TraceAction::Fingerprint => {
-                let _ = writeln!(
-                    io.stdout,
-                    "{}",
-                    trace::fingerprint(recorder.lines.iter().map(String::as_str))
-                );
-            }
-            TraceAction::Check(path) => {
-                let golden = match std::fs::read_to_string(path) {
-                    Ok(g) => g,
-                    Err(e) => {
+        }
+        let run = runner::run_one(&scenario, options.run, &mut stream);
+        (
+            stream.events,
+            stream.fingerprint,
+            stream.finish_comparison(),
+            stream.take_write_error(),
+            run,
+        )
+    };
+    if let Err(e) = run {
+        let _ = writeln!(io.stderr, "error: {e}");
+        return Exit::Failed;
+    }
+    let mut exit = Exit::Ok;
+    for action in &actions {
+        match action {
+            TraceAction::Record(path) => {
+                if let Some(e) = write_error {
+                    let _ = writeln!(
+                        io.stderr,
+                        "error: cannot write the trace to {}: {e}",
+                        console::describe(path)
+                    );
+                    return Exit::Failed;
+                }
+                if let Some(pending) = record.take() {
+                    if let Err(e) = pending.commit() {
                         let _ = writeln!(
                             io.stderr,
-                            "error: cannot read the golden trace {}: {e}",
+                            "error: cannot write the trace to {}: {e}",
                             path.display()
                         );
                         return Exit::Failed;
                     }
-                };
-                match trace::compare(&golden, &recorder.lines) {
-                    None => {
+                    let _ = writeln!(io.stderr, "wrote {events} events to {}", path.display());
+                }
+            }
+            TraceAction::Fingerprint => {
+                if let Some(f) = fingerprint {
+                    let _ = writeln!(io.stdout, "{}", f.hex());
+                }
+            }
+            TraceAction::Check(path) => {
+                let Some(outcome) = &comparison else { continue };
+                match outcome {
+                    Err(e) => {
+                        let _ =
+                            writeln!(io.stderr, "error: the golden trace {}: {e}", path.display());
+                        return if e.starts_with("cannot read") {
+                            Exit::Failed
+                        } else {
+                            Exit::Invalid
+                        };
+                    }
+                    Ok(None) => {
                         let _ = writeln!(
                             io.stderr,
-                            "trace matches {} ({} events)",
-                            path.display(),
-                            recorder.lines.len()
+                            "trace matches {} ({events} events)",
+                            path.display()
                         );
                     }
-                    Some(d) => {
+                    Ok(Some(d)) => {
                         let tick = d.tick().map_or("?".to_string(), |t| t.to_string());
                         let _ = writeln!(
                             io.stderr,
@@ -162,17 +216,18 @@ pub fn execute(options: &TraceOptions, io: &mut Io) -> Exit {
                             d.golden_line
                         );
                         for c in &d.context {
-                            let _ = writeln!(io.stderr, "    {c}");
+                            let _ = writeln!(io.stderr, "    {}", trace::shown(c));
                         }
+                        let end = "(end of trace)".to_string();
                         let _ = writeln!(
                             io.stderr,
                             "  expected: {}",
-                            d.expected.as_deref().unwrap_or("(end of trace)")
+                            d.expected.as_deref().map_or(end.clone(), trace::shown)
                         );
                         let _ = writeln!(
                             io.stderr,
                             "  actual:   {}",
-                            d.actual.as_deref().unwrap_or("(end of trace)")
+                            d.actual.as_deref().map_or(end, trace::shown)
                         );
                         exit = Exit::Invalid;
                     }

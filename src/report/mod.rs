@@ -4,6 +4,7 @@
 //! statistic in it can be recomputed from the report. It renders as text for people, or as
 //! JSON, RON and CSV for programs.
 
+pub mod budget;
 pub mod experiment;
 pub mod html;
 pub mod plot;
@@ -358,7 +359,10 @@ impl Report {
         let _ = writeln!(
             s,
             "scenario \"{}\": {runs}, seed {}, horizon {} (hgsim {})",
-            self.scenario, self.seed, self.horizon, self.version
+            crate::diagnostic::escape_controls(&self.scenario),
+            self.seed,
+            self.horizon,
+            self.version
         );
         let _ = writeln!(s);
         let _ = writeln!(

@@ -9,6 +9,8 @@ mod completions;
 mod experiment;
 mod fit;
 mod lsp;
+mod hostile_input;
+mod hostile_recorders;
 mod map;
 mod render;
 mod replay;
