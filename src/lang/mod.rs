@@ -458,7 +458,10 @@ mod tests {
         let StrategySpec::Negotiation(g) = s.team(Role::Gatherers).unwrap().strategy else {
             panic!()
         };
-        assert_eq!(g.wait, 20.0, "the waiting limit is shared (docs/model.md, “Strategies”)");
+        assert_eq!(
+            g.wait, 20.0,
+            "the waiting limit is shared (docs/model.md, “Strategies”)"
+        );
     }
 
     #[test]

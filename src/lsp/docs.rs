@@ -206,7 +206,11 @@ pub fn completions(place: &Place, line: &str) -> Vec<CompletionItem> {
         }
         (Place::Experiment, Some("plot" | "on")) => {
             for m in Measure::ALL {
-                out.push(value_item(m.name(), "a measure (docs/model.md, “Measures”)".into(), None));
+                out.push(value_item(
+                    m.name(),
+                    "a measure (docs/model.md, “Measures”)".into(),
+                    None,
+                ));
             }
         }
         (_, Some(name)) => {
@@ -250,7 +254,10 @@ fn statements(place: &Place) -> Vec<CompletionItem> {
                 "the grid: size, moves and primitives (docs/language.md, “The map”)",
             ),
             ("tasks", "how many tasks and where (docs/model.md, “Tasks”)"),
-            ("knowledge", "decay and distances (docs/model.md, “Tasks”, M4.1)"),
+            (
+                "knowledge",
+                "decay and distances (docs/model.md, “Tasks”, M4.1)",
+            ),
             ("hunters", "the team that explores and detects tasks"),
             ("gatherers", "the team that gathers detected tasks"),
             (

@@ -331,7 +331,11 @@ fn strategy_setting(
             )?;
             for &i in &v {
                 if i < 0.0 {
-                    return Err(negative(name, i, "incomes are amounts ≥ 0 (docs/model.md, “Strategies”)"));
+                    return Err(negative(
+                        name,
+                        i,
+                        "incomes are amounts ≥ 0 (docs/model.md, “Strategies”)",
+                    ));
                 }
                 within(i, name, 0.0, MAX_AMOUNT, "")?;
             }
@@ -609,7 +613,9 @@ fn time_span(t: f64, name: &str, what: &str, max: f64) -> Result<f64, Diagnostic
             format!("`{name}` is shorter than one tick ({MIN_TIME} time units)"),
         )
         .with_label("shorter than a tick")
-        .with_help("times are kept in ticks of 1/1000 time unit (docs/model.md, “Space and time”)"));
+        .with_help(
+            "times are kept in ticks of 1/1000 time unit (docs/model.md, “Space and time”)",
+        ));
     }
     within(t, name, MIN_TIME, max, "time units")
 }

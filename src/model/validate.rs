@@ -512,7 +512,8 @@ fn check_placed_tasks(s: &Scenario, fixed_starts: &[Point], out: &mut Vec<Diagno
             Some((
                 format!("the task cell {p} is placed twice"),
                 "placed before",
-                "each task has a cell of its own (docs/model.md, “Tasks”): remove the repeat".to_string(),
+                "each task has a cell of its own (docs/model.md, “Tasks”): remove the repeat"
+                    .to_string(),
             ))
         } else {
             None
