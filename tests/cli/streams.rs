@@ -175,12 +175,22 @@ fn version_names_the_commit_it_was_built_from() {
         "{v}"
     );
     if std::path::Path::new(".git").exists() {
-        let head = Command::new("git")
-            .args(["rev-parse", "--short=9", "HEAD"])
-            .output()
+        // A commit of this checkout (not necessarily HEAD: a commit made while the binary
+        // was building is newer than the one it names).
+        let commit = v
+            .split_once('(')
+            .and_then(|(_, rest)| rest.split_once(')'))
+            .map(|(c, _)| c.to_string())
+            .unwrap_or_else(|| panic!("no commit in {v:?}"));
+        assert!(
+            commit.chars().all(|c| c.is_ascii_hexdigit()) && commit.len() >= 7,
+            "{v}"
+        );
+        let known = Command::new("git")
+            .args(["cat-file", "-e", &format!("{commit}^{{commit}}")])
+            .status()
             .unwrap();
-        let head = String::from_utf8(head.stdout).unwrap();
-        assert!(v.contains(&format!("({})", head.trim())), "{v}");
+        assert!(known.success(), "{commit} is a commit of this checkout");
     }
 }
 
