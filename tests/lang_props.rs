@@ -278,7 +278,7 @@ fn huge_sizes_and_counts_are_bounded() {
     // A big sweep is checked quickly and its skipped points are summed up, not listed: one
     // warning for the vary line whose values 111 .. 300 never run (R_u = 110).
     let sweep = "scenario \"s\" { map { size 20 x 20 } hunters { count 1 } gatherers { count 1 } }\
-                 experiment { vary hunters.margins.certain over 0 .. 300 step 1 vary seed over 1 .. 100 step 1 }";
+                 experiment { runs 10 vary hunters.margins.certain over 0 .. 300 step 1 vary seed over 1 .. 100 step 1 }";
     let c = check(sweep, base);
     assert!(c.scenario.is_some());
     assert_eq!(c.warning_count(), 1);
