@@ -59,7 +59,7 @@ reason() { scontrol show job "$1" -o 2>/dev/null | sed -n 's/.* Reason=\([^ ]*\)
 # Submits the sweep into $1; sets ARRAY and MERGE.
 submit() {
   local out
-  out=$("$HGSIM" experiment "$SCENARIO" --slurm --array $TASKS --out "$1")
+  out=$("$HGSIM" experiment "$SCENARIO" --slurm --array $TASKS --out "$1" 2>&1)  # its messages are on stderr
   echo "$out" | sed 's/^/  | /' >&2
   ARRAY=$(echo "$out" | sed -n 's/^submitted job array \([0-9]*\) .*/\1/p')
   MERGE=$(echo "$out" | sed -n 's/^submitted job array .* and merge job \([0-9]*\) .*/\1/p')
