@@ -23,7 +23,7 @@ experiment() { # NAME FILE
   [ -d "$out/$name" ] && resume=(--resume)
   echo "== $name: $file"
   local start=$SECONDS
-  "$hgsim" experiment "$file" --out "$out/$name" -q "${resume[@]}" "${extra[@]}" | tail -n +2
+  "$hgsim" experiment "$file" --out "$out/$name" -q "${resume[@]}" "${extra[@]}"  # its summary is on stderr
   echo "   ($((SECONDS - start)) s)"
 }
 
