@@ -15,7 +15,7 @@ use std::path::PathBuf;
 use hgsim::kernel::NullSink;
 use hgsim::strategy::Nearest;
 use hgsim::world::agents::JobTarget;
-use hgsim::world::decision::{Choice, DecisionCtx, Strategy};
+use hgsim::world::decision::{Choice, DecisionCtx, Plan, Strategy};
 use hgsim::world::paths::length_le;
 use hgsim::world::trace::Margin;
 use hgsim::world::{Mission, RunOutcome};
@@ -28,7 +28,13 @@ impl Strategy for FarthestFirst {
         "farthest-first"
     }
 
-    fn choose(&mut self, ctx: &mut DecisionCtx<'_>) -> Option<Choice> {
+    fn plan(&mut self, ctx: &mut DecisionCtx<'_>) -> Plan {
+        farthest(ctx).into()
+    }
+}
+
+fn farthest(ctx: &mut DecisionCtx<'_>) -> Option<Choice> {
+    {
         let (rc, ru) = ctx.margins();
         // Frontiers within R_u with their board distances (MODEL M4.1), in cell order.
         let candidates = ctx.frontiers_within(ru);

@@ -2,7 +2,7 @@
 //! (MODEL M4.3–M4.7, M8.5; the paper's equations 3, 5, 8, 9 and Algorithm 1).
 
 use crate::world::agents::JobTarget;
-use crate::world::decision::{best_candidate, Choice, DecisionCtx, Strategy};
+use crate::world::decision::{best_candidate, Choice, DecisionCtx, Plan, Strategy};
 use crate::world::paths::length_le;
 use crate::world::trace::Margin;
 
@@ -23,7 +23,14 @@ impl Strategy for ExpectedGain {
         "eg"
     }
 
-    fn choose(&mut self, ctx: &mut DecisionCtx<'_>) -> Option<Choice> {
+    fn plan(&mut self, ctx: &mut DecisionCtx<'_>) -> Plan {
+        self.choose(ctx).into()
+    }
+}
+
+impl ExpectedGain {
+    /// The job this rule chooses for the agent of `ctx`, or `None` to stay idle.
+    pub fn choose(&mut self, ctx: &mut DecisionCtx<'_>) -> Option<Choice> {
         let team = ctx.team();
         match (team.hunts(), team.gathers()) {
             (true, false) => choose_frontier(ctx),

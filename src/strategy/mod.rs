@@ -13,6 +13,7 @@ pub mod registry;
 
 use crate::model::{Role, Scenario, StrategySpec};
 use crate::world::decision::Strategy;
+use crate::world::Rules;
 
 pub use eg::ExpectedGain;
 pub use nearest::Nearest;
@@ -21,16 +22,23 @@ pub use partition::Partition;
 pub use random_walk::RandomWalk;
 pub use registry::{registry, Rule};
 
-/// One strategy per agent of the scenario, in agent order.
-pub fn for_agents(scenario: &Scenario) -> Result<Vec<Box<dyn Strategy>>, String> {
+/// The rules of one run of the scenario: one strategy per agent, in agent order, and the team
+/// protocol of the first team whose strategy has one that applies.
+pub fn for_agents(scenario: &Scenario) -> Result<Rules, String> {
     let larger_side = scenario.grid.width().max(scenario.grid.height()) as f64;
-    let mut out: Vec<Box<dyn Strategy>> = Vec::new();
+    let mut agents: Vec<Box<dyn Strategy>> = Vec::new();
+    let mut protocol = None;
     for team in scenario.teams() {
         for _ in 0..team.count {
-            out.push(build_for(&team.strategy, team.role, larger_side)?);
+            agents.push(build_for(&team.strategy, team.role, larger_side)?);
+        }
+        if protocol.is_none() {
+            protocol = registry::rule(team.strategy.name())
+                .and_then(|r| r.protocol)
+                .and_then(|build| build(scenario));
         }
     }
-    Ok(out)
+    Ok(Rules { agents, protocol })
 }
 
 /// The rule for one agent, on a map whose larger side is 100 (see [`build_on`]).

@@ -4,9 +4,7 @@
 //! status (locked within R_c, else pending).
 
 use crate::world::agents::JobTarget;
-use crate::world::decision::{Choice, DecisionCtx, Strategy};
-use crate::world::paths::length_le;
-use crate::world::trace::Margin;
+use crate::world::decision::{Choice, DecisionCtx, Plan, Strategy};
 
 /// The nearest-job rule.
 ///
@@ -22,37 +20,29 @@ impl Strategy for Nearest {
         "nearest"
     }
 
-    fn choose(&mut self, ctx: &mut DecisionCtx<'_>) -> Option<Choice> {
+    fn plan(&mut self, ctx: &mut DecisionCtx<'_>) -> Plan {
+        self.choose(ctx).into()
+    }
+}
+
+impl Nearest {
+    /// The job this rule chooses for the agent of `ctx`, or `None` to stay idle.
+    pub fn choose(&mut self, ctx: &mut DecisionCtx<'_>) -> Option<Choice> {
         let team = ctx.team();
         let (hunts, gathers) = (team.hunts(), team.gathers());
         let (rc, ru) = ctx.margins();
         // Generalists (M8.5): a task in the margins first, else a frontier.
         if gathers {
             if let Some(&(t, d)) = ctx.nearest_tasks(ru).first() {
-                return Some(choice(JobTarget::Task(t), d, rc));
+                return Some(Choice::by_distance(JobTarget::Task(t), d, rc));
             }
         }
         if hunts {
             if let Some(&(f, d)) = ctx.nearest_frontiers(ru).first() {
-                return Some(choice(JobTarget::Frontier(f), d, rc));
+                return Some(Choice::by_distance(JobTarget::Frontier(f), d, rc));
             }
         }
         None
-    }
-}
-
-/// A distance-only choice of `job` at distance `d`: in the CPM within `rc`, gain `1 / d`
-/// (the nearest-first rules of M8.1 and M8.3).
-pub(super) fn choice(job: JobTarget, d: f64, rc: f64) -> Choice {
-    Choice {
-        job,
-        margin: if length_le(d, rc) {
-            Margin::Cpm
-        } else {
-            Margin::Upm
-        },
-        distance: d,
-        gain: 1.0 / d,
     }
 }
 
@@ -63,6 +53,7 @@ mod tests {
     use crate::rng::{stream, Stream};
     use crate::world::board::{Hold, HoldStatus};
     use crate::world::testing::{grid, reveal, world};
+    use crate::world::trace::Margin;
 
     fn p(x: i64, y: i64) -> Point {
         Point::new(x, y)

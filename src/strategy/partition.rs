@@ -6,7 +6,7 @@
 //! status is: locked within R_c, else pending (M8.6).
 
 use crate::world::agents::JobTarget;
-use crate::world::decision::{Choice, DecisionCtx, Strategy};
+use crate::world::decision::{Choice, DecisionCtx, Plan, Strategy};
 
 /// The scene-partitioning rule.
 #[derive(Debug, Default, Clone, Copy)]
@@ -17,14 +17,21 @@ impl Strategy for Partition {
         "partition"
     }
 
-    fn choose(&mut self, ctx: &mut DecisionCtx<'_>) -> Option<Choice> {
+    fn plan(&mut self, ctx: &mut DecisionCtx<'_>) -> Plan {
+        self.choose(ctx).into()
+    }
+}
+
+impl Partition {
+    /// The job this rule chooses for the agent of `ctx`, or `None` to stay idle.
+    pub fn choose(&mut self, ctx: &mut DecisionCtx<'_>) -> Option<Choice> {
         let (rc, _) = ctx.margins();
         let own = ctx.nearest_own_frontiers();
         let (f, d) = match own.first() {
             Some(&best) => best,
             None => *ctx.nearest_frontiers(f64::INFINITY).first()?,
         };
-        Some(super::nearest::choice(JobTarget::Frontier(f), d, rc))
+        Some(Choice::by_distance(JobTarget::Frontier(f), d, rc))
     }
 }
 
@@ -75,7 +82,7 @@ mod tests {
     ) -> Option<Choice> {
         let mut rng = stream(1, Stream::Agent(agent));
         let mut ctx = DecisionCtx::new(w, c, agent, &mut rng, false);
-        rule.choose(&mut ctx)
+        rule.plan(&mut ctx).job()
     }
 
     #[test]

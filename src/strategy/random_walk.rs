@@ -2,12 +2,13 @@
 //! random walk): a hunter draws a direction uniformly among its move directions, then a
 //! flight length `L = 1 / (1 − u (1 − 1/L_max))` from one uniform `u` (a power law
 //! `p(L) ∝ L⁻²` truncated to `[1, L_max]`), and walks `max(1, ⌊L/ℓ⌋)` steps of length `ℓ` in
-//! that direction. The engine ends a flight at the grid's edge, at an obstacle of the
-//! hunter's planning map, or at a bump, and asks for the next one at once. Walkers hold no jobs.
+//! that direction. The engine walks the flight ([`Plan::Flight`]), ends it at the grid's edge,
+//! at an obstacle of the hunter's planning map, or at a bump, and asks for the next one at
+//! once. Walkers hold no jobs.
 
 use crate::model::Moves;
 use crate::rng::RngExt;
-use crate::world::decision::{Choice, DecisionCtx, Flight, Strategy};
+use crate::world::decision::{DecisionCtx, Flight, Plan, Strategy};
 use crate::world::paths::SQRT2;
 
 /// The move directions in a fixed order (increasing index of the cell entered).
@@ -57,15 +58,7 @@ impl Strategy for RandomWalk {
         "random-walk"
     }
 
-    fn choose(&mut self, _ctx: &mut DecisionCtx<'_>) -> Option<Choice> {
-        None
-    }
-
-    fn walks(&self) -> bool {
-        true
-    }
-
-    fn flight(&mut self, ctx: &mut DecisionCtx<'_>) -> Option<Flight> {
+    fn plan(&mut self, ctx: &mut DecisionCtx<'_>) -> Plan {
         let directions: &[(i32, i32)] = match ctx.world().moves {
             Moves::Four => &FOUR,
             Moves::Eight => &EIGHT,
@@ -74,7 +67,7 @@ impl Strategy for RandomWalk {
         let (dx, dy) = directions[ctx.rng().random_range(0..directions.len())];
         let u: f64 = ctx.rng().random();
         let step_length = if dx != 0 && dy != 0 { SQRT2 } else { 1.0 };
-        Some(Flight {
+        Plan::Flight(Flight {
             dx,
             dy,
             steps: Self::flight_steps(u, self.max_flight, step_length),
@@ -101,7 +94,9 @@ mod tests {
         let mut rng = stream(9, Stream::Agent(0));
         let mut copy = rng.clone();
         let mut ctx = DecisionCtx::new(&w, &mut c, 0, &mut rng, false);
-        let f = RandomWalk { max_flight: 25.0 }.flight(&mut ctx).unwrap();
+        let Plan::Flight(f) = RandomWalk { max_flight: 25.0 }.plan(&mut ctx) else {
+            panic!("a walker plans flights")
+        };
         let d = FOUR[copy.random_range(0..4)];
         let u: f64 = copy.random();
         assert_eq!((f.dx, f.dy), d);

@@ -1,7 +1,8 @@
 //! The table of decision rules: for each strategy a `.hgs` file may name, the rule that
 //! implements it. Names, the teams that may use each strategy and their settings (kinds,
 //! ranges, defaults, docs) are declared once in [`crate::model::settings`], which checking
-//! reads; this table adds the constructor, so that building a team's rules is a lookup.
+//! reads; this table adds the constructors (of one agent's rule, and of the team protocol for
+//! the rules that have one), so that building a run's rules is a lookup.
 //!
 //! ```
 //! use hgsim::strategy::registry;
@@ -11,10 +12,11 @@
 //! assert_eq!((flight.name, flight.default), ("flight", "the map's larger side / 4"));
 //! ```
 
-use super::{ExpectedGain, Nearest, Partition, QueueNearest, RandomWalk};
+use super::{negotiation, ExpectedGain, Nearest, Partition, QueueNearest, RandomWalk};
 use crate::model::settings::{self, Setting, StrategyInfo};
-use crate::model::{Role, StrategySpec};
+use crate::model::{Role, Scenario, StrategySpec};
 use crate::world::decision::Strategy;
+use crate::world::Protocol;
 
 /// What a constructor may read besides the strategy's own settings.
 #[derive(Debug, Clone, Copy)]
@@ -23,11 +25,15 @@ pub struct BuildCtx {
     pub larger_side: f64,
 }
 
-/// One strategy's row: its name and the constructor of one agent's rule.
+/// One strategy's row: its name, the constructor of one agent's rule, and the constructor
+/// of its team protocol if it has one.
 pub struct Rule {
     pub name: &'static str,
     /// The rule for one agent of a team of `role`, from the team's strategy settings.
     pub build: fn(&StrategySpec, Role, &BuildCtx) -> Box<dyn Strategy>,
+    /// The team protocol of a run of a scenario whose teams use this strategy, if it needs one
+    /// then (a protocol acts between decisions, [`crate::world::TeamProtocol`]).
+    pub protocol: Option<fn(&Scenario) -> Option<Protocol>>,
 }
 
 impl Rule {
@@ -47,10 +53,12 @@ pub static RULES: &[Rule] = &[
     Rule {
         name: "eg",
         build: |_, _, _| Box::new(ExpectedGain),
+        protocol: None,
     },
     Rule {
         name: "nearest",
         build: |_, _, _| Box::new(Nearest),
+        protocol: None,
     },
     Rule {
         name: "random-walk",
@@ -63,19 +71,22 @@ pub static RULES: &[Rule] = &[
                 max_flight: flight.unwrap_or(ctx.larger_side / 4.0).max(1.0),
             })
         },
+        protocol: None,
     },
     Rule {
         name: "partition",
         build: |_, _, _| Box::new(Partition),
+        protocol: None,
     },
     Rule {
         // Negotiating hunters explore by nearest frontier, negotiating gatherers walk their
-        // queues; the trading itself is the engine's protocol (MODEL M8.4).
+        // queues; the trading between them is the team protocol (MODEL M8.4).
         name: "negotiation",
         build: |_, role, _| match role {
             Role::Gatherers => Box::new(QueueNearest),
             _ => Box::new(Nearest),
         },
+        protocol: Some(negotiation::protocol),
     },
 ];
 

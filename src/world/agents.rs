@@ -4,6 +4,7 @@ use crate::kernel::Tick;
 use crate::model::{CellIndex, PlanOn, Role, TeamSpec};
 
 use super::board::HoldStatus;
+use super::decision::Flight;
 use super::paths::Step;
 use super::sensing::Sensor;
 use super::tasks::TaskId;
@@ -43,10 +44,11 @@ pub struct Agent {
     pub job: Option<Job>,
     /// The step being taken; its arrival is scheduled.
     pub in_flight: Option<Step>,
-    /// A random walker's current flight: direction and steps left (MODEL M8.2).
-    pub flight: Option<(i32, i32, u32)>,
-    /// A negotiating hunter stopped to trade a task it detected (MODEL M8.4).
-    pub trading: bool,
+    /// The flight it walks without a job, with the steps left (MODEL M8.2).
+    pub flight: Option<Flight>,
+    /// Stopped by its team's protocol ([`super::TeamProtocol::stops_on_sighting`], e.g. a
+    /// negotiating hunter trading a task it detected, MODEL M8.4) until the protocol resumes it.
+    pub paused: bool,
     /// Since when it has been idle (MODEL M5.7), if it is.
     pub idle_since: Option<Tick>,
     pub idle_ticks: Tick,
@@ -60,9 +62,9 @@ pub struct Agent {
 }
 
 impl Agent {
-    /// No job and no step in flight.
+    /// No job, no step in flight, not paused.
     pub fn is_idle(&self) -> bool {
-        self.job.is_none() && self.in_flight.is_none() && !self.trading
+        self.job.is_none() && self.in_flight.is_none() && !self.paused
     }
 }
 

@@ -1,9 +1,11 @@
 //! What a decision rule sees and what it returns.
 //!
-//! A [`Strategy`] is asked to [`Strategy::choose`] a job for an agent that holds none. It reads
-//! the world through a [`DecisionCtx`]: the board, the tasks, the agents, the selectability of
-//! jobs (MODEL M4.4), their distances (M4.1), the counters CF/UF (M4.3) and neighbourhoods
-//! (M4.5). The engine applies the choice (status, holds, paths): rules differ only in what they
+//! A [`Strategy`] is asked to [`Strategy::plan`] for an agent that holds no job and has no
+//! step in flight: a job to hold, a flight to walk, or idleness. It reads the world through a
+//! [`DecisionCtx`]: the board, the tasks, the agents, the selectability of jobs (MODEL M4.4),
+//! their distances (M4.1), the counters CF/UF (M4.3), neighbourhoods (M4.5), and the shared
+//! choices every rule may build on (the nearest jobs, M8.1; the agent's Voronoi part, M8.3).
+//! The engine applies the plan (status, holds, paths, steps): rules differ only in what they
 //! choose, which is what makes comparisons between them fair (MODEL M8).
 
 use crate::kernel::Tick;
@@ -24,24 +26,41 @@ pub trait Strategy: Send {
     /// The rule's name, as scenario files write it.
     fn name(&self) -> &str;
 
-    /// Chooses a job for the agent of `ctx`, which holds none, or `None` to stay idle.
-    fn choose(&mut self, ctx: &mut DecisionCtx<'_>) -> Option<Choice>;
+    /// What the agent of `ctx`, which holds no job and has no step in flight, does next.
+    fn plan(&mut self, ctx: &mut DecisionCtx<'_>) -> Plan;
+}
 
-    /// Whether the rule walks flights instead of holding jobs (MODEL M8.2). Such a rule is
-    /// asked for a [`Flight`] whenever its agent needs one, and `choose` is not used.
-    fn walks(&self) -> bool {
-        false
-    }
+/// What a rule plans for its agent.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Plan {
+    /// Hold this job; the engine walks to it (MODEL M4.7, M5).
+    Job(Choice),
+    /// Walk this flight, holding no job; the engine asks again when it ends (MODEL M8.2).
+    Flight(Flight),
+    /// Stay idle until a change of the board wakes the agent (MODEL M5.7).
+    Idle,
+}
 
-    /// The next flight of a walking rule, or `None` to stay idle.
-    fn flight(&mut self, ctx: &mut DecisionCtx<'_>) -> Option<Flight> {
-        let _ = ctx;
-        None
+impl Plan {
+    /// The chosen job, if the plan is one.
+    pub fn job(self) -> Option<Choice> {
+        match self {
+            Plan::Job(c) => Some(c),
+            _ => None,
+        }
     }
 }
 
-/// A straight walk of a random walker (MODEL M8.2, M8.6): `steps` steps of `(dx, dy)`, each
-/// component −1, 0 or 1.
+impl From<Option<Choice>> for Plan {
+    /// A job if there is one, else idleness: how the job-taking rules plan.
+    fn from(choice: Option<Choice>) -> Plan {
+        choice.map_or(Plan::Idle, Plan::Job)
+    }
+}
+
+/// A straight walk (MODEL M8.2, M8.6): `steps` steps of `(dx, dy)`, each component one of
+/// −1, 0 and 1. The engine ends it early at the grid's edge, at an obstacle of the agent's
+/// planning map or at a bump.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Flight {
     pub dx: i32,
@@ -59,6 +78,23 @@ pub struct Choice {
     pub distance: f64,
     /// The rule's score of the job (the expected gain for `eg`), for traces.
     pub gain: f64,
+}
+
+impl Choice {
+    /// A distance-only choice of `job` at distance `d`: in the CPM within `rc`, else the
+    /// UPM, gain `1 / d` (the nearest-first rules of M8.1 and M8.3).
+    pub fn by_distance(job: JobTarget, d: f64, rc: f64) -> Choice {
+        Choice {
+            job,
+            margin: if length_le(d, rc) {
+                Margin::Cpm
+            } else {
+                Margin::Upm
+            },
+            distance: d,
+            gain: 1.0 / d,
+        }
+    }
 }
 
 /// Sizes and counter sums of a neighbourhood (MODEL M4.5).
@@ -123,6 +159,11 @@ impl<'a> DecisionCtx<'a> {
     /// The deciding agent's own random stream (MODEL M7.1).
     pub fn rng(&mut self) -> &mut StreamRng {
         self.rng
+    }
+
+    /// The tasks the team's protocol assigned to the deciding agent, in assignment order.
+    pub fn assigned(&self) -> &[TaskId] {
+        &self.world.assigned[self.agent as usize]
     }
 
     /// The team's certainty and uncertainty radii.

@@ -2,8 +2,10 @@
 //! measures, and the stepping pipeline that runs a mission (MODEL M1–M6, M9).
 //!
 //! [`World`] is the mission's data; [`engine`] is the pipeline that advances it event by
-//! event; decisions see the world through [`decision::DecisionCtx`]; everything that happens
-//! leaves through a [`crate::kernel::Sink`] of [`trace::Event`]s.
+//! event. Rules plug in at two hooks and name nothing here: a per-agent
+//! [`decision::Strategy`] that plans through a [`decision::DecisionCtx`], and a team-level
+//! [`TeamProtocol`] that acts between decisions through the engine's [`Ops`]. Everything that
+//! happens leaves through a [`crate::kernel::Sink`] of [`trace::Event`]s.
 
 pub mod agents;
 pub mod bits;
@@ -12,7 +14,6 @@ pub mod cache;
 pub mod decision;
 pub mod engine;
 pub mod measures;
-pub mod negotiation;
 pub mod paths;
 pub mod sensing;
 pub mod tasks;
@@ -30,7 +31,8 @@ use board::Board;
 use cache::{MapKind, Maps};
 use tasks::{TaskId, Tasks};
 
-pub use engine::{run_mission, Mission};
+pub use engine::protocol::{Ops, Protocol, TeamProtocol, View};
+pub use engine::{run_mission, Mission, Rules};
 pub use measures::{AgentOutcome, RunOutcome};
 
 /// All the data of one running mission.
@@ -50,8 +52,10 @@ pub struct World {
     pub respawn: bool,
     /// m, the number of tasks.
     pub task_count: u32,
-    /// Per agent: tasks assigned to it by negotiation (MODEL M8.4), visited nearest first.
-    pub queues: Vec<Vec<TaskId>>,
+    /// Per agent: the tasks its team's protocol assigned to it ([`Ops::assign`], e.g. the
+    /// negotiation benchmark's agreements, MODEL M8.4), in assignment order. An assigned task
+    /// is held locked by its agent until gathered, whatever the agent's job.
+    pub assigned: Vec<Vec<TaskId>>,
 }
 
 impl World {

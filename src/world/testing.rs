@@ -110,7 +110,7 @@ pub fn world(
                 pos: grid.index(*p).expect("start on the grid"),
                 job: None,
                 in_flight: None,
-                trading: false,
+                paused: false,
                 flight: None,
                 idle_since: None,
                 idle_ticks: 0,
@@ -142,7 +142,7 @@ pub fn world(
         decay: None,
         respawn: false,
         task_count: 0,
-        queues: vec![Vec::new(); agents_n],
+        assigned: vec![Vec::new(); agents_n],
         grid: Arc::new(grid),
     };
     (world, cache)

@@ -22,17 +22,15 @@ impl Mission {
             },
         );
         let saw_tasks = self.world.team_of(a).sensor.is_some() && self.sense(a, sink);
-        if saw_tasks && self.negotiates(a) {
-            // M8.6: a hunter stops when its own sensing sees new tasks, and releases its job.
-            self.stop_to_trade(a, sink);
+        if saw_tasks && self.stops_on_sighting(a) {
+            // E.g. a negotiating hunter stops to trade what it saw (M8.6).
+            self.pause(a, sink);
             return;
         }
-        if self.negotiation.is_some() && self.world.agents[a as usize].role == Role::Gatherers {
-            self.scan(a, sink);
-        }
+        self.with_protocol(sink, |p, ops| p.on_arrival(ops, a));
         self.check_job(a, sink);
         let agent = &self.world.agents[a as usize];
-        let flying = agent.flight.is_some_and(|(_, _, left)| left > 0);
+        let flying = agent.flight.is_some_and(|f| f.steps > 0);
         if agent.job.is_none() && !flying {
             self.decide(a, sink);
         }
@@ -151,8 +149,7 @@ impl Mission {
     pub(super) fn detection(&mut self, id: u32, sink: &mut dyn Sink<Event>) {
         let now = self.world.now;
         let (hunter, tasks) = std::mem::take(&mut self.detections[id as usize]);
-        if self.negotiation.is_some() {
-            self.negotiate_detection(hunter, tasks, sink);
+        if self.with_protocol(sink, |p, ops| p.on_detection(ops, hunter, &tasks)) == Some(true) {
             return;
         }
         let mut shown = Vec::new();

@@ -1,34 +1,34 @@
 //! The stepping pipeline: runs one mission event by event (MODEL M1.5, M3, M5, M9).
 //!
 //! Besides the [`World`] and the kernel's queue, a [`Mission`] keeps what one run needs
-//! while it runs: each agent's strategy and random stream, the pending detections, the
-//! running measures (gathered and detected counts, delays, the area series), the idle wakes
-//! of the current event, and the negotiation protocol's state when both teams negotiate. It
-//! reads and changes the world, asks each agent's [`Strategy`] for decisions, and reports
-//! every change through a [`Sink`]. Within one event (M9.1) it does the event's own work, then
-//! the acting agent's decision, then the wakes of idle agents in agent order.
+//! while it runs: each agent's strategy and random stream, the team protocol and its state if
+//! the scenario's rules have one, the pending detections, the running measures (gathered and
+//! detected counts, delays, the area series) and the idle wakes of the current event. It
+//! reads and changes the world, asks each agent's [`Strategy`] for plans and the
+//! [`TeamProtocol`] at its hooks, and reports every change through a [`Sink`]. Within one
+//! event (M9.1) it does the event's own work, then the acting agent's decision, then the
+//! wakes of idle agents in agent order. It names no rule: what differs between rules comes
+//! through those two hooks.
 //!
 //! This file holds the mission's state, the event loop, the invariant checks and the
 //! outcome; `start.rs` is time 0, `events.rs` the kernel's events, `sensing.rs` sensing,
-//! gathering and spawning, `motion.rs` decisions and steps, `negotiation.rs` the
-//! benchmark's protocol.
+//! gathering and spawning, `motion.rs` plans, steps and flights, `protocol.rs` the team
+//! protocol's hooks and the operations it acts through.
 
 use std::collections::BTreeSet;
 use std::sync::Arc;
 
 use crate::kernel::{Fired, LaneId, Scheduler, Sink, Tick};
 use crate::model::{
-    time_to_ticks, CellIndex, DistanceKind, Grid, Point, Role, Scenario, Start, StrategySpec,
-    TICKS_PER_UNIT,
+    time_to_ticks, CellIndex, DistanceKind, Grid, Point, Role, Scenario, Start, TICKS_PER_UNIT,
 };
 use crate::rng::{self, RngExt, Stream, StreamRng};
 
 use super::agents::{step_ticks, Agent, AgentId, Job, JobTarget, Team};
 use super::board::{Board, Hold, HoldStatus, Known};
 use super::cache::{MapKind, PathCache};
-use super::decision::{Choice, DecisionCtx, Strategy};
+use super::decision::{Choice, DecisionCtx, Flight, Plan, Strategy};
 use super::measures::{AgentOutcome, RunOutcome};
-use super::negotiation::{nearest_first_tour, Economics, Phase, Protocol, Trade};
 use super::paths::{self, length_le, SQRT2};
 use super::sensing::Sensor;
 use super::tasks::{TaskId, Tasks};
@@ -37,9 +37,11 @@ use super::World;
 
 mod events;
 mod motion;
-mod negotiation;
+pub mod protocol;
 mod sensing;
 mod start;
+
+use protocol::Protocol;
 
 /// Keys of the kernel's keyed events.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -48,8 +50,8 @@ enum Key {
     Arrival(AgentId),
     /// The n-th detection (its tasks are kept in `Mission::detections`).
     Detection(u32),
-    /// A negotiating hunter's next round (MODEL M8.4, M8.6).
-    Round(AgentId),
+    /// The agent's timer, set by the team protocol.
+    Timer(AgentId),
 }
 
 /// One mission, ready to run or running.
@@ -95,27 +97,48 @@ pub struct Mission {
     observed: Vec<CellIndex>,
     /// Check the world's invariants after every event (for tests; slow).
     checking: bool,
-    /// The negotiation benchmark's protocol, when both teams negotiate (MODEL M8.4).
-    negotiation: Option<Protocol>,
+    /// The team protocol and its state, if the scenario's rules have one.
+    protocol: Option<Protocol>,
     /// Cells of the tasks placed by the scenario (`tasks { place … }`), in task order.
     placed: Vec<CellIndex>,
 }
 
-/// Runs run `run` of a scenario with the given strategies (one per agent, in agent order) and
-/// returns its measures; every event goes to `sink`.
+/// The rules of one run: a strategy per agent, in agent order, and the team protocol if the
+/// scenario's rules have one. A plain list of strategies is rules without a protocol.
+pub struct Rules {
+    pub agents: Vec<Box<dyn Strategy>>,
+    pub protocol: Option<Protocol>,
+}
+
+impl From<Vec<Box<dyn Strategy>>> for Rules {
+    fn from(agents: Vec<Box<dyn Strategy>>) -> Rules {
+        Rules {
+            agents,
+            protocol: None,
+        }
+    }
+}
+
+/// Runs run `run` of a scenario with the given rules and returns its measures; every event
+/// goes to `sink`.
 pub fn run_mission(
     scenario: &Scenario,
     run: u32,
-    strategies: Vec<Box<dyn Strategy>>,
+    rules: impl Into<Rules>,
     sink: &mut dyn Sink<Event>,
 ) -> RunOutcome {
-    let mut m = Mission::new(scenario, run, strategies);
+    let mut m = Mission::new(scenario, run, rules);
     m.run(sink)
 }
 
 impl Mission {
-    /// Prepares run `run` of `scenario`; agents and tasks are placed when it starts.
-    pub fn new(scenario: &Scenario, run: u32, strategies: Vec<Box<dyn Strategy>>) -> Mission {
+    /// Prepares run `run` of `scenario` with `rules` (one strategy per agent, in agent order,
+    /// and a team protocol if any); agents and tasks are placed when it starts.
+    pub fn new(scenario: &Scenario, run: u32, rules: impl Into<Rules>) -> Mission {
+        let Rules {
+            agents: strategies,
+            protocol,
+        } = rules.into();
         let grid: Arc<Grid> = Arc::clone(&scenario.grid);
         let seed = rng::run_seed(scenario.seed, run as u64);
         let mut teams = Vec::new();
@@ -147,7 +170,7 @@ impl Mission {
             decay,
             respawn: scenario.tasks.respawn,
             task_count: scenario.tasks.count,
-            queues: vec![Vec::new(); agents_n],
+            assigned: vec![Vec::new(); agents_n],
             grid: Arc::clone(&grid),
         };
         let cache = PathCache::new(&grid, world.moves, world.metric, agents_n);
@@ -181,15 +204,7 @@ impl Mission {
                 .iter()
                 .map(|&p| grid.index(p).expect("validated task cell"))
                 .collect(),
-            negotiation: match (
-                scenario.hunters.as_ref().map(|t| &t.strategy),
-                scenario.gatherers.as_ref().map(|t| &t.strategy),
-            ) {
-                (Some(StrategySpec::Negotiation(h)), Some(StrategySpec::Negotiation(g))) => {
-                    Some(Protocol::new(Economics::new(h, g), agents_n))
-                }
-                _ => None,
-            },
+            protocol,
         }
     }
 
@@ -269,9 +284,9 @@ impl Mission {
         for t in w.tasks.all().iter().filter(|t| t.is_live()) {
             if let Some(h) = t.hold {
                 let job = w.agents[h.agent as usize].job;
-                // A negotiated task is held by its gatherer while it waits in the queue.
-                let queued = w.queues[h.agent as usize].contains(&t.id);
-                if !queued
+                // An assigned task is held by its agent until gathered, whatever its job.
+                let assigned = w.assigned[h.agent as usize].contains(&t.id);
+                if !assigned
                     && job.is_none_or(|j| j.target != JobTarget::Task(t.id) || j.status != h.status)
                 {
                     return Err(format!(
@@ -360,8 +375,8 @@ impl Mission {
                     self.detection(id, sink);
                     self.wake_round(sink, None);
                 }
-                Fired::Keyed(Key::Round(h)) => {
-                    self.round(h, sink);
+                Fired::Keyed(Key::Timer(a)) => {
+                    self.with_protocol(sink, |p, ops| p.on_timer(ops, a));
                     self.wake_round(sink, None);
                 }
                 Fired::Lane(_, cell) => {
@@ -394,6 +409,55 @@ impl Mission {
             0.0
         } else {
             self.world.board.known_free() as f64 / self.free_cells as f64
+        }
+    }
+
+    pub(super) fn outcome(&self, end: Tick) -> RunOutcome {
+        let unit = TICKS_PER_UNIT as f64;
+        let mut cost = 0.0;
+        let agents: Vec<AgentOutcome> = self
+            .world
+            .agents
+            .iter()
+            .map(|a| {
+                let weight = self.world.teams[a.team].spec.weight;
+                cost += weight * a.distance;
+                let idle = a.idle_ticks + a.idle_since.map_or(0, |s| end.saturating_sub(s));
+                AgentOutcome {
+                    id: a.id,
+                    team: a.role,
+                    index: a.index,
+                    distance: a.distance,
+                    tasks: a.tasks,
+                    hunted: a.hunted,
+                    eta: (a.distance > 0.0).then(|| a.tasks as f64 / a.distance),
+                    idle: idle as f64 / unit,
+                }
+            })
+            .collect();
+        let idle_time = if agents.is_empty() {
+            0.0
+        } else {
+            agents.iter().map(|a| a.idle).sum::<f64>() / agents.len() as f64
+        };
+        RunOutcome {
+            run: self.run,
+            seed: self.seed,
+            eta_total: (cost > 0.0).then(|| self.tasks_gathered as f64 / cost),
+            cost_total: cost,
+            tasks_gathered: self.tasks_gathered,
+            tasks_detected: self.tasks_detected,
+            area_explored: self.area(),
+            area_series: self.area_series.clone(),
+            gather_delay: (!self.gather_delays.is_empty()).then(|| {
+                self.gather_delays.iter().sum::<Tick>() as f64
+                    / self.gather_delays.len() as f64
+                    / unit
+            }),
+            idle_time,
+            events: self.events,
+            end_time: end as f64 / unit,
+            agents,
         }
     }
 }

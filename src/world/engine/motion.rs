@@ -1,5 +1,5 @@
-//! Decisions and steps (MODEL M4.7, M5, M9.5, M9.6): asking a strategy, applying its
-//! choice, planning the next step, bumps, and the random walk's flights (M8.2).
+//! Plans and steps (MODEL M4.7, M5, M9.5, M9.6): asking a strategy for a plan, applying it
+//! (a job, a flight, idleness), planning the next step, bumps, and walking flights (M8.2).
 
 use super::*;
 
@@ -15,20 +15,15 @@ impl Mission {
                 let free = task
                     .hold
                     .is_none_or(|h| h.agent == a || h.status == HoldStatus::Pending);
-                // Negotiating gatherers gather only the tasks they agreed to (M8.4).
-                let agreed =
-                    self.negotiation.is_none() || self.world.queues[a as usize].contains(&t);
+                // E.g. negotiating gatherers gather only the tasks they agreed to (M8.4).
+                let agreed = self.may_gather(a, t);
                 if task.is_detected() && free && agreed {
                     self.gather(a, t, sink);
                 }
             }
         }
-        if self.strategies[a as usize].walks() {
-            self.draw_flight(a, sink);
-            return;
-        }
         let detail = sink.wants_detail();
-        let (choice, candidates) = {
+        let (plan, candidates) = {
             let mut ctx = DecisionCtx::new(
                 &self.world,
                 &mut self.cache,
@@ -36,12 +31,16 @@ impl Mission {
                 &mut self.rngs[a as usize],
                 detail,
             );
-            let choice = self.strategies[a as usize].choose(&mut ctx);
-            (choice, ctx.take_candidates())
+            let plan = self.strategies[a as usize].plan(&mut ctx);
+            (plan, ctx.take_candidates())
         };
-        match choice {
-            Some(choice) => self.take_job(a, choice, candidates, sink),
-            None => self.go_idle(a, sink),
+        match plan {
+            Plan::Job(choice) => self.take_job(a, choice, candidates, sink),
+            Plan::Flight(flight) => self.start_flight(a, flight, sink),
+            Plan::Idle => {
+                self.world.agents[a as usize].flight = None;
+                self.go_idle(a, sink);
+            }
         }
     }
 
@@ -81,78 +80,67 @@ impl Mission {
         bumped
     }
 
-    /// A random walker's next flight (MODEL M8.2), or idleness if its rule has none.
-    pub(super) fn draw_flight(&mut self, a: AgentId, sink: &mut dyn Sink<Event>) {
+    /// The agent starts walking `f` (MODEL M8.2): it is no longer idle.
+    pub(super) fn start_flight(&mut self, a: AgentId, f: Flight, sink: &mut dyn Sink<Event>) {
         let now = self.world.now;
-        let flight = {
-            let mut ctx = DecisionCtx::new(
-                &self.world,
-                &mut self.cache,
-                a,
-                &mut self.rngs[a as usize],
-                false,
-            );
-            self.strategies[a as usize].flight(&mut ctx)
-        };
         let agent = &mut self.world.agents[a as usize];
-        match flight {
-            Some(f) => {
-                agent.flight = Some((f.dx, f.dy, f.steps));
-                if let Some(since) = agent.idle_since.take() {
-                    agent.idle_ticks += now - since;
-                }
-                sink.record(
-                    now,
-                    &Event::Flight {
-                        agent: a,
-                        dx: f.dx,
-                        dy: f.dy,
-                        steps: f.steps,
-                    },
-                );
-            }
-            None => {
-                agent.flight = None;
-                self.go_idle(a, sink);
-            }
+        agent.flight = Some(f);
+        if let Some(since) = agent.idle_since.take() {
+            agent.idle_ticks += now - since;
         }
+        sink.record(
+            now,
+            &Event::Flight {
+                agent: a,
+                dx: f.dx,
+                dy: f.dy,
+                steps: f.steps,
+            },
+        );
     }
 
-    /// The next step of a random walker's flight (MODEL M8.2, M8.6): a step off the grid or
-    /// into an obstacle of its planning map ends the flight, and so does a bump (which marks
-    /// the obstacle); a new flight is drawn at once. A walker boxed in on every side is idle
-    /// after a bounded number of draws, until the board changes.
-    pub(super) fn advance_walker(&mut self, a: AgentId, sink: &mut dyn Sink<Event>) {
-        const MAX_DRAWS: u32 = 64;
+    /// The next step of the agent's flight (MODEL M8.2, M8.6): a step off the grid or into an
+    /// obstacle of its planning map ends the flight, and so does a bump (which marks the
+    /// obstacle); its rule plans again at once. An agent boxed in on every side is idle after
+    /// a bounded number of plans, until the board changes.
+    pub(super) fn advance_flight(&mut self, a: AgentId, sink: &mut dyn Sink<Event>) {
+        const MAX_PLANS: u32 = 64;
         let now = self.world.now;
         let kind = self.world.frontier_path_map(a);
-        let mut draws = 0;
+        let mut plans = 0;
         loop {
-            let Some((dx, dy, left)) = self.world.agents[a as usize].flight else {
+            let Some(flight) = self.world.agents[a as usize].flight else {
+                // A rule may plan a job when a flight ends.
+                if self.world.agents[a as usize].job.is_some() {
+                    return self.advance(a, sink);
+                }
                 return;
             };
             let pos = self.world.agents[a as usize].pos;
-            let step = (left > 0)
-                .then(|| self.walk_step(kind, pos, dx, dy))
+            let step = (flight.steps > 0)
+                .then(|| self.walk_step(kind, pos, flight.dx, flight.dy))
                 .flatten();
             let Some(step) = step else {
-                // The flight is over or blocked: draw the next one now.
+                // The flight is over or blocked: plan the next move now.
                 self.world.agents[a as usize].flight = None;
-                draws += 1;
-                if draws > MAX_DRAWS {
+                plans += 1;
+                if plans > MAX_PLANS {
                     return self.go_idle(a, sink);
                 }
-                self.draw_flight(a, sink);
+                self.decide(a, sink);
                 continue;
             };
             if self.bumps(a, pos, step, sink) {
-                self.world.agents[a as usize].flight = Some((dx, dy, 0));
+                self.world.agents[a as usize].flight = Some(Flight { steps: 0, ..flight });
                 continue;
             }
             let ticks = self.world.team_of(a).ticks(step);
             let agent = &mut self.world.agents[a as usize];
             agent.in_flight = Some(step);
-            agent.flight = Some((dx, dy, left - 1));
+            agent.flight = Some(Flight {
+                steps: flight.steps - 1,
+                ..flight
+            });
             self.sched
                 .schedule(Key::Arrival(a), now + ticks)
                 .expect("arrivals are in the future");
@@ -213,6 +201,7 @@ impl Mission {
             cell,
             status,
         });
+        agent.flight = None;
         if let Some(since) = agent.idle_since.take() {
             agent.idle_ticks += now - since;
         }
@@ -240,7 +229,7 @@ impl Mission {
         if self.world.agents[a as usize].job.is_none()
             && self.world.agents[a as usize].flight.is_some()
         {
-            return self.advance_walker(a, sink);
+            return self.advance_flight(a, sink);
         }
         let mut releases = 0;
         loop {
@@ -310,8 +299,11 @@ impl Mission {
                 continue;
             }
             sink.record(self.world.now, &Event::Wake { agent: a });
-            if self.world.team_of(a).sensor.is_some() && self.sense(a, sink) && self.negotiates(a) {
-                self.stop_to_trade(a, sink);
+            if self.world.team_of(a).sensor.is_some()
+                && self.sense(a, sink)
+                && self.stops_on_sighting(a)
+            {
+                self.pause(a, sink);
                 continue;
             }
             self.decide(a, sink);

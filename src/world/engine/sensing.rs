@@ -21,8 +21,8 @@ impl Mission {
         for &q in &observed {
             self.observe_cell(q, now);
             if let Some(t) = self.world.tasks.at(q) {
-                // M8.6: a hunter ignores the tasks it abandoned.
-                let ignored = self.negotiation.as_ref().is_some_and(|n| n.ignores(a, t));
+                // E.g. a negotiating hunter ignores the tasks it abandoned (M8.6).
+                let ignored = self.ignores(a, t);
                 let task = self.world.tasks.get_mut(t);
                 if task.seen_by.is_none() && !ignored {
                     task.seen_by = Some(a);
@@ -78,11 +78,8 @@ impl Mission {
         if self.world.respawn {
             self.respawn(sink);
         }
-        if self.negotiation.is_some() {
-            self.world.queues[a as usize].retain(|&q| q != t);
-            // A gatherer whose queue has room again is free (M8.6).
-            self.scan(a, sink);
-        }
+        self.world.assigned[a as usize].retain(|&q| q != t);
+        self.with_protocol(sink, |p, ops| p.on_gathered(ops, a, t));
     }
 
     /// A new task uniformly on a free cell that is unknown on the board and holds no task

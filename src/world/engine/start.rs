@@ -19,7 +19,7 @@ impl Mission {
                     job: None,
                     in_flight: None,
                     flight: None,
-                    trading: false,
+                    paused: false,
                     idle_since: None,
                     idle_ticks: 0,
                     distance: 0.0,
@@ -77,8 +77,8 @@ impl Mission {
             }
         }
         for &a in &ids {
-            if saw[a as usize] && self.negotiates(a) {
-                self.stop_to_trade(a, sink);
+            if saw[a as usize] && self.stops_on_sighting(a) {
+                self.pause(a, sink);
                 continue;
             }
             self.decide(a, sink);

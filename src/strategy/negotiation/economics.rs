@@ -1,8 +1,6 @@
-//! The negotiation benchmark's protocol (MODEL M8.4, M8.6; the authors' earlier planner, the
-//! paper's ref. 9): what hunters and gatherers trade, and the state of every trade.
-//!
-//! The economics are pure functions here; the engine drives the protocol (posting, rounds one
-//! time unit apart, readiness scans, agreements, abandons) and records its events.
+//! The negotiation benchmark's economics (MODEL M8.4, M8.6; the authors' earlier planner, the
+//! paper's ref. 9): what hunters and gatherers ask, offer, bid and accept, as pure functions,
+//! and the length of a gatherer's tour. `trading.rs` drives the trades with them.
 //!
 //! Choices where M8.4 is silent (see `docs/engine.md`): a gatherer's `d` is the length of the
 //! tour from its cell over its queue and the candidate task, visiting the nearest first; after
@@ -10,13 +8,8 @@
 //! a waiting round (it counts as waiting and starts no trade), so every failed trade costs the
 //! hunter waiting time and the waiting limit ends any trade that can never succeed.
 
-use std::collections::VecDeque;
-
 use crate::kernel::Tick;
 use crate::model::NegotiationSpec;
-
-use super::agents::AgentId;
-use super::tasks::TaskId;
 
 /// The settings the protocol uses (incomes, waiting limit and queue capacity are shared, M8.6).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -99,78 +92,6 @@ impl Economics {
     /// Whether the hunter takes a bid (the share it keeps, in income).
     pub fn hunter_takes(&self, bid: f64, c_h: f64) -> bool {
         self.hunter_profits(bid / self.i_ex(), c_h)
-    }
-}
-
-/// Where a hunter's trade of one task stands.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Phase {
-    /// Waiting for a ready gatherer; `pause` makes the next round a pure waiting round.
-    Waiting { pause: bool },
-    /// Offers to one gatherer: `offer` is the next one to make (0, 1, 2).
-    Bargaining { gatherer: AgentId, offer: usize },
-}
-
-/// A hunter's trade of one posted task.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Trade {
-    pub task: TaskId,
-    pub prices: [f64; 3],
-    /// Distance travelled since the previous detection (shared by tasks seen together).
-    pub c_h: f64,
-    pub phase: Phase,
-    /// Time spent waiting (not bargaining), over all the task's waiting spells.
-    pub waited: Tick,
-    pub last_round: Tick,
-}
-
-/// The protocol's state for every agent.
-#[derive(Debug, Clone)]
-pub struct Protocol {
-    pub economics: Economics,
-    /// Per agent (hunters): the trade in progress.
-    pub trades: Vec<Option<Trade>>,
-    /// Per agent (hunters): tasks seen and not yet posted, each with its c_h.
-    pub backlog: Vec<VecDeque<(TaskId, f64)>>,
-    /// Per agent (hunters): tasks it abandoned and ignores from then on.
-    pub ignored: Vec<Vec<TaskId>>,
-    /// Per agent (hunters): its travelled distance at its previous detection.
-    pub detected_at_distance: Vec<f64>,
-    /// Posted tasks, oldest first, with their hunters.
-    pub posted: Vec<(TaskId, AgentId)>,
-    /// Per agent (gatherers): the task it has signalled readiness for.
-    pub ready: Vec<Option<TaskId>>,
-    /// Per agent (gatherers): in a bargain now.
-    pub in_trade: Vec<bool>,
-}
-
-impl Protocol {
-    pub fn new(economics: Economics, agents: usize) -> Protocol {
-        Protocol {
-            economics,
-            trades: vec![None; agents],
-            backlog: vec![VecDeque::new(); agents],
-            ignored: vec![Vec::new(); agents],
-            detected_at_distance: vec![0.0; agents],
-            posted: Vec::new(),
-            ready: vec![None; agents],
-            in_trade: vec![false; agents],
-        }
-    }
-
-    /// Whether hunter `h` ignores task `t` (it abandoned it, M8.6).
-    pub fn ignores(&self, h: AgentId, t: TaskId) -> bool {
-        self.ignored[h as usize].contains(&t)
-    }
-
-    /// Whether task `t` is posted and waiting (open to readiness).
-    pub fn waiting(&self, t: TaskId) -> bool {
-        self.posted.iter().any(|&(task, h)| {
-            task == t
-                && self.trades[h as usize]
-                    .as_ref()
-                    .is_some_and(|tr| tr.task == t && matches!(tr.phase, Phase::Waiting { .. }))
-        })
     }
 }
 
