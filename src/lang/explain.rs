@@ -260,7 +260,10 @@ impl Writer<'_> {
         let path = ParamPath::Team(role, TeamParam::Strategy);
         let sub = |name: &str| ParamPath::Team(role, TeamParam::StrategySetting(name.to_string()));
         match strategy {
-            StrategySpec::Eg | StrategySpec::Nearest | StrategySpec::Partition => {
+            StrategySpec::Eg
+            | StrategySpec::Nearest
+            | StrategySpec::Partition
+            | StrategySpec::Registered(_) => {
                 self.setting(2, &path, format!("strategy {}", strategy.name()));
             }
             StrategySpec::RandomWalk { flight } => {

@@ -334,6 +334,9 @@ pub enum StrategySpec {
     Partition,
     /// The negotiation benchmark (M8.4).
     Negotiation(NegotiationSpec),
+    /// A rule registered at run time under this name (`settings::register_strategy`), with no
+    /// settings of its own.
+    Registered(&'static str),
 }
 
 impl StrategySpec {
@@ -345,6 +348,7 @@ impl StrategySpec {
             StrategySpec::RandomWalk { .. } => "random-walk",
             StrategySpec::Partition => "partition",
             StrategySpec::Negotiation(_) => "negotiation",
+            StrategySpec::Registered(name) => name,
         }
     }
 }

@@ -45,7 +45,7 @@ pub fn default_strategy(name: &str, role: Role) -> Option<StrategySpec> {
         "random-walk" => StrategySpec::RandomWalk { flight: None },
         "partition" => StrategySpec::Partition,
         "negotiation" => StrategySpec::Negotiation(default_negotiation(role)),
-        _ => return None,
+        _ => StrategySpec::Registered(settings::strategy(name)?.name),
     })
 }
 
@@ -234,12 +234,12 @@ fn team_setting(
                         other,
                         &format!(
                             "one of {}",
-                            join_quoted(settings::STRATEGIES.iter().map(|s| s.name), "or")
+                            join_quoted(settings::strategies().into_iter().map(|s| s.name), "or")
                         ),
                     ))
                 }
             };
-            let names = || settings::STRATEGIES.iter().map(|s| s.name);
+            let names = || settings::strategies().into_iter().map(|s| s.name);
             let Some(info) = settings::strategy(w) else {
                 let mut d = Diagnostic::error("hgs::strategy", format!("unknown strategy `{w}`"))
                     .with_label("not a strategy");
@@ -255,8 +255,8 @@ fn team_setting(
             if !info.teams.contains(&role) {
                 let why = info.why_not;
                 let allowed = join_quoted(
-                    settings::STRATEGIES
-                        .iter()
+                    settings::strategies()
+                        .into_iter()
                         .filter(|s| s.teams.contains(&role))
                         .map(|s| s.name),
                     "or",

@@ -608,9 +608,59 @@ pub static STRATEGIES: &[StrategyInfo] = &[
     },
 ];
 
-/// The strategy called `name`.
+/// Strategies registered at run time ([`register_strategy`]), after the built-ins.
+static REGISTERED: std::sync::RwLock<Vec<&'static StrategyInfo>> =
+    std::sync::RwLock::new(Vec::new());
+
+fn registered() -> Vec<&'static StrategyInfo> {
+    REGISTERED.read().unwrap_or_else(|e| e.into_inner()).clone()
+}
+
+/// The strategy called `name`: a built-in or a registered one.
 pub fn strategy(name: &str) -> Option<&'static StrategyInfo> {
-    STRATEGIES.iter().find(|s| s.name == name)
+    STRATEGIES
+        .iter()
+        .find(|s| s.name == name)
+        .or_else(|| registered().into_iter().find(|s| s.name == name))
+}
+
+/// Every strategy a file may name, in the order messages list them: the built-ins, then the
+/// registered ones in registration order.
+pub fn strategies() -> Vec<&'static StrategyInfo> {
+    STRATEGIES.iter().chain(registered()).collect()
+}
+
+/// Makes a strategy declared outside the crate nameable in scenario files, `--set` and
+/// messages, for the rest of the process (`crate::strategy::register` pairs it with its
+/// rule). It has no settings of its own. The name must be a word of lower-case letters, digits
+/// and `-`, starting with a letter, and not already taken.
+pub fn register_strategy(info: StrategyInfo) -> Result<&'static StrategyInfo, String> {
+    let name = info.name;
+    let word = name.starts_with(|c: char| c.is_ascii_lowercase())
+        && name
+            .chars()
+            .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '-');
+    if !word {
+        return Err(format!(
+            "`{name}` is not a strategy name: use lower-case letters, digits and `-`, starting with a letter"
+        ));
+    }
+    if info.teams.is_empty() {
+        return Err(format!(
+            "the strategy `{name}` names no team that may use it"
+        ));
+    }
+    let mut all = REGISTERED.write().unwrap_or_else(|e| e.into_inner());
+    if STRATEGIES
+        .iter()
+        .chain(all.iter().copied())
+        .any(|s| s.name == name)
+    {
+        return Err(format!("a strategy called `{name}` exists already"));
+    }
+    let info: &'static StrategyInfo = Box::leak(Box::new(info));
+    all.push(info);
+    Ok(info)
 }
 
 /// The setting written `name` (or an alias) in `block`; for team blocks, whichever team.

@@ -13,6 +13,8 @@
 //! ```
 
 use super::{negotiation, ExpectedGain, Nearest, Partition, QueueNearest, RandomWalk};
+use std::sync::RwLock;
+
 use crate::model::settings::{self, Setting, StrategyInfo};
 use crate::model::{Role, Scenario, StrategySpec};
 use crate::world::decision::Strategy;
@@ -90,14 +92,64 @@ pub static RULES: &[Rule] = &[
     },
 ];
 
-/// The table of rules.
-pub fn registry() -> &'static [Rule] {
-    RULES
+/// Rules registered at run time ([`register`]), after the built-ins.
+static REGISTERED: RwLock<Vec<&'static Rule>> = RwLock::new(Vec::new());
+
+fn registered() -> Vec<&'static Rule> {
+    REGISTERED.read().unwrap_or_else(|e| e.into_inner()).clone()
+}
+
+/// The table of rules: the built-ins, then the registered ones in registration order.
+pub fn registry() -> Vec<&'static Rule> {
+    RULES.iter().chain(registered()).collect()
 }
 
 /// The rule called `name`.
 pub fn rule(name: &str) -> Option<&'static Rule> {
-    RULES.iter().find(|r| r.name == name)
+    RULES
+        .iter()
+        .find(|r| r.name == name)
+        .or_else(|| registered().into_iter().find(|r| r.name == name))
+}
+
+/// Adds a rule written outside the crate: from now on scenario files, `--set` and `check`
+/// accept `info.name` for the teams `info.teams` (its `why_not` says why not for the others),
+/// and missions build `build` for each agent of a team that names it (with `protocol`'s
+/// protocol if it has one). A registered strategy has no settings of its own. Fails if the
+/// name is not a strategy name or is taken.
+///
+/// ```
+/// use hgsim::model::{settings::StrategyInfo, Role};
+/// use hgsim::strategy::{registry, Nearest};
+///
+/// registry::register(
+///     StrategyInfo {
+///         name: "nearest-too",
+///         teams: &[Role::Hunters],
+///         why_not: "it is a doc example",
+///         doc: "Nearest frontier, under another name.",
+///     },
+///     |_, _, _| Box::new(Nearest),
+///     None,
+/// )
+/// .unwrap();
+/// assert!(registry::rule("nearest-too").is_some());
+/// assert!(registry::register(*registry::rule("eg").unwrap().info(), |_, _, _| Box::new(Nearest), None).is_err());
+/// ```
+pub fn register(
+    info: StrategyInfo,
+    build: fn(&StrategySpec, Role, &BuildCtx) -> Box<dyn Strategy>,
+    protocol: Option<fn(&Scenario) -> Option<Protocol>>,
+) -> Result<&'static Rule, String> {
+    let mut all = REGISTERED.write().unwrap_or_else(|e| e.into_inner());
+    let info = settings::register_strategy(info)?;
+    let rule: &'static Rule = Box::leak(Box::new(Rule {
+        name: info.name,
+        build,
+        protocol,
+    }));
+    all.push(rule);
+    Ok(rule)
 }
 
 #[cfg(test)]

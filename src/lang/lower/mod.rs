@@ -171,8 +171,8 @@ impl Scope {
 
 /// The strategies' names for help text: "`eg`, `nearest`, … or `negotiation`".
 fn strategy_names() -> String {
-    let names: Vec<String> = settings::STRATEGIES
-        .iter()
+    let names: Vec<String> = settings::strategies()
+        .into_iter()
         .map(|s| format!("`{}`", s.name))
         .collect();
     match names.split_last() {
