@@ -74,6 +74,32 @@ pub(super) fn rule_rank(rule: Rule) -> u8 {
     }
 }
 
+/// "name the strategy: `strategy eg`, `nearest`, … or `negotiation`", over every strategy a
+/// file may name. Built again (and kept) only when a registration has lengthened the list.
+fn strategy_help() -> &'static str {
+    static HELP: std::sync::Mutex<Option<(usize, &'static str)>> = std::sync::Mutex::new(None);
+    let names = crate::model::settings::strategies();
+    let mut help = HELP.lock().unwrap_or_else(|e| e.into_inner());
+    match *help {
+        Some((n, text)) if n == names.len() => text,
+        _ => {
+            let words: Vec<String> = names
+                .iter()
+                .enumerate()
+                .map(|(i, s)| match i {
+                    0 => format!("strategy {}", s.name),
+                    _ => s.name.to_string(),
+                })
+                .collect();
+            let list = crate::model::set::join_quoted(words.iter().map(String::as_str), "or");
+            let text: &'static str =
+                Box::leak(format!("name the strategy: {list}").into_boxed_str());
+            *help = Some((names.len(), text));
+            text
+        }
+    }
+}
+
 /// How to fix a syntax error, from the most specific token that was expected.
 pub(super) fn token_help(rules: &[Rule]) -> Option<&'static str> {
     let has = |r: Rule| rules.contains(&r);
@@ -107,9 +133,7 @@ pub(super) fn token_help(rules: &[Rule]) -> Option<&'static str> {
         return Some("a variant assigns values: `PATH = VALUE`, e.g. `hunters.strategy = nearest`");
     }
     if has(Rule::strategy_name) {
-        return Some(
-            "name the strategy: `strategy eg`, `nearest`, `random-walk`, `partition` or `negotiation`",
-        );
+        return Some(strategy_help());
     }
     if has(Rule::triple) {
         return Some("an inline map is written `ascii \"\"\"` then its rows, then `\"\"\"`");
