@@ -176,9 +176,7 @@ fn taken_and_malformed_names_are_refused() {
 #[test]
 fn the_syntax_help_for_a_missing_strategy_name_lists_registered_names() {
     register_all();
-    let text = OPEN
-        .replace("HUNTERS", "5")
-        .replace("GATHERERS", "nearest");
+    let text = OPEN.replace("HUNTERS", "5").replace("GATHERERS", "nearest");
     let c = hgsim::lang::check_source(SourceFile::new("open.hgs", text), Path::new("."));
     let help = c.diagnostics[0].help.as_deref().unwrap();
     assert!(
