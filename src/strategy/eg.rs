@@ -43,7 +43,7 @@ impl ExpectedGain {
 }
 
 /// A hunter's frontier (M4.6 hunter equations, M4.7): CPM first, then UPM.
-pub fn choose_frontier(ctx: &mut DecisionCtx<'_>) -> Option<Choice> {
+pub(crate) fn choose_frontier(ctx: &mut DecisionCtx<'_>) -> Option<Choice> {
     let (rc, ru) = ctx.margins();
     let near: Vec<(u32, f64)> = ctx
         .frontiers_within(rc)
@@ -88,7 +88,7 @@ pub fn choose_frontier(ctx: &mut DecisionCtx<'_>) -> Option<Choice> {
 }
 
 /// A gatherer's task (M4.6 gatherer equations with μ, M4.7): CPM first, then UPM.
-pub fn choose_task(ctx: &mut DecisionCtx<'_>) -> Option<Choice> {
+pub(crate) fn choose_task(ctx: &mut DecisionCtx<'_>) -> Option<Choice> {
     let (rc, ru) = ctx.margins();
     let mu = ctx.team().spec.coordination;
     let within = ctx.tasks_within(ru);

@@ -51,7 +51,7 @@ impl Rule {
 }
 
 /// The built-in rules, in the order of [`settings::STRATEGIES`].
-pub static RULES: &[Rule] = &[
+static RULES: &[Rule] = &[
     Rule {
         name: "eg",
         build: |_, _, _| Box::new(ExpectedGain),

@@ -37,7 +37,7 @@ use super::World;
 
 mod events;
 mod motion;
-pub mod protocol;
+pub(crate) mod protocol;
 mod sensing;
 mod start;
 
