@@ -2,13 +2,19 @@
 //! in (LANGUAGE L2.3). Reading the output again gives an equal scenario (tested), so it is
 //! also the canonical form of a scenario. Settings that were not in the file are marked
 //! `# default`; defaults that depend on the map, and absent settings, are comments.
+//!
+//! Which settings each block writes, in which order and under which name, is the settings
+//! table's ([`settings::in_block`]); this file only says how each value is spelled. The map's
+//! size and primitives and the experiment's statements are structure, not settings, and are
+//! written here.
 
 use std::fmt::Write;
 
 use crate::model::param::{format_number, TeamParam};
+use crate::model::settings::{self, Block};
 use crate::model::{
-    defaults, DistanceKind, Experiment, MapOp, Moves, ParamPath, PlanOn, Role, Scenario, Start,
-    StrategySpec, Subject, TeamSpec, TestMargin, Value,
+    defaults, DistanceKind, Experiment, MapOp, Moves, ParamPath, PlanOn, Point, Role, Scenario,
+    Start, StrategySpec, Subject, TestMargin, Value,
 };
 
 /// The scenario (and its experiment) in `.hgs` syntax, every setting written out.
@@ -28,6 +34,25 @@ struct Writer<'a> {
 
 fn string(text: &str) -> String {
     Value::Str(text.to_string()).to_string()
+}
+
+fn switch(on: bool) -> String {
+    if on { "on" } else { "off" }.to_string()
+}
+
+fn cells(points: &[Point]) -> String {
+    let cells: Vec<String> = points.iter().map(|c| c.to_string()).collect();
+    cells.join(" ")
+}
+
+/// What `--explain` writes for one setting.
+enum Shown {
+    /// The value, after the setting's name.
+    Value(String),
+    /// A comment in its place (a default that depends on the map, an absent setting).
+    Comment(String),
+    /// Nothing (an empty list).
+    Nothing,
 }
 
 impl Writer<'_> {
@@ -50,6 +75,140 @@ impl Writer<'_> {
         }
     }
 
+    /// The settings of `block` (for a team, those `role` accepts) in the table's order, each
+    /// as its name and the scenario's value, or as the comment that stands for it.
+    fn block_settings(&mut self, indent: usize, block: Block, role: Option<Role>) {
+        for setting in settings::in_block(block, role) {
+            let Some(path) = setting.path(role.unwrap_or(Role::Hunters)) else {
+                continue;
+            };
+            if path == ParamPath::Team(role.unwrap_or(Role::Hunters), TeamParam::Strategy) {
+                self.strategy(role.expect("a team block"));
+                continue;
+            }
+            match self.value(&path) {
+                Shown::Value(v) => {
+                    let text = format!("{} {v}", setting.name);
+                    if self.given_in_parts(&path) {
+                        self.line(indent, &text);
+                    } else {
+                        self.setting(indent, &path, text);
+                    }
+                }
+                Shown::Comment(c) => self.line(indent, &format!("# {c}")),
+                Shown::Nothing => {}
+            }
+        }
+    }
+
+    /// Whether a setting written in parts (`margins.certain`, `margins.uncertain`) was given
+    /// that way: then the whole is not a default, though the file did not write it whole.
+    fn given_in_parts(&self, path: &ParamPath) -> bool {
+        let ParamPath::Team(role, TeamParam::Margins) = path else {
+            return false;
+        };
+        [TeamParam::MarginsCertain, TeamParam::MarginsUncertain]
+            .into_iter()
+            .any(|m| {
+                self.s
+                    .origins
+                    .get(&Subject::Param(ParamPath::Team(*role, m)))
+                    .is_some()
+            })
+    }
+
+    /// The scenario's value of `path` as a file writes it after the setting's name.
+    fn value(&self, path: &ParamPath) -> Shown {
+        let s = self.s;
+        let v = |text: String| Shown::Value(text);
+        match path {
+            ParamPath::Seed => v(s.seed.to_string()),
+            ParamPath::Horizon => v(format_number(s.horizon)),
+            ParamPath::Runs => v(s.runs.to_string()),
+            ParamPath::TasksCount => v(s.tasks.count.to_string()),
+            ParamPath::TasksRespawn => v(switch(s.tasks.respawn)),
+            ParamPath::TasksPlace if s.tasks.place.is_empty() => Shown::Nothing,
+            ParamPath::TasksPlace => v(cells(&s.tasks.place)),
+            ParamPath::KnowledgeDecay => match s.knowledge.decay {
+                Some(d) => v(format_number(d)),
+                None => Shown::Comment(
+                    "no decay: knowledge is permanent (write `decay D` to let it fade)".into(),
+                ),
+            },
+            ParamPath::KnowledgeDistance => v(match s.knowledge.distance {
+                DistanceKind::Path => "path".into(),
+                DistanceKind::Euclidean => "euclidean".into(),
+            }),
+            ParamPath::MapMoves => v(match s.map.moves {
+                Moves::Four => "4".into(),
+                Moves::Eight => "8".into(),
+            }),
+            ParamPath::Team(role, param) => {
+                let Some(t) = s.team(*role) else {
+                    return Shown::Nothing;
+                };
+                match param {
+                    TeamParam::Count => v(t.count.to_string()),
+                    TeamParam::Start => v(match &t.start {
+                        Start::Border => "border".into(),
+                        Start::Random => "random".into(),
+                        Start::Cells(c) => cells(c),
+                    }),
+                    TeamParam::Speed => v(format_number(t.speed)),
+                    TeamParam::Sensor => v(format_number(t.sensor)),
+                    TeamParam::Margins => v(format!(
+                        "{} .. {}",
+                        format_number(t.margins.certain),
+                        format_number(t.margins.uncertain)
+                    )),
+                    TeamParam::MarginsCertain => v(format_number(t.margins.certain)),
+                    TeamParam::MarginsUncertain => v(format_number(t.margins.uncertain)),
+                    TeamParam::Weight => v(format_number(t.weight)),
+                    TeamParam::Coordination => v(format_number(t.coordination)),
+                    TeamParam::Plan => v(match t.plan {
+                        PlanOn::Board => "board".into(),
+                        PlanOn::True => "true".into(),
+                    }),
+                    TeamParam::Strategy => v(t.strategy.name().to_string()),
+                    TeamParam::StrategySetting(name) => self.strategy_value(&t.strategy, name),
+                }
+            }
+        }
+    }
+
+    /// The value of the strategy setting `name` of `strategy`.
+    fn strategy_value(&self, strategy: &StrategySpec, name: &str) -> Shown {
+        let v = |text: String| Shown::Value(text);
+        match (strategy, name) {
+            (StrategySpec::RandomWalk { flight: Some(l) }, "flight") => v(format_number(*l)),
+            (StrategySpec::RandomWalk { flight: None }, "flight") => {
+                let g = &self.s.grid;
+                let l = g.width().max(g.height()) as f64 / 4.0;
+                Shown::Comment(format!(
+                    "flight {}: by default the map's larger side / 4 (docs/model.md, “Strategies”)",
+                    format_number(l)
+                ))
+            }
+            (StrategySpec::Negotiation(n), "incomes") => {
+                let [ih, ig, iex] = n.incomes;
+                v(format!(
+                    "{} {} {}",
+                    format_number(ih),
+                    format_number(ig),
+                    format_number(iex)
+                ))
+            }
+            (StrategySpec::Negotiation(n), "margins") => v(format!(
+                "{} {}",
+                format_number(n.margins.0),
+                format_number(n.margins.1)
+            )),
+            (StrategySpec::Negotiation(n), "wait") => v(format_number(n.wait)),
+            (StrategySpec::Negotiation(n), "queue") => v(n.queue.to_string()),
+            _ => Shown::Nothing,
+        }
+    }
+
     fn scenario(&mut self) {
         let s = self.s;
         self.line(
@@ -64,59 +223,20 @@ impl Writer<'_> {
             "# `# default` marks what the file left to its default (docs/language.md, “Structure”).",
         );
         self.line(0, &format!("scenario {} {{", string(&s.name)));
-        self.setting(1, &ParamPath::Seed, format!("seed {}", s.seed));
-        self.setting(
-            1,
-            &ParamPath::Horizon,
-            format!("horizon {}", format_number(s.horizon)),
-        );
-        self.setting(1, &ParamPath::Runs, format!("runs {}", s.runs));
+        self.block_settings(1, Block::Scenario, None);
         self.out.push('\n');
         self.map();
-        self.out.push('\n');
-        self.line(1, "tasks {");
-        self.setting(
-            2,
-            &ParamPath::TasksCount,
-            format!("count {}", s.tasks.count),
-        );
-        let respawn = if s.tasks.respawn {
-            "respawn on"
-        } else {
-            "respawn off"
-        };
-        self.setting(2, &ParamPath::TasksRespawn, respawn.to_string());
-        if !s.tasks.place.is_empty() {
-            let cells: Vec<String> = s.tasks.place.iter().map(|c| c.to_string()).collect();
-            self.setting(
-                2,
-                &ParamPath::TasksPlace,
-                format!("place {}", cells.join(" ")),
-            );
+        for block in [Block::Tasks, Block::Knowledge] {
+            self.out.push('\n');
+            self.line(1, &format!("{} {{", block.word()));
+            self.block_settings(2, block, None);
+            self.line(1, "}");
         }
-        self.line(1, "}");
-        self.out.push('\n');
-        self.line(1, "knowledge {");
-        match s.knowledge.decay {
-            Some(d) => self.setting(
-                2,
-                &ParamPath::KnowledgeDecay,
-                format!("decay {}", format_number(d)),
-            ),
-            None => self.line(
-                2,
-                "# no decay: knowledge is permanent (write `decay D` to let it fade)",
-            ),
-        }
-        let distance = match s.knowledge.distance {
-            DistanceKind::Path => "distance path",
-            DistanceKind::Euclidean => "distance euclidean",
-        };
-        self.setting(2, &ParamPath::KnowledgeDistance, distance.to_string());
-        self.line(1, "}");
         for team in s.teams() {
             self.out.push('\n');
-            self.team(team);
+            self.line(1, &format!("{} {{", team.role.name()));
+            self.block_settings(2, Block::Team, Some(team.role));
+            self.line(1, "}");
         }
         self.line(0, "}");
         if let Some(e) = &s.experiment {
@@ -139,11 +259,7 @@ impl Writer<'_> {
                 ),
             ),
         }
-        let moves = match s.map.moves {
-            Moves::Four => "moves 4",
-            Moves::Eight => "moves 8",
-        };
-        self.setting(2, &ParamPath::MapMoves, moves.to_string());
+        self.block_settings(2, Block::Map, None);
         for op in &s.map.ops {
             match op {
                 MapOp::Wall { from, to, width } if *width == 1 => {
@@ -190,123 +306,19 @@ impl Writer<'_> {
         self.line(1, "}");
     }
 
-    fn team(&mut self, t: &TeamSpec) {
-        let role = t.role;
-        let p = |param: TeamParam| ParamPath::Team(role, param);
-        self.line(1, &format!("{} {{", role.name()));
-        self.setting(2, &p(TeamParam::Count), format!("count {}", t.count));
-        let start = match &t.start {
-            Start::Border => "start border".to_string(),
-            Start::Random => "start random".to_string(),
-            Start::Cells(cells) => {
-                let cells: Vec<String> = cells.iter().map(|c| c.to_string()).collect();
-                format!("start {}", cells.join(" "))
-            }
-        };
-        self.setting(2, &p(TeamParam::Start), start);
-        self.setting(
-            2,
-            &p(TeamParam::Speed),
-            format!("speed {}", format_number(t.speed)),
-        );
-        if role.senses() {
-            self.setting(
-                2,
-                &p(TeamParam::Sensor),
-                format!("sensor {}", format_number(t.sensor)),
-            );
-        }
-        let margins_given = [
-            TeamParam::Margins,
-            TeamParam::MarginsCertain,
-            TeamParam::MarginsUncertain,
-        ]
-        .into_iter()
-        .any(|m| self.s.origins.get(&Subject::Param(p(m))).is_some());
-        let margins = format!(
-            "margins {} .. {}",
-            format_number(t.margins.certain),
-            format_number(t.margins.uncertain)
-        );
-        if margins_given {
-            self.line(2, &margins);
-        } else {
-            self.setting(2, &p(TeamParam::Margins), margins);
-        }
-        self.setting(
-            2,
-            &p(TeamParam::Weight),
-            format!("weight {}", format_number(t.weight)),
-        );
-        if role != Role::Hunters {
-            self.setting(
-                2,
-                &p(TeamParam::Coordination),
-                format!("coordination {}", format_number(t.coordination)),
-            );
-        }
-        if role != Role::Generalists {
-            let plan = match t.plan {
-                PlanOn::Board => "plan board",
-                PlanOn::True => "plan true",
-            };
-            self.setting(2, &p(TeamParam::Plan), plan.to_string());
-        }
-        self.strategy(role, &t.strategy);
-        self.line(1, "}");
-    }
-
-    fn strategy(&mut self, role: Role, strategy: &StrategySpec) {
+    /// `strategy NAME`, or `strategy NAME { … }` with its settings when it has any.
+    fn strategy(&mut self, role: Role) {
+        let strategy = &self.s.team(role).expect("a team block").strategy;
+        let name = strategy.name();
         let path = ParamPath::Team(role, TeamParam::Strategy);
-        let sub = |name: &str| ParamPath::Team(role, TeamParam::StrategySetting(name.to_string()));
-        match strategy {
-            StrategySpec::Eg
-            | StrategySpec::Nearest
-            | StrategySpec::Partition
-            | StrategySpec::Registered(_) => {
-                self.setting(2, &path, format!("strategy {}", strategy.name()));
-            }
-            StrategySpec::RandomWalk { flight } => {
-                self.line(2, "strategy random-walk {");
-                match flight {
-                    Some(l) => {
-                        self.setting(3, &sub("flight"), format!("flight {}", format_number(*l)))
-                    }
-                    None => {
-                        let g = &self.s.grid;
-                        let l = g.width().max(g.height()) as f64 / 4.0;
-                        self.line(
-                            3,
-                            &format!(
-                                "# flight {}: by default the map's larger side / 4 (docs/model.md, “Strategies”)",
-                                format_number(l)
-                            ),
-                        );
-                    }
-                }
-                self.line(2, "}");
-            }
-            StrategySpec::Negotiation(n) => {
-                self.line(2, "strategy negotiation {");
-                let [ih, ig, iex] = n.incomes;
-                let incomes = format!(
-                    "incomes {} {} {}",
-                    format_number(ih),
-                    format_number(ig),
-                    format_number(iex)
-                );
-                self.setting(3, &sub("incomes"), incomes);
-                let margins = format!(
-                    "margins {} {}",
-                    format_number(n.margins.0),
-                    format_number(n.margins.1)
-                );
-                self.setting(3, &sub("margins"), margins);
-                self.setting(3, &sub("wait"), format!("wait {}", format_number(n.wait)));
-                self.setting(3, &sub("queue"), format!("queue {}", n.queue));
-                self.line(2, "}");
-            }
+        let has_settings = settings::strategy(name).is_some_and(|i| i.settings().next().is_some());
+        if !has_settings {
+            self.setting(2, &path, format!("strategy {name}"));
+            return;
         }
+        self.line(2, &format!("strategy {name} {{"));
+        self.block_settings(3, Block::Strategy(name), Some(role));
+        self.line(2, "}");
     }
 
     fn experiment(&mut self, e: &Experiment) {

@@ -193,8 +193,8 @@ pub fn size_diagnostic(e: &SizeError) -> Diagnostic {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::rng::RngExt;
     use crate::model::Moves;
+    use crate::rng::RngExt;
     use std::sync::Arc;
 
     fn spec(size: (u32, u32), ops: Vec<MapOp>) -> MapSpec {

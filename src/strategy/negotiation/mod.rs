@@ -19,8 +19,8 @@ use crate::world::trace::Margin;
 use crate::world::Protocol;
 
 pub use economics::{nearest_first_tour, Economics};
-pub use trading::Trading;
 use trading::Market;
+pub use trading::Trading;
 
 /// A negotiating gatherer: the nearest task of its queue, locked (it is its own by agreement).
 #[derive(Debug, Default, Clone, Copy)]
