@@ -7,7 +7,8 @@
 //! - [`lang`]: the `.hgs` language (grammar, syntax tree, lowering into [`model`]) and map files;
 //! - [`kernel`]: the discrete-event kernel (integer ticks, FIFO ties, keyed events, sinks);
 //! - [`world`]: the board, sensing, paths, tasks and agents running on the kernel;
-//! - [`strategy`]: the decision rules, one module each behind one trait;
+//! - [`strategy`]: every rule, one module each behind the engine's two hooks (a per-agent
+//!   [`world::decision::Strategy`], a team-level [`world::TeamProtocol`]), and their table;
 //! - [`experiment`]: runs, seeds, statistics and sweeps;
 //! - [`report`]: text, JSON, RON and CSV reports;
 //! - [`lsp`]: the language server for editors (diagnostics, hover, completion, formatting);
@@ -16,7 +17,9 @@
 //! A mission from Rust: check a scenario (problems come back as [`diagnostic::Diagnostic`]s,
 //! never as panics), change a setting the way `--set` does, run one mission and read its
 //! measures (MODEL M6). Every setting and its path is listed in
-//! [`model::settings::SETTINGS`]; the rules are in `docs/model.md`.
+//! [`model::settings::SETTINGS`]; the rules are in `docs/model.md`. A rule of your own is a
+//! `Strategy` registered by name with [`strategy::registry::register`], after which scenario
+//! files may name it (`examples/custom_strategy.rs`).
 //!
 //! ```
 //! use hgsim::diagnostic::SourceFile;
