@@ -334,8 +334,9 @@ pub enum StrategySpec {
     Partition,
     /// The negotiation benchmark (M8.4).
     Negotiation(NegotiationSpec),
-    /// A rule registered at run time under this name (`settings::register_strategy`), with no
-    /// settings of its own.
+    /// A rule known by its name alone, with no settings of its own: one registered at run time
+    /// (`settings::register_strategy`), or a built-in declared in `settings::STRATEGIES`
+    /// without a variant here.
     Registered(&'static str),
 }
 
