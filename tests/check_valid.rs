@@ -7,8 +7,8 @@ use std::path::{Path, PathBuf};
 use hgsim::diagnostic::SourceFile;
 use hgsim::lang::{check_file, check_source, explain};
 use hgsim::model::{
-    defaults, Alternative, DistanceKind, MapOp, Measure, Moves, ParamPath, PlanOn, Point, Role,
-    Scenario, Start, StrategySpec, TestMargin, Value,
+    defaults, Alternative, DistanceKind, Footprint, MapOp, Measure, Moves, ParamPath, PlanOn,
+    Point, Role, Scenario, Start, StrategySpec, TestMargin, TieBreak, Value,
 };
 
 fn hgs_files(dir: &Path, out: &mut Vec<PathBuf>) {
@@ -108,9 +108,14 @@ fn the_smallest_file_gets_every_default() {
     assert_eq!((h.margins.certain, h.margins.uncertain), (10.0, 110.0));
     assert_eq!((g.margins.certain, g.margins.uncertain), (30.0, 40.0));
     assert_eq!(
-        (h.weight, g.weight, g.coordination, h.sensor),
-        (0.2, 1.0, 0.4, 3.0)
+        (h.weight, g.weight, g.coordination, h.sensor, g.sensor),
+        (0.2, 1.0, 0.4, Some(3.0), None)
     );
+    assert_eq!(
+        (h.footprint, g.footprint),
+        (Footprint::Disc, Footprint::Disc)
+    );
+    assert_eq!((h.ties, g.ties), (TieBreak::Index, TieBreak::Index));
     assert_eq!(
         (h.strategy.clone(), g.strategy.clone()),
         (StrategySpec::Eg, StrategySpec::Eg)
@@ -160,7 +165,7 @@ fn the_language_example_lowers_as_written() {
     assert_eq!(s.knowledge.decay, Some(150.0));
     let h = s.hunters.as_ref().unwrap();
     assert_eq!(h.start, Start::Cells(vec![Point::new(1, 1)]));
-    assert_eq!(h.sensor, 5.0);
+    assert_eq!(h.sensor, Some(5.0));
     let e = s.experiment.as_ref().unwrap();
     assert_eq!(e.varies.len(), 2);
     assert_eq!(e.varies[1].values.len(), 28, "1 .. 136 step 5");
@@ -257,7 +262,7 @@ fn the_paper_scenarios_use_section_4_parameters() {
         assert_eq!(s.map.moves, Moves::Four);
         let h = s.hunters.as_ref().unwrap();
         let g = s.gatherers.as_ref().unwrap();
-        assert_eq!((h.count, g.count, h.sensor), (4, 2, 3.0));
+        assert_eq!((h.count, g.count, h.sensor), (4, 2, Some(3.0)));
         assert_eq!((h.weight / g.weight, g.coordination), (0.2, mu), "{file}");
         assert_eq!((h.margins.certain, h.margins.uncertain), (10.0, 110.0));
         assert_eq!((g.margins.certain, g.margins.uncertain), (30.0, 40.0));

@@ -8,7 +8,8 @@ use std::collections::HashMap;
 
 use hgsim::kernel::VecSink;
 use hgsim::model::{
-    DistanceKind, Grid, Moves, NegotiationSpec, PlanOn, Point, Role, Scenario, Start, StrategySpec,
+    DistanceKind, Footprint, Grid, Moves, NegotiationSpec, PlanOn, Point, Role, Scenario, Start,
+    StrategySpec, TieBreak,
 };
 use hgsim::world::testing;
 use hgsim::world::trace::{Event, Xy};
@@ -40,6 +41,12 @@ struct Case {
     gatherer_rule: u8,
     /// One team of generalists instead of hunters and gatherers (M8.5).
     generalists: bool,
+    /// The sensors' footprint for every team (M2.4): 0 disc, 1 platform, 2 square.
+    footprint: u8,
+    /// Ties by a draw from each agent's stream (M9.5) instead of the smallest index.
+    random_ties: bool,
+    /// The gatherers' own sensor (M2.4), none by default.
+    gatherer_sensor: Option<f64>,
 }
 
 fn case() -> impl Strategy<Value = Case> {
@@ -64,6 +71,11 @@ fn case() -> impl Strategy<Value = Case> {
             prop::sample::select(vec![0.0, 1.0, 2.0, 3.0, 4.5]),
         ),
         (any::<u64>(), 0u8..5, 0u8..2, prop::bool::weighted(0.2)),
+        (
+            0u8..3,
+            prop::bool::weighted(0.3),
+            proptest::option::weighted(0.3, prop::sample::select(vec![1.0, 2.0])),
+        ),
     )
         .prop_map(
             |(
@@ -76,6 +88,7 @@ fn case() -> impl Strategy<Value = Case> {
                 (mh, mg),
                 (hpt, gpb, sensor),
                 (seed, hunter_rule, gatherer_rule, generalists),
+                (footprint, random_ties, gatherer_sensor),
             )| Case {
                 width: w,
                 height: h,
@@ -100,6 +113,9 @@ fn case() -> impl Strategy<Value = Case> {
                 hunter_rule,
                 gatherer_rule,
                 generalists,
+                footprint,
+                random_ties,
+                gatherer_sensor,
             },
         )
 }
@@ -136,7 +152,7 @@ fn scenario(c: &Case) -> Scenario {
     h.count = c.hunters;
     h.start = Start::Random;
     h.speed = c.speeds.0;
-    h.sensor = c.sensor;
+    h.sensor = Some(c.sensor);
     h.margins.certain = c.margins.0 .0;
     h.margins.uncertain = c.margins.0 .1;
     if c.hunters_plan_true {
@@ -150,6 +166,13 @@ fn scenario(c: &Case) -> Scenario {
     g.margins.uncertain = c.margins.1 .1;
     if c.gatherers_plan_board {
         g.plan = PlanOn::Board;
+    }
+    g.sensor = c.gatherer_sensor;
+    for team in [s.hunters.as_mut().unwrap(), s.gatherers.as_mut().unwrap()] {
+        team.footprint = Footprint::ALL[c.footprint as usize];
+        if c.random_ties {
+            team.ties = TieBreak::Random;
+        }
     }
     let rule = |n: u8| match n {
         0 => StrategySpec::Eg,
@@ -313,6 +336,9 @@ fn a_trading_hunter_does_not_free_a_lock_taken_from_it() {
         hunter_rule: 4,
         gatherer_rule: 0,
         generalists: false,
+        footprint: 0,
+        random_ties: false,
+        gatherer_sensor: None,
     };
     let (events, _) = run(&scenario(&c), true);
     // The case is the one that broke: hunter 0 stops to trade after hunter 2 took its frontier.

@@ -913,3 +913,141 @@ fn a_task_is_abandoned_after_the_waiting_limit_and_its_credit_lost() {
     assert_eq!(outcome.agents[0].tasks, 0);
     insta::assert_snapshot!("negotiation-abandon", g.text);
 }
+
+// ----- sensor footprints and tie-breaks (MODEL M2.4, M9.5) --------------------------------
+
+/// The golden scenario `name` run with `--set` flags, its events only.
+fn golden_with(name: &str, flags: &[&str]) -> Vec<(Tick, Event)> {
+    let mut scenario = golden(name).scenario;
+    hgsim::lang::apply_sets(&mut scenario, flags).expect("valid flags");
+    let mut sink = VecSink::<Event>::default();
+    runner::run_one(&scenario, 0, &mut sink).unwrap();
+    sink.events
+}
+
+/// The tasks detected at tick 0.
+fn detected_at_start(events: &[(Tick, Event)]) -> Vec<u32> {
+    events
+        .iter()
+        .filter(|(t, _)| *t == 0)
+        .flat_map(|(_, e)| match e {
+            Event::Detect { tasks, .. } => tasks.clone(),
+            _ => Vec::new(),
+        })
+        .collect()
+}
+
+#[test]
+fn the_platform_footprint_sees_behind_obstacles_and_not_at_distance_r() {
+    // MODEL M2.4: task 0 at d = 2 behind the obstacle (1, 0), task 1 at d = 3 in the open.
+    let g = golden("sensor-platform");
+    assert_eq!(
+        detected_at_start(&g.events),
+        vec![0],
+        "d < 3 without line of sight:\n{}",
+        g.text
+    );
+    let disc = golden_with("sensor-platform", &["hunters.footprint=disc"]);
+    assert_eq!(detected_at_start(&disc), vec![1], "d ≤ 3 in line of sight");
+    let square = golden_with("sensor-platform", &["hunters.footprint=square"]);
+    assert_eq!(detected_at_start(&square), vec![0, 1], "the 7 × 7 square");
+    insta::assert_snapshot!("sensor-platform", g.text);
+}
+
+#[test]
+fn a_gatherer_with_a_sensor_reveals_cells_but_detects_no_task() {
+    // MODEL M2.4, M2.5, M3.2: the gatherer (agent 1) sees task 0's cell at time 0; its cells
+    // decay at t = 4 (decay 4), before the hunter has been near them; only the hunter detects.
+    let g = golden("gatherer-sensor");
+    let gatherer = 1;
+    let decays_at_4: Vec<Xy> = g
+        .events
+        .iter()
+        .filter_map(|(t, e)| match e {
+            Event::Decay { cell } if *t == 4000 && cell.0 >= 8 => Some(*cell),
+            _ => None,
+        })
+        .collect();
+    assert!(
+        decays_at_4.contains(&Xy(10, 1)) && decays_at_4.contains(&Xy(9, 1)),
+        "the gatherer's own cell and the task's cell were observed at 0:\n{}",
+        g.text
+    );
+    let detections = g.find(|e| matches!(e, Event::Detect { .. }));
+    assert_eq!(detections.len(), 1, "{}", g.text);
+    let Event::Detect { hunter, ref tasks } = g.events[detections[0]].1 else {
+        unreachable!()
+    };
+    assert_eq!((hunter, tasks.clone()), (HUNTER, vec![0]));
+    let here = g.position_before(detections[0], HUNTER);
+    assert!(euclidean(here, Xy(9, 1)) <= 1.0, "detected from {here:?}");
+    assert!(!g
+        .find(|e| matches!(e, Event::Gather { agent, .. } if *agent == gatherer))
+        .is_empty());
+    // Without its sensor nothing near the gatherer is known before the hunter comes.
+    let blind = golden_with("gatherer-sensor", &["gatherers.sensor=off"]);
+    assert!(
+        !blind
+            .iter()
+            .any(|(t, e)| *t == 4000 && matches!(e, Event::Decay { cell } if cell.0 >= 8)),
+        "{blind:?}"
+    );
+    insta::assert_snapshot!("gatherer-sensor", g.text);
+}
+
+/// How many of each hunter's steps were not the smallest-index step towards its job. On an
+/// open map the board distance is the Manhattan distance, so the steps on a shortest path are
+/// the neighbours one nearer the job (MODEL M9.5).
+fn steps_off_index_order(events: &[(Tick, Event)], width: u32, hunters: u32) -> usize {
+    let manhattan = |a: Xy, b: Xy| a.0.abs_diff(b.0) + a.1.abs_diff(b.1);
+    let index = |c: Xy| c.1 * width + c.0;
+    let mut pos: Vec<Option<Xy>> = vec![None; hunters as usize];
+    let mut job: Vec<Option<Xy>> = vec![None; hunters as usize];
+    let mut off = 0;
+    for (_, e) in events {
+        match e {
+            Event::Place { agent, cell, .. } if *agent < hunters => {
+                pos[*agent as usize] = Some(*cell)
+            }
+            Event::Decide {
+                agent,
+                job: JobRef::Frontier(f),
+                ..
+            } if *agent < hunters => job[*agent as usize] = Some(*f),
+            Event::Arrive { agent, cell } if *agent < hunters => {
+                let a = *agent as usize;
+                let (from, to) = (pos[a].unwrap(), job[a].unwrap());
+                let nearer = |c: Xy| manhattan(c, to) + 1 == manhattan(from, to);
+                assert!(nearer(*cell), "agent {a} stepped off a shortest path");
+                let (x, y) = (from.0 as i64, from.1 as i64);
+                let first = [(x, y - 1), (x - 1, y), (x + 1, y), (x, y + 1)]
+                    .into_iter()
+                    .filter(|&(x, y)| x >= 0 && y >= 0)
+                    .map(|(x, y)| Xy(x as u32, y as u32))
+                    .filter(|&c| nearer(c))
+                    .min_by_key(|&c| index(c))
+                    .unwrap();
+                if first != *cell {
+                    off += 1;
+                }
+                pos[a] = Some(*cell);
+            }
+            _ => {}
+        }
+    }
+    off
+}
+
+#[test]
+fn random_ties_draw_among_shortest_steps_and_index_ties_take_the_smallest() {
+    // MODEL M9.5: with `ties random` some steps are not the smallest-index one; with the
+    // default every step is, and the trace is another.
+    let g = golden("random-ties");
+    let width = g.scenario.grid.width();
+    let drawn = steps_off_index_order(&g.events, width, 2);
+    assert!(drawn >= 3, "{drawn} drawn steps:\n{}", g.text);
+    let index = golden_with("random-ties", &["hunters.ties=index"]);
+    assert_eq!(steps_off_index_order(&index, width, 2), 0);
+    assert_ne!(index, g.events);
+    insta::assert_snapshot!("random-ties", g.text);
+}

@@ -7,8 +7,8 @@ use std::fmt::Write;
 
 use crate::model::param::{format_number, TeamParam};
 use crate::model::{
-    defaults, DistanceKind, Experiment, MapOp, Moves, ParamPath, PlanOn, Role, Scenario, Start,
-    StrategySpec, Subject, TeamSpec, TestMargin, Value,
+    defaults, DistanceKind, Experiment, Footprint, MapOp, Moves, ParamPath, PlanOn, Role, Scenario,
+    Start, StrategySpec, Subject, TeamSpec, TestMargin, Value,
 };
 
 /// The scenario (and its experiment) in `.hgs` syntax, every setting written out.
@@ -209,11 +209,14 @@ impl Writer<'_> {
             &p(TeamParam::Speed),
             format!("speed {}", format_number(t.speed)),
         );
-        if role.senses() {
+        let sensor = t.sensor.map_or("off".to_string(), format_number);
+        self.setting(2, &p(TeamParam::Sensor), format!("sensor {sensor}"));
+        // Without a sensor a footprint means nothing: written only if the file gave one.
+        if t.sensor.is_some() || t.footprint != Footprint::default() {
             self.setting(
                 2,
-                &p(TeamParam::Sensor),
-                format!("sensor {}", format_number(t.sensor)),
+                &p(TeamParam::Footprint),
+                format!("footprint {}", t.footprint.name()),
             );
         }
         let margins_given = [
@@ -252,6 +255,7 @@ impl Writer<'_> {
             };
             self.setting(2, &p(TeamParam::Plan), plan.to_string());
         }
+        self.setting(2, &p(TeamParam::Ties), format!("ties {}", t.ties.name()));
         self.strategy(role, &t.strategy);
         self.line(1, "}");
     }

@@ -384,12 +384,13 @@ mod tests {
         assert_eq!(e[0].code, "hgs::kind");
         let e = apply_set(&mut s, "hunters.count").unwrap_err();
         assert!(e[0].message.contains("has no `=`"));
-        let e = apply_set(&mut s, "gatherers.sensor=3").unwrap_err();
-        assert!(e[0]
-            .help
-            .as_deref()
-            .unwrap()
-            .contains("gatherers do not sense"));
+        // MODEL M2.4: gatherers may have a sensor; hunters may not go without one.
+        apply_set(&mut s, "gatherers.sensor=1").unwrap();
+        assert_eq!(s.team(Role::Gatherers).unwrap().sensor, Some(1.0));
+        let e = apply_set(&mut s, "hunters.sensor=off").unwrap_err();
+        assert_eq!(e[0].code, "hgs::sensor");
+        assert!(e[0].message.contains("find tasks by sensing"), "{e:?}");
+        assert_eq!(e[0].location.as_ref().unwrap().source.name, "--set");
     }
 
     /// The first error's help of checking `text`.

@@ -225,7 +225,7 @@ pub fn completions(place: &Place, line: &str) -> Vec<CompletionItem> {
                 Kind::Choice(words) => words,
                 Kind::Switch => &["on", "off"],
                 Kind::Start => &["border", "random"],
-                Kind::TimeOrOff => &["off"],
+                Kind::TimeOrOff | Kind::NumberOrOff { .. } => &["off"],
                 _ => &[],
             };
             for c in choices {
@@ -310,8 +310,12 @@ mod tests {
             .collect::<Vec<_>>();
         assert!(team.contains(&"coordination".to_string()), "{team:?}");
         assert!(
-            !team.contains(&"sensor".to_string()),
-            "gatherers do not sense: {team:?}"
+            team.contains(&"sensor".to_string()) && team.contains(&"footprint".to_string()),
+            "gatherers may have a sensor (M2.4): {team:?}"
+        );
+        assert!(
+            !team.contains(&"flight".to_string()),
+            "not a team setting: {team:?}"
         );
         let hunters = completions(&Place::Team(Role::Hunters), "  str");
         assert!(labels(&hunters).contains(&"sensor"));
@@ -331,7 +335,9 @@ mod tests {
         let vary = completions(&Place::Experiment, "  vary ");
         assert!(labels(&vary).contains(&"gatherers.coordination"));
         assert!(labels(&vary).contains(&"hunters.strategy.flight"));
-        assert!(!labels(&vary).contains(&"gatherers.sensor"));
+        assert!(labels(&vary).contains(&"gatherers.sensor"));
+        assert!(labels(&vary).contains(&"hunters.footprint"));
+        assert!(!labels(&vary).contains(&"hunters.coordination"));
     }
 
     #[test]

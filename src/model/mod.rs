@@ -47,7 +47,8 @@ pub mod defaults {
     pub const GENERALISTS: u32 = 6;
     /// Cells per time unit: one step per iteration.
     pub const SPEED: f64 = 1.0;
-    /// The authors' platform (MODEL M2.4).
+    /// The authors' platform (MODEL M2.4): hunters and generalists sense with radius 3;
+    /// gatherers have no sensor (M2.5).
     pub const SENSOR: f64 = 3.0;
     /// Hunters' best margins, R_c = 10, R_u = 110 (paper §4.2, Figure 6a).
     pub const HUNTER_MARGINS: (f64, f64) = (10.0, 110.0);
@@ -176,7 +177,8 @@ impl Role {
 
     pub const ALL: [Role; 3] = [Role::Hunters, Role::Gatherers, Role::Generalists];
 
-    /// Whether agents of this role sense and detect tasks (MODEL M2.4, M2.5).
+    /// Whether agents of this role detect tasks and explore frontiers (MODEL M2.4, M2.5,
+    /// M3.2). Gatherers given a sensor reveal cells but detect no task.
     pub fn senses(self) -> bool {
         !matches!(self, Role::Gatherers)
     }
@@ -270,6 +272,52 @@ pub struct Margins {
     pub uncertain: f64,
 }
 
+/// The cells a sensor of radius `r` observes around its cell (MODEL M2.4, M9.4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
+pub enum Footprint {
+    /// `dx² + dy² ≤ r²`, each cell in line of sight (the default).
+    #[default]
+    Disc,
+    /// The authors' platform: `dx² + dy² < r²`, no line-of-sight test (for `r = 3` the 5 × 5
+    /// square of 25 cells).
+    Platform,
+    /// `max(|dx|, |dy|) ≤ r`, no line-of-sight test: the (2r + 1)² square.
+    Square,
+}
+
+impl Footprint {
+    pub const ALL: [Footprint; 3] = [Footprint::Disc, Footprint::Platform, Footprint::Square];
+
+    /// The word files write.
+    pub fn name(self) -> &'static str {
+        match self {
+            Footprint::Disc => "disc",
+            Footprint::Platform => "platform",
+            Footprint::Square => "square",
+        }
+    }
+}
+
+/// How equal choices are broken at the path step and in job choice (MODEL M9.5, M4.7).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
+pub enum TieBreak {
+    /// The smallest cell index (the default).
+    #[default]
+    Index,
+    /// A uniform draw among the tied, from the agent's own random stream (M7.1).
+    Random,
+}
+
+impl TieBreak {
+    /// The word files write.
+    pub fn name(self) -> &'static str {
+        match self {
+            TieBreak::Index => "index",
+            TieBreak::Random => "random",
+        }
+    }
+}
+
 /// A team of identical agents (paper's assumption 3).
 #[derive(Debug, Clone, PartialEq)]
 pub struct TeamSpec {
@@ -278,8 +326,12 @@ pub struct TeamSpec {
     pub start: Start,
     /// Cells per time unit.
     pub speed: f64,
-    /// Sensor radius in cells (hunters and generalists).
-    pub sensor: f64,
+    /// Sensor radius in cells; `None`: no sensor (the gatherers' default, MODEL M2.5).
+    pub sensor: Option<f64>,
+    /// Which cells the sensor observes (MODEL M2.4).
+    pub footprint: Footprint,
+    /// How ties are broken at the path step and in job choice (MODEL M9.5).
+    pub ties: TieBreak,
     pub margins: Margins,
     /// ρ, the team's cost weight (MODEL M6.2).
     pub weight: f64,
@@ -308,7 +360,9 @@ impl TeamSpec {
             count,
             start: Start::Border,
             speed: SPEED,
-            sensor: SENSOR,
+            sensor: (role != Role::Gatherers).then_some(SENSOR),
+            footprint: Footprint::Disc,
+            ties: TieBreak::Index,
             margins: Margins {
                 certain: margins.0,
                 uncertain: margins.1,

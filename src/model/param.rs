@@ -17,6 +17,10 @@ pub enum TeamParam {
     Start,
     Speed,
     Sensor,
+    /// The sensor's footprint (MODEL M2.4).
+    Footprint,
+    /// The tie-break of path steps and job choice (MODEL M9.5).
+    Ties,
     /// Both radii at once, `R_c .. R_u`.
     Margins,
     MarginsCertain,

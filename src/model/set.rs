@@ -10,8 +10,8 @@
 use super::limits::*;
 use super::param::{closest, format_number, TeamParam, Value};
 use super::{
-    defaults, settings, DistanceKind, Moves, NegotiationSpec, ParamPath, PlanOn, Point, Role,
-    Scenario, Start, StrategySpec, TeamSpec,
+    defaults, settings, DistanceKind, Footprint, Moves, NegotiationSpec, ParamPath, PlanOn, Point,
+    Role, Scenario, Start, StrategySpec, TeamSpec, TieBreak,
 };
 use crate::diagnostic::Diagnostic;
 
@@ -146,14 +146,25 @@ fn team_setting(
             team.speed = within(v, name, MIN_SPEED, MAX_SPEED, "cells per time unit")?;
         }
         TeamParam::Sensor => {
-            if role == Role::Gatherers {
-                return Err(not_for_team(
-                    name,
-                    "gatherers do not sense: they detect no task and reveal no cell (docs/model.md, “Knowledge: the shared board”)",
-                    "Remove it: only hunters and generalists have a sensor",
-                ));
+            if matches!(value, Value::Word(w) if w == "off" || w == "none") {
+                if role != Role::Gatherers {
+                    return Err(Diagnostic::error(
+                        "hgs::sensor",
+                        format!("`{name}` is off, but {} find tasks by sensing", role.name()),
+                    )
+                    .with_label("no sensor")
+                    .with_help(
+                        "only gatherers may go without a sensor (docs/model.md, “Knowledge: the shared board”); give a radius in cells, e.g. `3`",
+                    ));
+                }
+                team.sensor = None;
+                return Ok(());
             }
-            let r = number(value, name, "a radius in cells, e.g. `3`")?;
+            let r = number(
+                value,
+                name,
+                "a radius in cells, e.g. `3` (or `off`: no sensor, gatherers only)",
+            )?;
             if r < 0.0 {
                 return Err(negative(
                     name,
@@ -161,7 +172,21 @@ fn team_setting(
                     "a sensor radius is a number of cells ≥ 0",
                 ));
             }
-            team.sensor = within(r, name, 0.0, MAX_RADIUS, "cells")?;
+            team.sensor = Some(within(r, name, 0.0, MAX_RADIUS, "cells")?);
+        }
+        TeamParam::Footprint => {
+            let choices: Vec<&str> = Footprint::ALL.iter().map(|f| f.name()).collect();
+            let w = word(value, name, &choices)?;
+            team.footprint = Footprint::ALL
+                .into_iter()
+                .find(|f| f.name() == w)
+                .expect("a listed footprint");
+        }
+        TeamParam::Ties => {
+            team.ties = match word(value, name, &["index", "random"])? {
+                "index" => TieBreak::Index,
+                _ => TieBreak::Random,
+            };
         }
         TeamParam::Margins => {
             let (c, u) = match value {

@@ -68,6 +68,12 @@ pub enum Kind {
     },
     /// A number of time units, or `off`.
     TimeOrOff,
+    /// A number in `min ..= max`, or `off` (none).
+    NumberOrOff {
+        min: f64,
+        max: f64,
+        unit: &'static str,
+    },
     /// A significance level in (0, 1), as a number or a percentage.
     Level,
     /// `on` or `off` (a bare setting means `on`).
@@ -93,13 +99,17 @@ impl Kind {
     /// ("expected a number"); `None` for `strategy`, which has a statement of its own.
     pub fn shape(self) -> Option<(usize, &'static str)> {
         Some(match self {
-            Kind::Whole { .. } | Kind::Number { .. } | Kind::TimeOrOff | Kind::Level => {
-                (1, "a number")
-            }
+            Kind::Whole { .. }
+            | Kind::Number { .. }
+            | Kind::NumberOrOff { .. }
+            | Kind::TimeOrOff
+            | Kind::Level => (1, "a number"),
             Kind::Switch => (1, "`on` or `off`"),
             Kind::Choice(["path", "euclidean"]) => (1, "`path` or `euclidean`"),
             Kind::Choice(["4", "8"]) => (1, "`4` or `8`"),
             Kind::Choice(["board", "true"]) => (1, "`board` or `true`"),
+            Kind::Choice(["disc", "platform", "square"]) => (1, "`disc`, `platform` or `square`"),
+            Kind::Choice(["index", "random"]) => (1, "`index` or `random`"),
             Kind::Choice(_) => (1, "a word"),
             Kind::Cells | Kind::Start => (usize::MAX, "a point `(x, y)`"),
             Kind::Range => (1, "a range `a .. b`"),
@@ -122,6 +132,9 @@ impl Kind {
                 n(MIN_TIME),
                 n(MAX_HORIZON)
             ),
+            Kind::NumberOrOff { min, max, unit } => {
+                format!("number, {} ..= {} {unit}, or `off`", n(min), n(max))
+            }
             Kind::Level => "number or percentage, strictly between 0 and 1".to_string(),
             Kind::Switch => "`on` or `off` (alone: `on`)".to_string(),
             Kind::Choice(words) => words
@@ -241,7 +254,6 @@ impl Setting {
 const LATIN: &[(&str, &str)] = &[("μ", "mu"), ("µ", "mu"), ("ρ", "rho"), ("τ", "tau")];
 
 const ALL_TEAMS: &[Role] = &[Role::Hunters, Role::Gatherers, Role::Generalists];
-const SENSING: &[Role] = &[Role::Hunters, Role::Generalists];
 const GATHERING: &[Role] = &[Role::Gatherers, Role::Generalists];
 const SPECIALISTS: &[Role] = &[Role::Hunters, Role::Gatherers];
 
@@ -388,12 +400,34 @@ pub static SETTINGS: &[Setting] = &[
         name: "sensor",
         aliases: &[],
         block: Block::Team,
-        teams: SENSING,
+        teams: ALL_TEAMS,
         in_block: true,
-        kind: Kind::Number { min: 0.0, max: MAX_RADIUS, unit: "cells" },
-        default: "3",
+        kind: Kind::NumberOrOff { min: 0.0, max: MAX_RADIUS, unit: "cells" },
+        default: "hunters 3, gatherers off, generalists 3",
         target: Target::Team(TeamParam::Sensor),
-        doc: "Sensor radius in cells, by line of sight; gatherers do not sense (docs/model.md, “Knowledge: the shared board”, M2.5).",
+        doc: "Sensor radius r in cells, or `off`; gatherers given one reveal cells but detect no task (docs/model.md, “Knowledge: the shared board”, M2.4, M2.5).",
+    },
+    Setting {
+        name: "footprint",
+        aliases: &[],
+        block: Block::Team,
+        teams: ALL_TEAMS,
+        in_block: true,
+        kind: Kind::Choice(&["disc", "platform", "square"]),
+        default: "disc",
+        target: Target::Team(TeamParam::Footprint),
+        doc: "The cells a sensor observes: `disc` d ≤ r in line of sight, `platform` d < r with no line of sight (the authors' platform), `square` max(|dx|, |dy|) ≤ r with no line of sight (docs/model.md, “Knowledge: the shared board”, M2.4).",
+    },
+    Setting {
+        name: "ties",
+        aliases: &[],
+        block: Block::Team,
+        teams: ALL_TEAMS,
+        in_block: true,
+        kind: Kind::Choice(&["index", "random"]),
+        default: "index",
+        target: Target::Team(TeamParam::Ties),
+        doc: "How equal choices are broken at the path step and in job choice: the smallest cell index, or a draw from the agent's own random stream (docs/model.md, “Order, ties and edge cases”, M9.5).",
     },
     Setting {
         name: "margins",
@@ -902,7 +936,7 @@ mod tests {
         let gatherers: Vec<&str> = in_block(Block::Team, Some(Role::Gatherers))
             .map(|s| s.name)
             .collect();
-        assert!(gatherers.contains(&"coordination") && !gatherers.contains(&"sensor"));
+        assert!(gatherers.contains(&"coordination") && gatherers.contains(&"sensor"));
     }
 
     #[test]

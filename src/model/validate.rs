@@ -139,6 +139,7 @@ pub fn check(s: &Scenario, facts: Option<&GridFacts>) -> Vec<Diagnostic> {
     let mut out = Vec::new();
     check_runs(s, &mut out);
     check_teams(s, &mut out);
+    check_sensors(s, &mut out);
     check_margins(s, &mut out);
     check_negotiation(s, &mut out);
     if let Some(facts) = facts {
@@ -232,6 +233,24 @@ fn check_teams(s: &Scenario, out: &mut Vec<Diagnostic>) {
                         .with_help("give the hunters and the gatherers at least one agent each"),
                 );
             }
+        }
+    }
+}
+
+/// A footprint written for a team without a sensor changes nothing (MODEL M2.4, M2.5).
+fn check_sensors(s: &Scenario, out: &mut Vec<Diagnostic>) {
+    for team in s.teams().filter(|t| t.sensor.is_none()) {
+        let path = ParamPath::Team(team.role, TeamParam::Footprint);
+        if let Some(l) = s.origins.get(&Subject::Param(path.clone())) {
+            out.push(
+                Diagnostic::warning(
+                    "hgs::sensor",
+                    format!("`{path}` is given, but the {} have no sensor", team.role.name()),
+                )
+                .located(l.clone())
+                .with_label("no effect")
+                .with_help("give the team a sensor radius too, e.g. `sensor 1` (docs/model.md, “Knowledge: the shared board”), or remove the footprint"),
+            );
         }
     }
 }

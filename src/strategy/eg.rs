@@ -2,7 +2,7 @@
 //! (MODEL M4.3–M4.7, M8.5; the paper's equations 3, 5, 8, 9 and Algorithm 1).
 
 use crate::world::agents::JobTarget;
-use crate::world::decision::{best_candidate, Choice, DecisionCtx, Strategy};
+use crate::world::decision::{best_candidates, Choice, DecisionCtx, Strategy};
 use crate::world::paths::length_le;
 use crate::world::trace::Margin;
 
@@ -52,12 +52,14 @@ pub fn choose_frontier(ctx: &mut DecisionCtx<'_>) -> Option<Choice> {
             ctx.record(JobTarget::Frontier(z), Margin::Cpm, d, gain);
             scored.push((z, z, d, gain));
         }
-        return best_candidate(&scored).map(|(z, _, d, gain)| Choice {
-            job: JobTarget::Frontier(z),
-            margin: Margin::Cpm,
-            distance: d,
-            gain,
-        });
+        return ctx
+            .break_tie(&best_candidates(&scored))
+            .map(|(z, _, d, gain)| Choice {
+                job: JobTarget::Frontier(z),
+                margin: Margin::Cpm,
+                distance: d,
+                gain,
+            });
     }
     let far: Vec<(u32, f64)> = ctx
         .frontiers_within(ru)
@@ -72,12 +74,13 @@ pub fn choose_frontier(ctx: &mut DecisionCtx<'_>) -> Option<Choice> {
         ctx.record(JobTarget::Frontier(z), Margin::Upm, d, gain);
         scored.push((z, z, d, gain));
     }
-    best_candidate(&scored).map(|(z, _, d, gain)| Choice {
-        job: JobTarget::Frontier(z),
-        margin: Margin::Upm,
-        distance: d,
-        gain,
-    })
+    ctx.break_tie(&best_candidates(&scored))
+        .map(|(z, _, d, gain)| Choice {
+            job: JobTarget::Frontier(z),
+            margin: Margin::Upm,
+            distance: d,
+            gain,
+        })
 }
 
 /// A gatherer's task (M4.6 gatherer equations with μ, M4.7): CPM first, then UPM.
@@ -108,12 +111,14 @@ pub fn choose_task(ctx: &mut DecisionCtx<'_>) -> Option<Choice> {
             let cell = ctx.world().tasks.get(t).cell;
             scored.push((t, cell, d, gain));
         }
-        return best_candidate(&scored).map(|(t, _, d, gain)| Choice {
-            job: JobTarget::Task(t),
-            margin,
-            distance: d,
-            gain,
-        });
+        return ctx
+            .break_tie(&best_candidates(&scored))
+            .map(|(t, _, d, gain)| Choice {
+                job: JobTarget::Task(t),
+                margin,
+                distance: d,
+                gain,
+            });
     }
     None
 }

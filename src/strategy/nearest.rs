@@ -27,13 +27,16 @@ impl Strategy for Nearest {
         let (hunts, gathers) = (team.hunts(), team.gathers());
         let (rc, ru) = ctx.margins();
         // Generalists (M8.5): a task in the margins first, else a frontier.
+        // M9.5: equally near jobs by the team's tie-break (smallest index by default).
         if gathers {
-            if let Some(&(t, d)) = ctx.nearest_tasks(ru).first() {
+            let tasks = ctx.nearest_tasks(ru);
+            if let Some((t, d)) = ctx.break_tie(&tasks) {
                 return Some(choice(JobTarget::Task(t), d, rc));
             }
         }
         if hunts {
-            if let Some(&(f, d)) = ctx.nearest_frontiers(ru).first() {
+            let frontiers = ctx.nearest_frontiers(ru);
+            if let Some((f, d)) = ctx.break_tie(&frontiers) {
                 return Some(choice(JobTarget::Frontier(f), d, rc));
             }
         }
@@ -108,6 +111,39 @@ mod tests {
         // Nothing within R_u: no job.
         w.teams[0].spec.margins.uncertain = 1.5;
         assert_eq!(choose(&w, &mut c), None);
+    }
+
+    #[test]
+    fn m9_5_random_ties_draw_among_the_equally_near_frontiers_from_the_agents_stream() {
+        // As above: (1,0), (0,1) and (1,2) are all at distance 1 from A. With `ties random`
+        // each seed's draw is one of them, the same for the same seed, and seeds differ.
+        let (mut w, mut c) = world(
+            grid(&["........."; 3]),
+            &[p(1, 1), p(7, 1)],
+            (3.0, 6.0),
+            &[],
+            (3.0, 6.0),
+        );
+        reveal(&mut w, &[p(1, 1), p(2, 1), p(3, 1), p(4, 1), p(7, 1)]);
+        w.teams[0].spec.ties = crate::model::TieBreak::Random;
+        let mut choose = |seed: u64| {
+            let mut rng = stream(seed, Stream::Agent(0));
+            let mut ctx = DecisionCtx::new(&w, &mut c, 0, &mut rng, false);
+            let choice = Nearest.choose(&mut ctx).unwrap();
+            (choice.job, choice.distance)
+        };
+        let mut seen = std::collections::BTreeSet::new();
+        for seed in 0..40 {
+            let (job, d) = choose(seed);
+            assert_eq!(d, 1.0);
+            assert_eq!(choose(seed), (job, d), "a draw is a function of the stream");
+            let JobTarget::Frontier(f) = job else {
+                panic!("{job:?}")
+            };
+            assert!([1, 9, 19].contains(&f), "{f}");
+            seen.insert(f);
+        }
+        assert_eq!(seen.len(), 3, "every tied frontier is drawn for some seed");
     }
 
     #[test]

@@ -20,9 +20,13 @@ impl Strategy for Partition {
     fn choose(&mut self, ctx: &mut DecisionCtx<'_>) -> Option<Choice> {
         let (rc, _) = ctx.margins();
         let own = ctx.nearest_own_frontiers();
-        let (f, d) = match own.first() {
-            Some(&best) => best,
-            None => *ctx.nearest_frontiers(f64::INFINITY).first()?,
+        // M9.5: equally near frontiers by the team's tie-break.
+        let (f, d) = match ctx.break_tie(&own) {
+            Some(best) => best,
+            None => {
+                let all = ctx.nearest_frontiers(f64::INFINITY);
+                ctx.break_tie(&all)?
+            }
         };
         Some(super::nearest::choice(JobTarget::Frontier(f), d, rc))
     }

@@ -6,8 +6,10 @@
 //! (M4.5). The engine applies the choice (status, holds, paths): rules differ only in what they
 //! choose, which is what makes comparisons between them fair (MODEL M8).
 
+use rand::RngExt;
+
 use crate::kernel::Tick;
-use crate::model::{CellIndex, DistanceKind};
+use crate::model::{CellIndex, DistanceKind, TieBreak};
 use crate::rng::StreamRng;
 
 use super::agents::{Agent, AgentId, JobTarget, Team};
@@ -123,6 +125,17 @@ impl<'a> DecisionCtx<'a> {
     /// The deciding agent's own random stream (MODEL M7.1).
     pub fn rng(&mut self) -> &mut StreamRng {
         self.rng
+    }
+
+    /// One of `tied` (equal choices in increasing cell index) by the team's tie-break
+    /// (MODEL M9.5, M4.7): the first, or a uniform draw from the agent's own stream. A single
+    /// choice draws nothing, so the stream moves only where a tie is broken.
+    pub fn break_tie<T: Copy>(&mut self, tied: &[T]) -> Option<T> {
+        match (self.team().spec.ties, tied.len()) {
+            (_, 0) => None,
+            (TieBreak::Random, n) if n > 1 => Some(tied[self.rng.random_range(0..n)]),
+            _ => Some(tied[0]),
+        }
     }
 
     /// The team's certainty and uncertainty radii.
@@ -540,9 +553,17 @@ fn selectable(hold: Option<super::board::Hold>, me: AgentId, in_cpm: bool) -> bo
 pub fn best_candidate<T: Copy>(
     cands: &[(T, CellIndex, f64, f64)],
 ) -> Option<(T, CellIndex, f64, f64)> {
+    best_candidates(cands).first().copied()
+}
+
+/// Every candidate tied for best by score and then distance (as [`best_candidate`] weighs
+/// them), in increasing cell index: what a tie-break chooses among (MODEL M9.5).
+pub fn best_candidates<T: Copy>(
+    cands: &[(T, CellIndex, f64, f64)],
+) -> Vec<(T, CellIndex, f64, f64)> {
     let best = cands.iter().map(|c| c.3).fold(f64::NEG_INFINITY, f64::max);
     if cands.is_empty() {
-        return None;
+        return Vec::new();
     }
     let threshold = if best.is_infinite() {
         best
@@ -551,14 +572,34 @@ pub fn best_candidate<T: Copy>(
     };
     let tied = cands.iter().filter(|c| c.3 >= threshold);
     let nearest = tied.clone().map(|c| c.2).fold(f64::INFINITY, f64::min);
-    tied.filter(|c| super::paths::length_eq(c.2, nearest) || c.2 <= nearest)
-        .min_by_key(|c| c.1)
+    let mut out: Vec<_> = tied
+        .filter(|c| super::paths::length_eq(c.2, nearest) || c.2 <= nearest)
         .copied()
+        .collect();
+    // Stable: equal cells keep their order, as `min_by_key` took the first.
+    out.sort_by_key(|c| c.1);
+    out
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn best_candidates_are_the_score_and_distance_ties_in_cell_order() {
+        // (payload, cell, distance, gain): 0 and 3 tie on gain and distance; 1 is farther;
+        // 2 scores less. The first of the ties is `best_candidate`'s answer (M4.7, M9.9).
+        let c = [
+            (0, 9, 2.0, 0.5),
+            (1, 4, 3.0, 0.5),
+            (2, 1, 2.0, 0.25),
+            (3, 7, 2.0 * (1.0 + 1e-12), 0.5 * (1.0 - 1e-13)),
+        ];
+        let tied: Vec<i32> = best_candidates(&c).iter().map(|t| t.0).collect();
+        assert_eq!(tied, vec![3, 0]);
+        assert_eq!(best_candidate(&c).map(|t| t.0), Some(3));
+        assert!(best_candidates::<i32>(&[]).is_empty());
+    }
 
     #[test]
     fn ties_go_to_the_nearer_then_the_smaller_cell_index() {

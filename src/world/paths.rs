@@ -561,6 +561,33 @@ pub fn next_step<M: PassMap + ?Sized>(map: &M, field: &Search, from: CellIndex) 
     })
 }
 
+/// Every allowed step from `from` on a shortest path to the source of `field`, in increasing
+/// cell index, written to `out`; returns how many (0 if `from` was not reached or is the
+/// goal). [`next_step`] is the first of them; a random tie-break draws among them (M9.5).
+pub fn shortest_steps<M: PassMap + ?Sized>(
+    map: &M,
+    field: &Search,
+    from: CellIndex,
+    out: &mut [Step; 8],
+) -> usize {
+    let Some(here) = field.distance(from).filter(|&d| d > 0.0) else {
+        return 0;
+    };
+    let mut buf = *out;
+    let n = field.topology.steps(map, from, &mut buf);
+    let mut k = 0;
+    for s in &buf[..n] {
+        if field
+            .distance(s.to)
+            .is_some_and(|d| length_eq(d + s.length(), here))
+        {
+            out[k] = *s;
+            k += 1;
+        }
+    }
+    k
+}
+
 /// The shortest path length between two cells, `None` without a path.
 pub fn distance<M: PassMap + ?Sized>(
     map: &M,

@@ -1,11 +1,13 @@
-//! Line-of-sight sensing (MODEL M2.4, M9.3, M9.4).
+//! Sensing footprints (MODEL M2.4, M9.3, M9.4).
 //!
-//! A sensor of radius `r` observes the cells `q` with `dx² + dy² ≤ r²` whose integer
+//! The default sensor of radius `r` observes the cells `q` with `dx² + dy² ≤ r²` whose integer
 //! Bresenham line from the sensing cell has no true obstacle strictly between the endpoints.
-//! The disc and each offset's line depend only on the offset, so they are computed once per
-//! radius; a sensing then costs one obstacle lookup per line cell.
+//! The authors' platform footprint observes `dx² + dy² < r²` and the square `max(|dx|, |dy|)
+//! ≤ r`, both without a line-of-sight test. The footprint and each offset's line depend only
+//! on the offset, so they are computed once per team; a sensing then costs one obstacle lookup
+//! per line cell.
 
-use crate::model::{CellIndex, Grid};
+use crate::model::{CellIndex, Footprint, Grid};
 
 /// One cell of the sensor disc, relative to the sensing cell, with the cells strictly between.
 #[derive(Debug, Clone)]
@@ -15,7 +17,7 @@ struct Ray {
     between: Vec<(i32, i32)>,
 }
 
-/// The precomputed sensor disc of one radius.
+/// The precomputed footprint of one radius.
 ///
 /// ```
 /// use hgsim::model::{Grid, Point};
@@ -68,27 +70,40 @@ pub fn line(x0: i32, y0: i32, x1: i32, y1: i32) -> Vec<(i32, i32)> {
 }
 
 impl Sensor {
-    /// The disc of radius `radius` (cells, ≥ 0), its cells in cell-index order (row, then
-    /// column), as M9.3 observes them.
+    /// The disc of radius `radius` (cells, ≥ 0) in line of sight, its cells in cell-index
+    /// order (row, then column), as M9.3 observes them.
     pub fn new(radius: f64) -> Sensor {
+        Sensor::with_footprint(radius, Footprint::Disc)
+    }
+
+    /// The footprint `footprint` of radius `radius` (cells, ≥ 0), its cells in cell-index
+    /// order. Footprints without line of sight keep no lines, so nothing blocks them.
+    pub fn with_footprint(radius: f64, footprint: Footprint) -> Sensor {
         let r = radius.max(0.0);
         let reach = r.floor() as i32;
         let mut rays = Vec::new();
         for dy in -reach..=reach {
             for dx in -reach..=reach {
-                if ((dx * dx + dy * dy) as f64) <= r * r {
-                    rays.push(Ray {
-                        dx,
-                        dy,
-                        between: bresenham_between(dx, dy),
-                    });
+                let d2 = (dx * dx + dy * dy) as f64;
+                let inside = match footprint {
+                    Footprint::Disc => d2 <= r * r,
+                    Footprint::Platform => d2 < r * r,
+                    Footprint::Square => true,
+                };
+                if !inside {
+                    continue;
                 }
+                let between = match footprint {
+                    Footprint::Disc => bresenham_between(dx, dy),
+                    Footprint::Platform | Footprint::Square => Vec::new(),
+                };
+                rays.push(Ray { dx, dy, between });
             }
         }
         Sensor { rays }
     }
 
-    /// Number of cells in the disc.
+    /// Number of cells in the footprint.
     pub fn disc_size(&self) -> usize {
         self.rays.len()
     }
@@ -133,6 +148,53 @@ mod tests {
         );
         assert_eq!(Sensor::new(1.0).disc_size(), 5);
         assert_eq!(Sensor::new(1.5).disc_size(), 9);
+    }
+
+    #[test]
+    fn m2_4_the_platform_footprint_of_radius_three_is_the_five_by_five_square() {
+        let platform = Sensor::with_footprint(3.0, Footprint::Platform);
+        assert_eq!(platform.disc_size(), 25, "d < 3: the 5 × 5 square");
+        let g = Grid::new(9, 9).unwrap();
+        let mut out = Vec::new();
+        platform.observe(&g, 4 * 9 + 4, &mut out);
+        let expected: Vec<CellIndex> = (2..=6)
+            .flat_map(|y| (2..=6).map(move |x| y * 9 + x))
+            .collect();
+        assert_eq!(out, expected);
+        // Radius 1 is the platform gatherers' sensor: their own cell alone.
+        assert_eq!(
+            Sensor::with_footprint(1.0, Footprint::Platform).disc_size(),
+            1
+        );
+        // Beyond the square, d < 4 is a disc again: (3, 2) is in (13 < 16), (3, 3) is not.
+        assert_eq!(
+            Sensor::with_footprint(4.0, Footprint::Platform).disc_size(),
+            45
+        );
+        assert_eq!(
+            Sensor::with_footprint(3.0, Footprint::Square).disc_size(),
+            49
+        );
+        assert_eq!(
+            Sensor::with_footprint(0.0, Footprint::Square).disc_size(),
+            1
+        );
+    }
+
+    #[test]
+    fn m2_4_footprints_without_line_of_sight_see_behind_obstacles() {
+        // Sensor at x=0, obstacle at x=1: the disc sees (0..=1), the platform's d < 3 sees
+        // (0..=2) and the square (0..=3), obstacles or not.
+        let mut g = Grid::new(5, 1).unwrap();
+        g.set_free_at(Point::new(1, 0), false);
+        let seen = |f| {
+            let mut out = Vec::new();
+            Sensor::with_footprint(3.0, f).observe(&g, 0, &mut out);
+            out
+        };
+        assert_eq!(seen(Footprint::Disc), vec![0, 1]);
+        assert_eq!(seen(Footprint::Platform), vec![0, 1, 2]);
+        assert_eq!(seen(Footprint::Square), vec![0, 1, 2, 3]);
     }
 
     #[test]

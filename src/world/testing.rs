@@ -121,7 +121,9 @@ pub fn world(
             });
         }
         teams.push(Team {
-            sensor: role.senses().then(|| Sensor::new(spec.sensor)),
+            sensor: spec
+                .sensor
+                .map(|r| Sensor::with_footprint(r, spec.footprint)),
             step_ticks: (step_ticks(1.0, spec.speed), step_ticks(SQRT2, spec.speed)),
             first,
             count: spec.count,

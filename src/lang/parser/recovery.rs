@@ -142,7 +142,12 @@ pub(crate) fn units_diagnostic(setting: &str, unit: &str, at: Location) -> Diagn
         .iter()
         .find(|s| s.is_called(setting))
         .and_then(|s| match s.kind {
-            crate::model::settings::Kind::Number { unit, .. } if !unit.is_empty() => Some(unit),
+            crate::model::settings::Kind::Number { unit, .. }
+            | crate::model::settings::Kind::NumberOrOff { unit, .. }
+                if !unit.is_empty() =>
+            {
+                Some(unit)
+            }
             crate::model::settings::Kind::TimeOrOff => Some("time units"),
             _ => None,
         });

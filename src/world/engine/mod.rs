@@ -121,7 +121,9 @@ impl Mission {
         let mut teams = Vec::new();
         let mut first = 0;
         for spec in scenario.teams() {
-            let sensor = spec.role.senses().then(|| Sensor::new(spec.sensor));
+            let sensor = spec
+                .sensor
+                .map(|r| Sensor::with_footprint(r, spec.footprint));
             teams.push(Team {
                 spec: spec.clone(),
                 first,

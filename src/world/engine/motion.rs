@@ -2,6 +2,7 @@
 //! choice, planning the next step, bumps, and the random walk's flights (M8.2).
 
 use super::*;
+use crate::model::TieBreak;
 
 impl Mission {
     /// MODEL M4.7 / M5.1 for an agent without a job.
@@ -252,14 +253,35 @@ impl Mission {
             let maps = self.world.maps();
             // A job on a cell that cannot be entered (M5.4) has no path, wherever the agent is:
             // e.g. a frontier the agent's own bump has just marked as an obstacle.
-            let step = if maps.passable(kind, job.cell) {
+            let random_ties = self.world.team_of(a).spec.ties == TieBreak::Random;
+            let step = if !maps.passable(kind, job.cell) {
+                None
+            } else if random_ties {
+                // M9.5: a draw among the shortest steps, from the agent's own stream.
+                let field = self.cache.plan_field(&maps, kind, a, job.cell, pos);
+                let mut steps = [paths::Step {
+                    to: 0,
+                    diagonal: false,
+                }; 8];
+                let n = match kind {
+                    MapKind::Board => {
+                        paths::shortest_steps(&self.world.board, field, pos, &mut steps)
+                    }
+                    MapKind::True => {
+                        paths::shortest_steps(self.world.grid.as_ref(), field, pos, &mut steps)
+                    }
+                };
+                match n {
+                    0 => None,
+                    1 => Some(steps[0]),
+                    _ => Some(steps[self.rngs[a as usize].random_range(0..n)]),
+                }
+            } else {
                 let field = self.cache.plan_field(&maps, kind, a, job.cell, pos);
                 match kind {
                     MapKind::Board => paths::next_step(&self.world.board, field, pos),
                     MapKind::True => paths::next_step(self.world.grid.as_ref(), field, pos),
                 }
-            } else {
-                None
             };
             let Some(step) = step else {
                 // M5.5: no path (or, impossibly, already there): release and decide anew.

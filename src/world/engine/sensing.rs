@@ -4,8 +4,9 @@
 use super::*;
 
 impl Mission {
-    /// MODEL M2.4, M9.3: observe the disc in cell-index order; tasks seen for the first time
-    /// are detected together in one detection event at the current tick.
+    /// MODEL M2.4, M9.3: observe the footprint in cell-index order; tasks seen for the first
+    /// time are detected together in one detection event at the current tick. Gatherers
+    /// given a sensor reveal cells but detect no task (M3.2; the platform's gatherers too).
     pub(super) fn sense(&mut self, a: AgentId, _sink: &mut dyn Sink<Event>) -> bool {
         let now = self.world.now;
         let pos = self.world.agents[a as usize].pos;
@@ -17,10 +18,11 @@ impl Mission {
             .as_ref()
             .expect("sensing agent")
             .observe(&self.world.grid, pos, &mut observed);
+        let detects = self.world.teams[team].hunts();
         let mut seen = Vec::new();
         for &q in &observed {
             self.observe_cell(q, now);
-            if let Some(t) = self.world.tasks.at(q) {
+            if let Some(t) = self.world.tasks.at(q).filter(|_| detects) {
                 // M8.6: a hunter ignores the tasks it abandoned.
                 let ignored = self.negotiation.as_ref().is_some_and(|n| n.ignores(a, t));
                 let task = self.world.tasks.get_mut(t);
