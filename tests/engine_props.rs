@@ -312,7 +312,9 @@ proptest! {
 
 /// Found by the property test above: a negotiating hunter that stopped to trade released its
 /// frontier although another hunter had taken it over (M4.4), so a third hunter could choose a
-/// job locked by the second. The engine's own checks (`set_checking`) panic on that.
+/// job locked by the second. The engine's own checks (`set_checking`) panic on that. (Its seed
+/// was re-found when failed trades stopped re-opening tasks (MODEL M8.4) and the first case
+/// no longer reached the takeover: seed 90 is the first of the same configuration that does.)
 #[test]
 fn a_trading_hunter_does_not_free_a_lock_taken_from_it() {
     let c = Case {
@@ -332,7 +334,7 @@ fn a_trading_hunter_does_not_free_a_lock_taken_from_it() {
         hunters_plan_true: false,
         gatherers_plan_board: false,
         sensor: 1.0,
-        seed: 16127444016752209591,
+        seed: 90,
         hunter_rule: 4,
         gatherer_rule: 0,
         generalists: false,

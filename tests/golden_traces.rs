@@ -1051,3 +1051,36 @@ fn random_ties_draw_among_shortest_steps_and_index_ties_take_the_smallest() {
     assert_ne!(index, g.events);
     insta::assert_snapshot!("random-ties", g.text);
 }
+
+#[test]
+fn after_a_failed_trade_the_task_is_not_shown_again_and_is_abandoned_at_the_waiting_limit() {
+    // MODEL M8.4: three refusals at t = 5, 6, 7; then no readiness and no offer for the task,
+    // and the abandon comes at the first round where the waiting exceeds t_h = 6 (t = 13).
+    let g = golden("negotiation-failed");
+    let refusals = g.find(|e| matches!(e, Event::Refuse { .. }));
+    assert_eq!(
+        refusals.iter().map(|&i| g.tick(i)).collect::<Vec<_>>(),
+        vec![5000, 6000, 7000],
+        "{}",
+        g.text
+    );
+    let last = *refusals.last().unwrap();
+    let after = g.events[last + 1..]
+        .iter()
+        .filter(|(_, e)| {
+            matches!(
+                e,
+                Event::Ready { .. } | Event::Offer { .. } | Event::Bid { .. }
+            )
+        })
+        .count();
+    assert_eq!(
+        after, 0,
+        "the failed trade's task was shown again:\n{}",
+        g.text
+    );
+    let abandons = g.find(|e| matches!(e, Event::Abandon { hunter: 0, task: 0 }));
+    assert_eq!(abandons.len(), 1, "{}", g.text);
+    assert_eq!(g.tick(abandons[0]), 13000);
+    insta::assert_snapshot!("negotiation-failed", g.text);
+}

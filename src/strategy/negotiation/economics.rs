@@ -2,11 +2,8 @@
 //! paper's ref. 9): what hunters and gatherers ask, offer, bid and accept, as pure functions,
 //! and the length of a gatherer's tour. `trading.rs` drives the trades with them.
 //!
-//! Choices where M8.4 is silent (see `docs/engine.md`): a gatherer's `d` is the length of the
-//! tour from its cell over its queue and the candidate task, visiting the nearest first; after
-//! three refused offers, or an auction whose best bid the hunter cannot take, the next round is
-//! a waiting round (it counts as waiting and starts no trade), so every failed trade costs the
-//! hunter waiting time and the waiting limit ends any trade that can never succeed.
+//! A choice where M8.4 is silent (see `docs/engine.md`): a gatherer's `d` is the length of the
+//! tour from its cell over its queue and the candidate task, visiting the nearest first.
 
 use crate::kernel::Tick;
 use crate::model::NegotiationSpec;

@@ -5,11 +5,12 @@
 //! an agreement assigns the task to the gatherer. Its state is a [`Market`], kept by the
 //! mission for it.
 //!
-//! Choices where M8.4 is silent (see `docs/engine.md`): a gatherer's `d` is the length of the
-//! tour from its cell over its queue and the candidate task, visiting the nearest first; after
-//! three refused offers, or an auction whose best bid the hunter cannot take, the next round is
-//! a waiting round (it counts as waiting and starts no trade), so every failed trade costs the
-//! hunter waiting time and the waiting limit ends any trade that can never succeed.
+//! After a failed trade — three refused offers, or an auction whose best bid the hunter cannot
+//! take — the task is no longer shown to gatherers: the hunter keeps waiting, round by round,
+//! until its waiting limit and then abandons the task (MODEL M8.4, as the authors' platform,
+//! which never resets the task's board status). A choice where M8.4 is silent (see
+//! `docs/engine.md`): a gatherer's `d` is the length of the tour from its cell over its queue
+//! and the candidate task, visiting the nearest first.
 
 use std::collections::VecDeque;
 
@@ -112,7 +113,7 @@ fn post_next(ops: &mut Ops<'_>, h: AgentId) {
             task: t,
             prices,
             c_h,
-            phase: Phase::Waiting { pause: false },
+            phase: Phase::Waiting,
             waited: 0,
             last_round: now,
         });
@@ -138,21 +139,25 @@ fn round(ops: &mut Ops<'_>, h: AgentId) {
     };
     let task = trade.task;
     match trade.phase {
-        Phase::Waiting { pause } => {
+        Phase::Failed => {
+            // M8.4: the task is off the market; the hunter only waits out its limit.
             trade.waited += now - trade.last_round;
             trade.last_round = now;
             if trade.waited > n.economics.wait {
                 abandon(ops, h);
                 return;
             }
-            let ready: Vec<AgentId> = if pause {
-                Vec::new()
-            } else {
-                (0..n.ready.len() as AgentId)
-                    .filter(|&g| n.ready[g as usize] == Some(task) && !n.in_trade[g as usize])
-                    .collect()
-            };
-            trade.phase = Phase::Waiting { pause: false };
+        }
+        Phase::Waiting => {
+            trade.waited += now - trade.last_round;
+            trade.last_round = now;
+            if trade.waited > n.economics.wait {
+                abandon(ops, h);
+                return;
+            }
+            let ready: Vec<AgentId> = (0..n.ready.len() as AgentId)
+                .filter(|&g| n.ready[g as usize] == Some(task) && !n.in_trade[g as usize])
+                .collect();
             match ready.len() {
                 0 => {}
                 1 => {
@@ -181,7 +186,7 @@ fn round(ops: &mut Ops<'_>, h: AgentId) {
     ops.schedule_timer(h, now + TICKS_PER_UNIT);
 }
 
-/// The next offer of a bargain; after three refusals the hunter waits again.
+/// The next offer of a bargain; after three refusals the trade has failed (M8.4).
 fn offer(ops: &mut Ops<'_>, h: AgentId) {
     let now = ops.now();
     let n = ops.state::<Market>();
@@ -222,7 +227,7 @@ fn offer(ops: &mut Ops<'_>, h: AgentId) {
             offer: k + 1,
         };
     } else {
-        tr.phase = Phase::Waiting { pause: true };
+        tr.phase = Phase::Failed;
         n.in_trade[g as usize] = false;
         scan_all(ops);
     }
@@ -273,7 +278,7 @@ fn auction(ops: &mut Ops<'_>, h: AgentId, ready: Vec<AgentId>) {
             ops.state::<Market>().trades[h as usize]
                 .as_mut()
                 .expect("a trade")
-                .phase = Phase::Waiting { pause: true };
+                .phase = Phase::Failed;
             scan_all(ops);
             ops.schedule_timer(h, now + TICKS_PER_UNIT);
         }
@@ -383,8 +388,10 @@ fn tour(ops: &mut Ops<'_>, g: AgentId, extra: Option<TaskId>) -> f64 {
 /// Where a hunter's trade of one task stands.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Phase {
-    /// Waiting for a ready gatherer; `pause` makes the next round a pure waiting round.
-    Waiting { pause: bool },
+    /// Posted, waiting for a ready gatherer.
+    Waiting,
+    /// A trade for it failed: hidden from gatherers, waiting out the limit (M8.4).
+    Failed,
     /// Offers to one gatherer: `offer` is the next one to make (0, 1, 2).
     Bargaining { gatherer: AgentId, offer: usize },
 }
@@ -447,7 +454,7 @@ impl Market {
             task == t
                 && self.trades[h as usize]
                     .as_ref()
-                    .is_some_and(|tr| tr.task == t && matches!(tr.phase, Phase::Waiting { .. }))
+                    .is_some_and(|tr| tr.task == t && tr.phase == Phase::Waiting)
         })
     }
 }
