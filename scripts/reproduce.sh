@@ -43,3 +43,4 @@ experiment fig6a scenarios/paper/figures/fig6a-hunter-margins.hgs
 experiment fig6b scenarios/paper/figures/fig6b-gatherer-margins.hgs
 experiment authors-map1 scenarios/paper/authors-map1.hgs
 experiment lanes-simple scenarios/paper/readings/lanes-simple.hgs
+experiment authors-platform scenarios/paper/authors-platform.hgs

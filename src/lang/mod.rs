@@ -444,6 +444,34 @@ mod tests {
     }
 
     #[test]
+    fn a_negotiation_margin_is_swept_alone_by_its_path() {
+        // The platform draws α_h and β_h each from U(0, 0.15) (issue 11): one path each.
+        let mut s = small();
+        apply_sets(
+            &mut s,
+            &[
+                "hunters.strategy=negotiation",
+                "gatherers.strategy=negotiation",
+                "hunters.strategy.margins.alpha=0.15",
+                "hunters.strategy.margins.beta=5%",
+            ],
+        )
+        .unwrap();
+        let StrategySpec::Negotiation(h) = s.team(Role::Hunters).unwrap().strategy else {
+            panic!()
+        };
+        assert_eq!(h.margins, (0.15, 0.05));
+        let StrategySpec::Negotiation(g) = s.team(Role::Gatherers).unwrap().strategy else {
+            panic!()
+        };
+        assert_eq!(g.margins, (0.45, 0.45), "per team, not shared");
+        let path: crate::model::ParamPath = "hunters.strategy.margins.alpha".parse().unwrap();
+        assert_eq!(path.to_string(), "hunters.strategy.margins.alpha");
+        let e = apply_set(&mut s, "hunters.strategy.margins.alpha=2").unwrap_err();
+        assert_eq!(e[0].code, "hgs::range");
+    }
+
+    #[test]
     fn apply_sets_checks_once_after_all_flags() {
         let mut s = small();
         assert!(apply_set(&mut s, "hunters.strategy=negotiation").is_err());

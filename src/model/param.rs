@@ -124,10 +124,15 @@ impl FromStr for ParamPath {
             .first()
             .and_then(|team| Role::ALL.into_iter().find(|r| r.name() == *team));
         let path = match (role, &parts[..]) {
-            (Some(role), [_, "strategy", name]) if !name.is_empty() => Some(ParamPath::Team(
-                role,
-                TeamParam::StrategySetting(name.to_string()),
-            )),
+            // `TEAM.strategy.NAME`, or a path-only part of one (`margins.alpha`).
+            (Some(role), [_, "strategy", name @ ..])
+                if !name.is_empty() && name.iter().all(|n| !n.is_empty()) =>
+            {
+                Some(ParamPath::Team(
+                    role,
+                    TeamParam::StrategySetting(name.join(".")),
+                ))
+            }
             (Some(role), [_, rest @ ..]) => {
                 let tail = rest.join(".");
                 SETTINGS.iter().find_map(|st| match &st.target {

@@ -370,6 +370,12 @@ fn strategy_setting(
             let v = fractions(value, name, 2, "two fractions `α β`, e.g. `0.1 0.1`")?;
             n.margins = (v[0], v[1]);
         }
+        (StrategySpec::Negotiation(n), "margins.alpha") => {
+            n.margins.0 = fractions(value, name, 1, "a fraction α, e.g. `0.1`")?[0];
+        }
+        (StrategySpec::Negotiation(n), "margins.beta") => {
+            n.margins.1 = fractions(value, name, 1, "a fraction β, e.g. `0.1`")?[0];
+        }
         (StrategySpec::Negotiation(n), "wait") => {
             let t = number(value, name, "a waiting limit in time units, e.g. `50`")?;
             if t < 0.0 {
