@@ -32,6 +32,7 @@ for map in simple sparse confined; do
   experiment "fig8-$map-mu-test" "scenarios/paper/figures/fig8-$map-mu-test.hgs"
   experiment "fig9-$map" "scenarios/paper/figures/fig9-$map.hgs"
   experiment "fig11-$map" "scenarios/paper/figures/fig11-$map.hgs"
+  experiment "fig11-generalists-$map" "scenarios/paper/figures/fig11-generalists-$map.hgs"
   if [ ! -f "$out/generalist-$map.json" ]; then
     echo "== generalist-$map"
     "$hgsim" run "scenarios/paper/generalist-$map.hgs" --format json --out "$out/generalist-$map.json"

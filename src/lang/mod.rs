@@ -444,6 +444,23 @@ mod tests {
     }
 
     #[test]
+    fn generalists_capabilities_are_settings_of_their_team() {
+        // MODEL M8.5: count, sensor (radius and footprint) and margins; a gatherer-like
+        // generalist has the gatherers' margins and a sensor of radius 1.
+        let text = "scenario \"g\" { map { size 20 x 20 } generalists { count 2 sensor 1 footprint platform margins 30 .. 40 } }";
+        let checked = check_source(SourceFile::new("g.hgs", text), Path::new("."));
+        assert!(checked.diagnostics.is_empty(), "{:?}", checked.diagnostics);
+        let s = checked.scenario.unwrap();
+        let g = s.team(Role::Generalists).unwrap();
+        assert_eq!((g.count, g.sensor), (2, Some(1.0)));
+        assert_eq!(g.footprint, crate::model::Footprint::Platform);
+        assert_eq!((g.margins.certain, g.margins.uncertain), (30.0, 40.0));
+        let mut s = s;
+        let e = apply_set(&mut s, "generalists.sensor=off").unwrap_err();
+        assert_eq!(e[0].code, "hgs::sensor", "generalists find tasks by sensing");
+    }
+
+    #[test]
     fn a_negotiation_margin_is_swept_alone_by_its_path() {
         // The platform draws α_h and β_h each from U(0, 0.15) (issue 11): one path each.
         let mut s = small();
