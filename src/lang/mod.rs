@@ -457,7 +457,10 @@ mod tests {
         assert_eq!((g.margins.certain, g.margins.uncertain), (30.0, 40.0));
         let mut s = s;
         let e = apply_set(&mut s, "generalists.sensor=off").unwrap_err();
-        assert_eq!(e[0].code, "hgs::sensor", "generalists find tasks by sensing");
+        assert_eq!(
+            e[0].code, "hgs::sensor",
+            "generalists find tasks by sensing"
+        );
     }
 
     #[test]
