@@ -32,6 +32,7 @@ for map in simple sparse confined; do
   experiment "fig8-$map-mu-test" "scenarios/paper/figures/fig8-$map-mu-test.hgs"
   experiment "fig9-$map" "scenarios/paper/figures/fig9-$map.hgs"
   experiment "fig11-$map" "scenarios/paper/figures/fig11-$map.hgs"
+  experiment "fig11-generalists-$map" "scenarios/paper/figures/fig11-generalists-$map.hgs"
   if [ ! -f "$out/generalist-$map.json" ]; then
     echo "== generalist-$map"
     "$hgsim" run "scenarios/paper/generalist-$map.hgs" --format json --out "$out/generalist-$map.json"
@@ -42,3 +43,5 @@ experiment fig10-exploration scenarios/paper/figures/fig10-exploration.hgs
 experiment fig6a scenarios/paper/figures/fig6a-hunter-margins.hgs
 experiment fig6b scenarios/paper/figures/fig6b-gatherer-margins.hgs
 experiment authors-map1 scenarios/paper/authors-map1.hgs
+experiment lanes-simple scenarios/paper/readings/lanes-simple.hgs
+experiment authors-platform scenarios/paper/authors-platform.hgs

@@ -13,7 +13,7 @@ use std::fmt::Write;
 use crate::model::param::{format_number, TeamParam};
 use crate::model::settings::{self, Block};
 use crate::model::{
-    defaults, DistanceKind, Experiment, MapOp, Moves, ParamPath, PlanOn, Point, Role, Scenario,
+    defaults, DistanceKind, Experiment, Footprint, MapOp, Moves, ParamPath, PlanOn, Point, Role, Scenario,
     Start, StrategySpec, Subject, TestMargin, Value,
 };
 
@@ -155,7 +155,16 @@ impl Writer<'_> {
                         Start::Cells(c) => cells(c),
                     }),
                     TeamParam::Speed => v(format_number(t.speed)),
-                    TeamParam::Sensor => v(format_number(t.sensor)),
+                    TeamParam::Sensor => v(t.sensor.map_or("off".to_string(), format_number)),
+                    // Without a sensor a footprint means nothing: written only if the file
+                    // gave one.
+                    TeamParam::Footprint
+                        if t.sensor.is_none() && t.footprint == Footprint::default() =>
+                    {
+                        Shown::Nothing
+                    }
+                    TeamParam::Footprint => v(t.footprint.name().to_string()),
+                    TeamParam::Ties => v(t.ties.name().to_string()),
                     TeamParam::Margins => v(format!(
                         "{} .. {}",
                         format_number(t.margins.certain),

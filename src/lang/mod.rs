@@ -384,12 +384,13 @@ mod tests {
         assert_eq!(e[0].code, "hgs::kind");
         let e = apply_set(&mut s, "hunters.count").unwrap_err();
         assert!(e[0].message.contains("has no `=`"));
-        let e = apply_set(&mut s, "gatherers.sensor=3").unwrap_err();
-        assert!(e[0]
-            .help
-            .as_deref()
-            .unwrap()
-            .contains("gatherers do not sense"));
+        // MODEL M2.4: gatherers may have a sensor; hunters may not go without one.
+        apply_set(&mut s, "gatherers.sensor=1").unwrap();
+        assert_eq!(s.team(Role::Gatherers).unwrap().sensor, Some(1.0));
+        let e = apply_set(&mut s, "hunters.sensor=off").unwrap_err();
+        assert_eq!(e[0].code, "hgs::sensor");
+        assert!(e[0].message.contains("find tasks by sensing"), "{e:?}");
+        assert_eq!(e[0].location.as_ref().unwrap().source.name, "--set");
     }
 
     /// The first error's help of checking `text`.
@@ -440,6 +441,54 @@ mod tests {
             !help.contains("coordination") && help.contains("`sensor`"),
             "{help}"
         );
+    }
+
+    #[test]
+    fn generalists_capabilities_are_settings_of_their_team() {
+        // MODEL M8.5: count, sensor (radius and footprint) and margins; a gatherer-like
+        // generalist has the gatherers' margins and a sensor of radius 1.
+        let text = "scenario \"g\" { map { size 20 x 20 } generalists { count 2 sensor 1 footprint platform margins 30 .. 40 } }";
+        let checked = check_source(SourceFile::new("g.hgs", text), Path::new("."));
+        assert!(checked.diagnostics.is_empty(), "{:?}", checked.diagnostics);
+        let s = checked.scenario.unwrap();
+        let g = s.team(Role::Generalists).unwrap();
+        assert_eq!((g.count, g.sensor), (2, Some(1.0)));
+        assert_eq!(g.footprint, crate::model::Footprint::Platform);
+        assert_eq!((g.margins.certain, g.margins.uncertain), (30.0, 40.0));
+        let mut s = s;
+        let e = apply_set(&mut s, "generalists.sensor=off").unwrap_err();
+        assert_eq!(
+            e[0].code, "hgs::sensor",
+            "generalists find tasks by sensing"
+        );
+    }
+
+    #[test]
+    fn a_negotiation_margin_is_swept_alone_by_its_path() {
+        // The platform draws α_h and β_h each from U(0, 0.15) (issue 11): one path each.
+        let mut s = small();
+        apply_sets(
+            &mut s,
+            &[
+                "hunters.strategy=negotiation",
+                "gatherers.strategy=negotiation",
+                "hunters.strategy.margins.alpha=0.15",
+                "hunters.strategy.margins.beta=5%",
+            ],
+        )
+        .unwrap();
+        let StrategySpec::Negotiation(h) = s.team(Role::Hunters).unwrap().strategy else {
+            panic!()
+        };
+        assert_eq!(h.margins, (0.15, 0.05));
+        let StrategySpec::Negotiation(g) = s.team(Role::Gatherers).unwrap().strategy else {
+            panic!()
+        };
+        assert_eq!(g.margins, (0.45, 0.45), "per team, not shared");
+        let path: crate::model::ParamPath = "hunters.strategy.margins.alpha".parse().unwrap();
+        assert_eq!(path.to_string(), "hunters.strategy.margins.alpha");
+        let e = apply_set(&mut s, "hunters.strategy.margins.alpha=2").unwrap_err();
+        assert_eq!(e[0].code, "hgs::range");
     }
 
     #[test]
