@@ -94,15 +94,19 @@ impl BitRows {
             u128::MAX
         };
         let (right, shift) = (x0 >= 0, x0.unsigned_abs() as u32);
+        // Rows off the grid read 0; the others are shifted and masked, over slices of known
+        // lengths (no bounds tests in the loop).
+        let start = out.len();
+        out.resize(start + n, 0);
         let h = self.height as i64;
-        for y in y0..y0 + n as i64 {
-            if y < 0 || y >= h {
-                out.push(0);
-                continue;
+        let (lo, hi) = (y0.clamp(0, h), (y0 + n as i64).clamp(0, h));
+        if lo < hi {
+            let dst = &mut out[start + (lo - y0) as usize..start + (hi - y0) as usize];
+            let src = &self.bits[2 * lo as usize..2 * hi as usize];
+            for (o, pair) in dst.iter_mut().zip(src.chunks_exact(2)) {
+                let row = pair[0] as u128 | (pair[1] as u128) << 64;
+                *o = if right { row >> shift } else { row << shift } & mask;
             }
-            let start = y as usize * 2;
-            let row = self.bits[start] as u128 | (self.bits[start + 1] as u128) << 64;
-            out.push(if right { row >> shift } else { row << shift } & mask);
         }
     }
 
@@ -212,19 +216,15 @@ impl Window {
     /// |self ∩ set|.
     pub fn count_with(&self, set: &BitRows) -> u32 {
         let side = 2 * self.r + 1;
-        let x0 = self.cx - self.r as i64;
-        let mut rows = Vec::with_capacity(self.rows.len());
-        set.window_rows(
-            self.cy - self.r as i64,
-            x0,
-            side,
-            self.rows.len(),
-            &mut rows,
-        );
-        rows.iter()
-            .zip(&self.rows)
-            .map(|(&s, &w)| (s & w).count_ones())
-            .sum()
+        let (x0, y0) = (self.cx - self.r as i64, self.cy - self.r as i64);
+        // Row by row, skipping empty rows (a neighbourhood's jobs are usually few).
+        let mut n = 0;
+        for (j, &row) in self.rows.iter().enumerate() {
+            if row != 0 {
+                n += (row & set.row_window(y0 + j as i64, x0, side)).count_ones();
+            }
+        }
+        n
     }
 
     /// |self ∩ set ∩ other|, `other` being a window around another centre.
@@ -264,9 +264,6 @@ impl Window {
 #[derive(Debug, Clone, Default)]
 pub struct Scratch {
     pass: Vec<u128>,
-    frontier: Vec<u128>,
-    next: Vec<u128>,
-    narrow: [Vec<u64>; 3],
     /// The diamond |dx| + |dy| ≤ r of the last radius, as window rows.
     diamond: Vec<u128>,
 }
@@ -367,145 +364,90 @@ pub fn reach4_layers(
 }
 
 /// The layered search of [`reach4_layers`] over the passability rows already in `scratch.pass`
-/// and the centre already in `out`.
+/// and the centre already in `out`: the set within k steps is the set within k − 1 steps
+/// grown by one step through passable cells, over the window's rows cy ± k only (both sets
+/// are empty outside them), until k = r or a layer adds nothing. Windows of at most 64
+/// columns run on `u64` rows, wider ones on `u128`.
 fn search_window(
     centre: CellIndex,
     r: u32,
     out: &mut Window,
     scratch: &mut Scratch,
-    mut layer: impl FnMut(u32, i64, i64, u128),
+    layer: impl FnMut(u32, i64, i64, u128),
 ) {
     let _ = centre;
-    let side = (2 * r + 1) as usize;
+    let side = 2 * r as usize + 1;
+    let (y0, x0) = (out.cy - r as i64, out.cx - r as i64);
     if side <= 64 {
-        return search_window_narrow(r, out, scratch, layer);
-    }
-    let (cy, x0) = (out.cy, out.cx - r as i64);
-    let y0 = cy - r as i64;
-    out.rows.clear();
-    out.rows.resize(side, 0);
-    let Scratch {
-        pass,
-        frontier,
-        next,
-        ..
-    } = scratch;
-    frontier.clear();
-    frontier.resize(side, 0);
-    next.clear();
-    next.resize(side, 0);
-    let centre_row = r as usize;
-    frontier[centre_row] = 1u128 << r;
-    out.rows[centre_row] = 1u128 << r;
-    layer(0, cy, x0, 1u128 << r);
-    let mask: u128 = (1u128 << side) - 1;
-    for k in 1..=r as usize {
-        // Layer k lies in rows centre ± k.
-        let lo = centre_row - k;
-        let hi = centre_row + k;
-        let mut any = false;
-        for j in lo..=hi {
-            let f = frontier[j];
-            let mut grow = f << 1 | f >> 1;
-            if j > 0 {
-                grow |= frontier[j - 1];
-            }
-            if j + 1 < side {
-                grow |= frontier[j + 1];
-            }
-            let new = grow & pass[j] & !out.rows[j] & mask;
-            next[j] = new;
-            any |= new != 0;
-        }
-        for (j, (row, &new)) in out.rows[lo..=hi].iter_mut().zip(&next[lo..=hi]).enumerate() {
-            *row |= new;
-            if new != 0 {
-                layer(k as u32, y0 + (lo + j) as i64, x0, new);
-            }
-        }
-        std::mem::swap(frontier, next);
-        for v in next[lo..=hi].iter_mut() {
-            *v = 0;
-        }
-        if !any {
-            break;
-        }
+        grow_window_u64(&scratch.pass, r, &mut out.rows, y0, x0, layer);
+    } else {
+        grow_window_u128(&scratch.pass, r, &mut out.rows, y0, x0, layer);
     }
 }
 
-/// [`search_window`] for windows of at most 64 columns, on `u64` rows: the same layered
-/// search at half the word width.
-fn search_window_narrow(
-    r: u32,
-    out: &mut Window,
-    scratch: &mut Scratch,
-    mut layer: impl FnMut(u32, i64, i64, u128),
-) {
-    let side = (2 * r + 1) as usize;
-    let (cy, x0) = (out.cy, out.cx - r as i64);
-    let y0 = cy - r as i64;
-    let [pass, frontier, seen] = &mut scratch.narrow;
-    pass.clear();
-    pass.extend(scratch.pass.iter().map(|&p| p as u64));
-    // The frontier has a zero row above and below the window, so that row j's neighbours
-    // are frontier[j] and frontier[j + 2] without bounds tests.
-    frontier.clear();
-    frontier.resize(side + 2, 0);
-    seen.clear();
-    seen.resize(side, 0);
-    let centre_row = r as usize;
-    frontier[centre_row + 1] = 1u64 << r;
-    seen[centre_row] = 1u64 << r;
-    layer(0, cy, x0, 1u128 << r);
-    let mask: u64 = if side == 64 {
-        u64::MAX
-    } else {
-        (1u64 << side) - 1
+macro_rules! grow_window {
+    ($name:ident, $word:ty, $rows:expr) => {
+        /// The layered growth of [`search_window`] on rows of this word width: `pass` holds the
+        /// window's passability rows (bits past the window's side clear); `layer(k, y, x0,
+        /// bits)` gets, row by row, the cells first reached at distance `k`.
+        fn $name(
+            pass: &[u128],
+            r: u32,
+            rows: &mut Vec<u128>,
+            y0: i64,
+            x0: i64,
+            mut layer: impl FnMut(u32, i64, i64, u128),
+        ) {
+            const ROWS: usize = $rows;
+            let side = 2 * r as usize + 1;
+            debug_assert!(side + 2 <= ROWS && pass.len() == side);
+            let mut p = [0 as $word; ROWS];
+            for (q, &v) in p.iter_mut().zip(pass) {
+                *q = v as $word;
+            }
+            // The sets within k − 1 and k steps, each with a zero row above and below the
+            // window: row j's neighbours are entries j and j + 2, without bounds tests.
+            let mut buf = [0 as $word; 2 * ROWS];
+            let (a, b) = buf.split_at_mut(ROWS);
+            let (mut s, mut t) = (a, b);
+            let c = r as usize;
+            s[c + 1] = 1 << r;
+            layer(0, y0 + c as i64, x0, 1u128 << r);
+            for k in 1..=c {
+                // Rows c ± k of the window, as slices of known lengths (no bounds tests).
+                let (lo, n) = (c - k, 2 * k + 1);
+                let (src, dst, pr) = (
+                    &s[lo..lo + n + 2],
+                    &mut t[lo + 1..lo + n + 1],
+                    &p[lo..lo + n],
+                );
+                let mut grew: $word = 0;
+                for i in 0..n {
+                    let cur = src[i + 1];
+                    // The centre stays in the set even when it is an obstacle.
+                    let g = ((cur | cur << 1 | cur >> 1 | src[i] | src[i + 2]) & pr[i]) | cur;
+                    dst[i] = g;
+                    grew |= g ^ cur;
+                }
+                if grew == 0 {
+                    break; // Nothing new: the set is saturated (and t is stale).
+                }
+                for (i, (&g, &cur)) in dst.iter().zip(&src[1..n + 1]).enumerate() {
+                    let new = g & !cur;
+                    if new != 0 {
+                        layer(k as u32, y0 + (lo + i) as i64, x0, new as u128);
+                    }
+                }
+                std::mem::swap(&mut s, &mut t);
+            }
+            rows.clear();
+            rows.extend(s[1..=side].iter().map(|&v| v as u128));
+        }
     };
-    let mut new_rows = [0u64; 64];
-    let (mut lo, mut hi) = (centre_row, centre_row);
-    for k in 1..=r as usize {
-        // Only rows next to the last layer can grow.
-        let (nlo, nhi) = (lo.saturating_sub(1), (hi + 1).min(side - 1));
-        let (mut first, mut last) = (usize::MAX, 0);
-        let rows = nlo..nhi + 1;
-        for (((j, f), (&p, &s)), n) in rows
-            .clone()
-            .zip(frontier[nlo..nhi + 3].windows(3))
-            .zip(pass[rows.clone()].iter().zip(&seen[rows.clone()]))
-            .zip(new_rows[rows.clone()].iter_mut())
-        {
-            let grow = f[1] << 1 | f[1] >> 1 | f[0] | f[2];
-            *n = grow & p & !s & mask;
-            if *n != 0 {
-                first = first.min(j);
-                last = last.max(j);
-            }
-        }
-        for ((j, (f, s)), &n) in rows
-            .clone()
-            .zip(
-                frontier[nlo + 1..nhi + 2]
-                    .iter_mut()
-                    .zip(&mut seen[rows.clone()]),
-            )
-            .zip(&new_rows[rows])
-        {
-            *f = n;
-            if n != 0 {
-                *s |= n;
-                layer(k as u32, y0 + j as i64, x0, n as u128);
-            }
-        }
-        if first == usize::MAX {
-            break;
-        }
-        lo = first;
-        hi = last;
-    }
-    out.rows.clear();
-    out.rows.extend(seen.iter().map(|&v| v as u128));
 }
+
+grow_window!(grow_window_u64, u64, 66);
+grow_window!(grow_window_u128, u128, 130);
 
 /// Scratch rows for [`reach4_rows`] and [`reach4_rows_set`].
 #[derive(Debug, Clone, Default)]
@@ -939,6 +881,97 @@ impl Reach {
     }
 }
 
+/// How many of a collection of sets hold each cell, bit-sliced: plane `b` holds bit `b` of
+/// every cell's count. The sum of the counts over a set's cells is then Σ_b 2^b |set ∩ plane_b|:
+/// a few popcounts per row however many sets were added (the counters CF, CF + UF of MODEL
+/// M4.3 summed over a neighbourhood, M4.5, for large teams).
+#[derive(Debug, Clone, Default)]
+pub struct Coverage {
+    width: u32,
+    height: u32,
+    planes: Vec<BitRows>,
+}
+
+impl Coverage {
+    /// Makes this the coverage of no set on a `width` × `height` grid, reusing its memory.
+    pub fn reset(&mut self, width: u32, height: u32) {
+        self.width = width;
+        self.height = height;
+        for p in &mut self.planes {
+            p.reset(width, height);
+        }
+    }
+
+    /// Adds one to the count of every cell of `set`.
+    pub fn add(&mut self, set: &Reach) {
+        match set {
+            Reach::Rows(rows) => {
+                for (i, &bits) in rows.bits.iter().enumerate() {
+                    self.add_word(i, bits);
+                }
+            }
+            Reach::Window(w) => {
+                let (x0, y0) = (w.cx - w.r as i64, w.cy - w.r as i64);
+                let words = words_per_row(self.width) as i64;
+                for (j, &row) in w.rows.iter().enumerate() {
+                    let y = y0 + j as i64;
+                    if row == 0 || y < 0 || y >= self.height as i64 {
+                        continue;
+                    }
+                    // Bits of the window row at columns x0 .. x0 + 128 span up to three words.
+                    let (w0, b) = (x0.div_euclid(64), x0.rem_euclid(64) as u32);
+                    let parts = if b == 0 {
+                        [row as u64, (row >> 64) as u64, 0]
+                    } else {
+                        [
+                            (row as u64) << b,
+                            (row >> (64 - b)) as u64,
+                            (row >> (128 - b)) as u64,
+                        ]
+                    };
+                    for (q, part) in parts.into_iter().enumerate() {
+                        let word = w0 + q as i64;
+                        if part != 0 && word >= 0 && word < words {
+                            self.add_word((y * words + word) as usize, part);
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// Adds one to the count of the cells of word `i` in `bits` (a ripple-carry over the
+    /// planes, growing a plane when a count needs another bit).
+    #[inline]
+    fn add_word(&mut self, i: usize, mut bits: u64) {
+        let mut b = 0;
+        while bits != 0 {
+            if b == self.planes.len() {
+                self.planes
+                    .push(BitRows::new(self.width, self.height, false));
+            }
+            let plane = &mut self.planes[b].bits[i];
+            let carry = *plane & bits;
+            *plane ^= bits;
+            bits = carry;
+            b += 1;
+        }
+    }
+
+    /// Σ over the cells of `set` of their counts.
+    pub fn sum_over(&self, set: &Reach) -> u32 {
+        let mut n = 0;
+        for (b, plane) in self.planes.iter().enumerate() {
+            let k = match set {
+                Reach::Window(w) => w.count_with(plane),
+                Reach::Rows(r) => r.count_and(plane),
+            };
+            n += k << b;
+        }
+        n
+    }
+}
+
 /// Calls `f(x)` for each set bit of `bits`, bit `i` meaning column `x0 + i`.
 #[inline]
 pub fn for_each_bit(mut bits: u128, x0: i64, mut f: impl FnMut(i64)) {
@@ -1077,6 +1110,48 @@ mod tests {
         }
     }
 
+    proptest! {
+        /// The window search's set and layers equal a plain BFS's cells and lengths, for
+        /// every window radius (u64 rows up to 31, u128 rows past it), dense or sparse
+        /// obstacles, centres on obstacles and near the edges, and radii past saturation.
+        #[test]
+        fn window_layers_equal_a_plain_bfs(
+            (w, h) in prop_oneof![(1u32..40, 1u32..40), (60u32..140, 60u32..140)],
+            density in 0u32..60,
+            seed in any::<u64>(),
+            at in (0u32..140, 0u32..140),
+            r in prop_oneof![0u32..32, 32u32..=MAX_WINDOW_RADIUS],
+        ) {
+            let mut g = crate::model::Grid::new(w as u64, h as u64).unwrap();
+            let mut state = seed | 1;
+            for c in 0..w * h {
+                state ^= state << 13; state ^= state >> 7; state ^= state << 17;
+                if (state % 100) < density as u64 { g.set_free(c, false); }
+            }
+            let centre = g.index(Point::new((at.0 % w) as i64, (at.1 % h) as i64)).unwrap();
+            let pass = BitRows::from_fn(w, h, |c| g.is_free(c));
+            let mut layers = std::collections::HashMap::new();
+            let mut win = Window::empty();
+            let mut scratch = Scratch::default();
+            reach4_layers(&pass, centre, r, &mut win, &mut scratch, |k, y, x0, bits| {
+                for_each_bit(bits, x0, |x| {
+                    assert!(layers.insert((y * w as i64 + x) as u32, k).is_none(), "one layer a cell");
+                });
+            });
+            let mut short = Window::empty();
+            reach4_shortcut(&pass, centre, r, &mut short, &mut scratch);
+            let topo = Arc::new(Topology::of(&g, Moves::Four));
+            let mut s = Search::new(&topo);
+            s.run(&g, centre, r as f64, None);
+            for c in 0..g.len() as u32 {
+                let p = g.point(c);
+                prop_assert_eq!(win.contains_xy(p.x, p.y), s.distance(c).is_some(), "cell {}", c);
+                prop_assert_eq!(short.contains_xy(p.x, p.y), s.distance(c).is_some(), "cell {}", c);
+                prop_assert_eq!(layers.get(&c).map(|&k| k as f64), s.distance(c), "layer of {}", c);
+            }
+        }
+    }
+
     #[test]
     fn whole_row_reach_matches_a_plain_bfs_on_wide_maps() {
         // 150 columns: three words a row, with walls across word boundaries.
@@ -1164,6 +1239,40 @@ mod tests {
                 let mut layered = BitRows::new(1, 1, false);
                 reach4_rows(&pass, centre, r, &mut layered, &mut scratch, |_, _, _, _| {});
                 prop_assert_eq!(&out, &layered);
+            }
+        }
+    }
+
+    proptest! {
+        /// A bit-sliced coverage sums exactly what one intersection per set sums: windows of
+        /// every radius at every offset (off the left and right edges, across words on grids
+        /// of one, two and three words a row), whole-row sets, and many sets (several planes).
+        #[test]
+        fn coverage_sums_equal_the_sum_of_intersections(
+            (w, h) in prop_oneof![(1u32..64, 1u32..30), (64u32..=128, 1u32..30), (129u32..200, 1u32..12)],
+            obstacles in proptest::collection::vec((0u32..200, 0u32..30), 0..200),
+            sets in proptest::collection::vec((0u32..200, 0u32..30, prop_oneof![0u32..12, 40u32..=MAX_WINDOW_RADIUS, 64u32..300]), 0..40),
+            nz_at in (0u32..200, 0u32..30), nz_r in prop_oneof![0u32..12, 64u32..200],
+        ) {
+            let mut g = crate::model::Grid::new(w as u64, h as u64).unwrap();
+            for (x, y) in obstacles {
+                g.set_free_at(Point::new((x % w) as i64, (y % h) as i64), false);
+            }
+            let pass = BitRows::from_fn(w, h, |c| g.is_free(c));
+            let (mut scr, mut rows) = (Scratch::default(), RowScratch::default());
+            let cell = |x: u32, y: u32| (y % h) * w + x % w;
+            let nz = Reach::compute_set(&pass, cell(nz_at.0, nz_at.1), nz_r, &mut scr, &mut rows);
+            let mut coverage = Coverage::default();
+            // Twice with one coverage: a reset must forget the first round.
+            for round in 0..2 {
+                coverage.reset(w, h);
+                let mut expected = 0;
+                for &(x, y, r) in &sets[..sets.len() / (round + 1)] {
+                    let set = Reach::compute_set(&pass, cell(x, y), r, &mut scr, &mut rows);
+                    expected += nz.count_and(&set);
+                    coverage.add(&set);
+                }
+                prop_assert_eq!(coverage.sum_over(&nz), expected);
             }
         }
     }

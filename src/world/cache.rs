@@ -249,6 +249,14 @@ type ReachSlot = (MapKind, u32, Vec<Option<(Rc<Reach>, u64)>>);
 /// A cached reach set: its map, centre and radius.
 type ReachKey = (MapKind, CellIndex, u32);
 
+/// What a coverage counts: the map, the sets' radius, and the square (centre, Chebyshev radius)
+/// that the agents added stand in.
+type CoverageKey = (MapKind, u32, CellIndex, u32);
+
+/// An agent's whole-row reach set: the key it was computed for, the set and the board version
+/// it was last known valid at.
+type AgentRows = (ReachKey, Rc<Reach>, u64);
+
 /// Connected regions of a map, for the Euclidean metric's "is there a path" question.
 #[derive(Debug, Clone, Default)]
 struct Components {
@@ -281,6 +289,12 @@ pub struct PathCache {
     scratch_bits: bits::Scratch,
     scratch_rows: bits::RowScratch,
     spare: Reach,
+    /// Per agent: its latest whole-row reach sets (radii past a window), at most two.
+    agent_rows: Vec<Vec<AgentRows>>,
+    /// The coverages of the current decision (by the memo's epoch), at most two.
+    coverages: Vec<(u32, CoverageKey, bits::Coverage)>,
+    /// Per agent: the reach sets fetched in the current decision (by the memo's epoch).
+    decision_sets: Vec<Vec<(u32, ReachKey, Rc<Reach>)>>,
     /// Whether the bit-parallel fast path may be used (tests compare it with the plain one).
     pub(crate) bit_parallel: bool,
     /// Counters of the current decision, by (cell, kind of counter); see [`CounterMemo`].
@@ -344,6 +358,9 @@ impl PathCache {
             agent_board: vec![CachedSearch::empty(); agents],
             agent_true: vec![CachedSearch::empty(); agents],
             plan: vec![CachedSearch::empty(); agents],
+            agent_rows: vec![Vec::new(); agents],
+            decision_sets: vec![Vec::new(); agents],
+            coverages: Vec::new(),
             balls: HashMap::new(),
             scratch: Search::new(&topology),
             memo: CounterMemo::new(grid.len()),
@@ -600,6 +617,119 @@ impl PathCache {
             }
         }
         reach
+    }
+
+    /// The cells within `r` steps of agent `agent` standing on `from`, on `kind`:
+    /// [`PathCache::reach`] for window radii. Wider sets are whole rows (a kilobyte or more
+    /// each): they are kept per agent, the two latest, instead of per cell, since an agent
+    /// that moved on rarely stands there again before the board has changed.
+    pub fn agent_set(
+        &mut self,
+        maps: &Maps,
+        kind: MapKind,
+        agent: u32,
+        from: CellIndex,
+        r: u32,
+    ) -> Rc<Reach> {
+        let key = (kind, from, r);
+        // The board does not change during a decision: a set fetched in this one is valid.
+        let epoch = self.memo.epoch;
+        let seen = &self.decision_sets[agent as usize];
+        if let Some((_, _, set)) = seen.iter().find(|e| e.0 == epoch && e.1 == key) {
+            return Rc::clone(set);
+        }
+        let set = self.agent_set_checked(maps, kind, agent, from, r);
+        let seen = &mut self.decision_sets[agent as usize];
+        seen.retain(|e| e.0 == epoch);
+        if seen.len() >= 2 {
+            seen.remove(0);
+        }
+        seen.push((epoch, key, Rc::clone(&set)));
+        set
+    }
+
+    /// Σ over `agents` (id, position) of |`nz` ∩ B_a(r)|, B_a(r) being the cells within `r`
+    /// steps of agent a on `kind` ([`PathCache::agent_set`]). Only agents within Chebyshev
+    /// distance `within` of `around` count: the caller makes sure that no other shares a cell
+    /// with `nz`. The sets are added once per decision into a bit-sliced [`bits::Coverage`],
+    /// so that each neighbourhood then costs a few popcounts per row, not one intersection per
+    /// agent (large teams).
+    #[allow(clippy::too_many_arguments)]
+    pub fn coverage_sum(
+        &mut self,
+        maps: &Maps,
+        kind: MapKind,
+        agents: &[(u32, CellIndex)],
+        around: CellIndex,
+        within: u32,
+        r: u32,
+        nz: &Reach,
+    ) -> u32 {
+        let key = (kind, r, around, within);
+        let epoch = self.memo.epoch;
+        if let Some((_, _, c)) = self.coverages.iter().find(|e| e.0 == epoch && e.1 == key) {
+            return c.sum_over(nz);
+        }
+        let mut coverage = match self.coverages.iter().position(|e| e.0 != epoch) {
+            Some(i) => self.coverages.swap_remove(i).2,
+            None if self.coverages.len() >= 2 => self.coverages.remove(0).2,
+            None => bits::Coverage::default(),
+        };
+        coverage.reset(maps.grid.width(), maps.grid.height());
+        let w = self.width as i64;
+        let (ax, ay) = (around as i64 % w, around as i64 / w);
+        for &(a, pos) in agents {
+            let cheb = ((pos as i64 % w) - ax)
+                .abs()
+                .max(((pos as i64 / w) - ay).abs());
+            if cheb <= within as i64 {
+                let set = self.agent_set(maps, kind, a, pos, r);
+                coverage.add(&set);
+            }
+        }
+        let n = coverage.sum_over(nz);
+        self.coverages.push((epoch, key, coverage));
+        n
+    }
+
+    /// [`PathCache::agent_set`] without the decision's memory.
+    fn agent_set_checked(
+        &mut self,
+        maps: &Maps,
+        kind: MapKind,
+        agent: u32,
+        from: CellIndex,
+        r: u32,
+    ) -> Rc<Reach> {
+        if r <= bits::MAX_WINDOW_RADIUS {
+            return self.reach(maps, kind, from, r);
+        }
+        let key = (kind, from, r);
+        let kept = &mut self.agent_rows[agent as usize];
+        if let Some(i) = kept.iter().position(|e| e.0 == key) {
+            let (_, set, version) = &mut kept[i];
+            if still_valid(maps, kind, from, r, set, version) {
+                return Rc::clone(set);
+            }
+            kept.remove(i);
+        }
+        let pass = match kind {
+            MapKind::Board => maps.board.pass_bits(),
+            MapKind::True => &self.true_pass,
+        };
+        let set = Rc::new(Reach::compute_set(
+            pass,
+            from,
+            r,
+            &mut self.scratch_bits,
+            &mut self.scratch_rows,
+        ));
+        let kept = &mut self.agent_rows[agent as usize];
+        if kept.len() >= 2 {
+            kept.remove(0);
+        }
+        kept.push((key, Rc::clone(&set), maps.version(kind)));
+        set
     }
 
     /// [`PathCache::reach`] ∩ `set`, in a set whose memory is reused (give it back with

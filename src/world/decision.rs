@@ -186,6 +186,8 @@ impl<'a> DecisionCtx<'a> {
         let me = self.agent();
         let (id, pos) = (me.id, me.pos);
         let board = &self.world.board;
+        // Window radii: one cached bit-parallel reach set and the layers of its members. Wider
+        // radii take one plain search (its distances are what a UPM decision needs).
         if let Some(r) = self
             .cache
             .fast_radius(radius)
@@ -439,29 +441,52 @@ impl<'a> DecisionCtx<'a> {
         if n.jobs == 0 {
             return n;
         }
-        // Wide R_u (the paper's 110) reach sets cost a whole-map search per agent; the agents'
-        // cached plain searches answer those counters as cheaply, and are shared with the
-        // deciding agent's own UPM candidates.
+        // Wide R_u (the paper's 110) reach sets are whole rows, one layer-free bit-parallel
+        // search per agent (kept while the agent stands still), a fraction of a plain search.
         let r_both = if both {
-            self.cache
-                .fast_radius(ru)
-                .filter(|&r| r <= super::bits::MAX_WINDOW_RADIUS)
+            self.cache.fast_radius(ru)
         } else {
             None
         };
         let w = self.world.grid.width() as i64;
         let (zx, zy) = (z as i64 % w, z as i64 / w);
+        // Candidates lie within R_u of the deciding agent: an agent farther than R_u + r + the
+        // set's radius (Chebyshev, a lower bound of path length) shares no cell with N(z). The
+        // others' sets are added once per decision into bit-sliced counts (large teams).
+        let me = self.agent().pos;
+        let reach_u = self.cache.fast_radius(ru).unwrap_or(u32::MAX);
+        let me_z = ((me as i64 % w) - zx)
+            .abs()
+            .max(((me as i64 / w) - zy).abs());
+        if me_z <= reach_u as i64 && reach_u < u32::MAX / 4 && (r_both.is_some() || !both) {
+            let agents: Vec<(u32, CellIndex)> = self
+                .team()
+                .members()
+                .map(|a| (a, self.world.agents[a as usize].pos))
+                .collect();
+            let within = (reach_u as u64 + 2 * r as u64).min(u32::MAX as u64) as u32;
+            n.certain = self
+                .cache
+                .coverage_sum(&maps, kind, &agents, me, within, r, nz);
+            if let Some(rb) = r_both {
+                let within = (reach_u as u64 + r as u64 + rb as u64).min(u32::MAX as u64) as u32;
+                n.both = self
+                    .cache
+                    .coverage_sum(&maps, kind, &agents, me, within, rb, nz);
+            }
+            return n;
+        }
         for a in self.team().members() {
             let pos = self.world.agents[a as usize].pos;
             let cheb = ((pos as i64 % w) - zx)
                 .abs()
                 .max(((pos as i64 / w) - zy).abs());
             if cheb <= 2 * r as i64 {
-                n.certain += nz.count_and(&self.cache.reach(&maps, kind, pos, r));
+                n.certain += nz.count_and(&self.cache.agent_set(&maps, kind, a, pos, r));
             }
             if let Some(rb) = r_both {
-                if cheb <= (r + rb) as i64 {
-                    n.both += nz.count_and(&self.cache.reach(&maps, kind, pos, rb));
+                if cheb <= r as i64 + rb as i64 {
+                    n.both += nz.count_and(&self.cache.agent_set(&maps, kind, a, pos, rb));
                 }
             }
         }

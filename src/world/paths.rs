@@ -321,31 +321,33 @@ impl Search {
                     u32::MAX
                 };
                 self.settled_stamp[source as usize] = e;
+                self.reached.reserve(topology.cells());
                 self.reached.push((source, 0.0));
-                let mut head = 0;
                 let neighbours = &topology.neighbours;
-                while head < self.reached.len() {
-                    let (c, d) = self.reached[head];
-                    head += 1;
-                    if stop_at == Some(c) {
-                        break;
-                    }
-                    let steps = d as u32;
-                    if steps >= max_steps {
-                        continue;
-                    }
+                // Layer by layer: cells head..end are at `steps` from the source.
+                let (mut head, mut steps) = (0, 0u32);
+                'layers: while head < self.reached.len() && steps < max_steps {
+                    let end = self.reached.len();
                     let next = steps + 1;
                     let nd = next as f64;
-                    let row: &[CellIndex; 4] = neighbours[c as usize * 4..c as usize * 4 + 4]
-                        .try_into()
-                        .expect("four neighbours");
-                    for &t in row {
-                        if t != NONE && self.settled_stamp[t as usize] != e && map.passable(t) {
-                            self.settled_stamp[t as usize] = e;
-                            self.counts[t as usize] = (next, 0);
-                            self.reached.push((t, nd));
+                    while head < end {
+                        let c = self.reached[head].0;
+                        head += 1;
+                        if stop_at == Some(c) {
+                            break 'layers;
+                        }
+                        let row: &[CellIndex; 4] = neighbours[c as usize * 4..c as usize * 4 + 4]
+                            .try_into()
+                            .expect("four neighbours");
+                        for &t in row {
+                            if t != NONE && self.settled_stamp[t as usize] != e && map.passable(t) {
+                                self.settled_stamp[t as usize] = e;
+                                self.counts[t as usize] = (next, 0);
+                                self.reached.push((t, nd));
+                            }
                         }
                     }
+                    steps = next;
                 }
             }
             Moves::Eight => {
