@@ -458,13 +458,28 @@ impl<'a> DecisionCtx<'a> {
         let me_z = ((me as i64 % w) - zx)
             .abs()
             .max(((me as i64 / w) - zy).abs());
-        if me_z <= reach_u as i64 && reach_u < u32::MAX / 4 && (r_both.is_some() || !both) {
-            let agents: Vec<(u32, CellIndex)> = self
-                .team()
-                .members()
-                .map(|a| (a, self.world.agents[a as usize].pos))
-                .collect();
-            let within = (reach_u as u64 + 2 * r as u64).min(u32::MAX as u64) as u32;
+        let within = (reach_u as u64 + 2 * r as u64).min(u32::MAX as u64) as u32;
+        let agents: Vec<(u32, CellIndex)> = self
+            .team()
+            .members()
+            .map(|a| (a, self.world.agents[a as usize].pos))
+            .collect();
+        // With a few agents, one intersection each is cheaper than a coverage's planes.
+        let near = agents
+            .iter()
+            .filter(|&&(_, p)| {
+                let (dx, dy) = (
+                    (p as i64 % w) - (me as i64 % w),
+                    (p as i64 / w) - (me as i64 / w),
+                );
+                dx.abs().max(dy.abs()) <= within as i64
+            })
+            .count();
+        if near >= COVERAGE_MIN_AGENTS
+            && me_z <= reach_u as i64
+            && reach_u < u32::MAX / 4
+            && (r_both.is_some() || !both)
+        {
             n.certain = self
                 .cache
                 .coverage_sum(&maps, kind, &agents, me, within, r, nz);
@@ -540,6 +555,10 @@ impl<'a> DecisionCtx<'a> {
         n
     }
 }
+
+/// Fewest agents near a decision for which neighbourhood counters are summed with a bit-sliced
+/// coverage rather than one intersection per agent (both exact; see `DecisionCtx::sum_over`).
+const COVERAGE_MIN_AGENTS: usize = 8;
 
 /// The entries of smallest length (lengths within the tolerance are equal), in increasing
 /// cell index.
