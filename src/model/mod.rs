@@ -334,6 +334,10 @@ pub enum StrategySpec {
     Partition,
     /// The negotiation benchmark (M8.4).
     Negotiation(NegotiationSpec),
+    /// A rule known by its name alone, with no settings of its own: one registered at run time
+    /// (`settings::register_strategy`), or a built-in declared in `settings::STRATEGIES`
+    /// without a variant here.
+    Registered(&'static str),
 }
 
 impl StrategySpec {
@@ -345,6 +349,7 @@ impl StrategySpec {
             StrategySpec::RandomWalk { .. } => "random-walk",
             StrategySpec::Partition => "partition",
             StrategySpec::Negotiation(_) => "negotiation",
+            StrategySpec::Registered(name) => name,
         }
     }
 }

@@ -1,7 +1,8 @@
 //! The table of decision rules: for each strategy a `.hgs` file may name, the rule that
 //! implements it. Names, the teams that may use each strategy and their settings (kinds,
 //! ranges, defaults, docs) are declared once in [`crate::model::settings`], which checking
-//! reads; this table adds the constructor, so that building a team's rules is a lookup.
+//! reads; this table adds the constructors (of one agent's rule, and of the team protocol for
+//! the rules that have one), so that building a run's rules is a lookup.
 //!
 //! ```
 //! use hgsim::strategy::registry;
@@ -11,10 +12,13 @@
 //! assert_eq!((flight.name, flight.default), ("flight", "the map's larger side / 4"));
 //! ```
 
-use super::{ExpectedGain, Nearest, Partition, QueueNearest, RandomWalk};
+use super::{negotiation, ExpectedGain, Nearest, Partition, QueueNearest, RandomWalk};
+use std::sync::RwLock;
+
 use crate::model::settings::{self, Setting, StrategyInfo};
-use crate::model::{Role, StrategySpec};
+use crate::model::{Role, Scenario, StrategySpec};
 use crate::world::decision::Strategy;
+use crate::world::Protocol;
 
 /// What a constructor may read besides the strategy's own settings.
 #[derive(Debug, Clone, Copy)]
@@ -23,11 +27,15 @@ pub struct BuildCtx {
     pub larger_side: f64,
 }
 
-/// One strategy's row: its name and the constructor of one agent's rule.
+/// One strategy's row: its name, the constructor of one agent's rule, and the constructor
+/// of its team protocol if it has one.
 pub struct Rule {
     pub name: &'static str,
     /// The rule for one agent of a team of `role`, from the team's strategy settings.
     pub build: fn(&StrategySpec, Role, &BuildCtx) -> Box<dyn Strategy>,
+    /// The team protocol of a run of a scenario whose teams use this strategy, if it needs one
+    /// then (a protocol acts between decisions, [`crate::world::TeamProtocol`]).
+    pub protocol: Option<fn(&Scenario) -> Option<Protocol>>,
 }
 
 impl Rule {
@@ -43,14 +51,16 @@ impl Rule {
 }
 
 /// The built-in rules, in the order of [`settings::STRATEGIES`].
-pub static RULES: &[Rule] = &[
+static RULES: &[Rule] = &[
     Rule {
         name: "eg",
         build: |_, _, _| Box::new(ExpectedGain),
+        protocol: None,
     },
     Rule {
         name: "nearest",
         build: |_, _, _| Box::new(Nearest),
+        protocol: None,
     },
     Rule {
         name: "random-walk",
@@ -63,30 +73,83 @@ pub static RULES: &[Rule] = &[
                 max_flight: flight.unwrap_or(ctx.larger_side / 4.0).max(1.0),
             })
         },
+        protocol: None,
     },
     Rule {
         name: "partition",
         build: |_, _, _| Box::new(Partition),
+        protocol: None,
     },
     Rule {
         // Negotiating hunters explore by nearest frontier, negotiating gatherers walk their
-        // queues; the trading itself is the engine's protocol (MODEL M8.4).
+        // queues; the trading between them is the team protocol (MODEL M8.4).
         name: "negotiation",
         build: |_, role, _| match role {
             Role::Gatherers => Box::new(QueueNearest),
             _ => Box::new(Nearest),
         },
+        protocol: Some(negotiation::protocol),
     },
 ];
 
-/// The table of rules.
-pub fn registry() -> &'static [Rule] {
-    RULES
+/// Rules registered at run time ([`register`]), after the built-ins.
+static REGISTERED: RwLock<Vec<&'static Rule>> = RwLock::new(Vec::new());
+
+fn registered() -> Vec<&'static Rule> {
+    REGISTERED.read().unwrap_or_else(|e| e.into_inner()).clone()
+}
+
+/// The table of rules: the built-ins, then the registered ones in registration order.
+pub fn registry() -> Vec<&'static Rule> {
+    RULES.iter().chain(registered()).collect()
 }
 
 /// The rule called `name`.
 pub fn rule(name: &str) -> Option<&'static Rule> {
-    RULES.iter().find(|r| r.name == name)
+    RULES
+        .iter()
+        .find(|r| r.name == name)
+        .or_else(|| registered().into_iter().find(|r| r.name == name))
+}
+
+/// Adds a rule written outside the crate: from now on scenario files, `--set` and `check`
+/// accept `info.name` for the teams `info.teams` (its `why_not` says why not for the others),
+/// and missions build `build` for each agent of a team that names it (with `protocol`'s
+/// protocol if it has one). A registered strategy has no settings of its own. Fails if the
+/// name is not a strategy name or is taken.
+///
+/// ```
+/// use hgsim::model::{settings::StrategyInfo, Role};
+/// use hgsim::strategy::{registry, Nearest};
+///
+/// registry::register(
+///     StrategyInfo {
+///         name: "nearest-too",
+///         teams: &[Role::Hunters],
+///         why_not: "it is a doc example",
+///         doc: "Nearest frontier, under another name.",
+///     },
+///     |_, _, _| Box::new(Nearest),
+///     None,
+/// )
+/// .unwrap();
+/// assert!(registry::rule("nearest-too").is_some());
+/// assert!(registry::register(*registry::rule("eg").unwrap().info(), |_, _, _| Box::new(Nearest), None).is_err());
+/// ```
+pub fn register(
+    info: StrategyInfo,
+    build: fn(&StrategySpec, Role, &BuildCtx) -> Box<dyn Strategy>,
+    protocol: Option<fn(&Scenario) -> Option<Protocol>>,
+) -> Result<&'static Rule, String> {
+    let mut all = REGISTERED.write().unwrap_or_else(|e| e.into_inner());
+    let info = settings::register_strategy(info)?;
+    let rule: &'static Rule = Box::leak(Box::new(Rule {
+        name: info.name,
+        build,
+        protocol,
+    }));
+    all.push(rule);
+    Ok(rule)
 }
 
 #[cfg(test)]
