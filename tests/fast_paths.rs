@@ -28,16 +28,16 @@ struct Case {
 
 fn case() -> impl Strategy<Value = Case> {
     (
-        (64u32..132, 12u32..40),
+        (64u32..132, 16u32..50),
         proptest::collection::vec((0u32..140, any::<bool>()), 0..4),
         0u32..25,
-        (1u32..14, 1u32..5),
+        (1u32..16, 1u32..6),
         (
             prop::sample::select(vec![3.0, 10.0, 40.0, 64.0, 70.0, 136.0]),
             prop::sample::select(vec![0.0, 30.0, 100.0, 200.0]),
         ),
         proptest::option::weighted(0.8, 3.0f64..40.0),
-        (15.0f64..40.0, any::<u64>()),
+        (20.0f64..60.0, any::<u64>()),
     )
         .prop_map(
             |(
@@ -118,7 +118,7 @@ fn run(
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 10, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
 
     #[test]
     fn large_margins_many_agents_and_decay_change_nothing(c in case()) {
@@ -144,7 +144,7 @@ fn the_confined_map_at_paper_scale_is_unchanged_by_the_fast_paths() {
         [(16, 8, 10.0, 110.0, 30.0), (4, 2, 70.0, 136.0, 20.0)]
     {
         let mut s = base.clone();
-        s.horizon = 40.0;
+        s.horizon = 50.0;
         s.knowledge.decay = Some(decay);
         let h = s.hunters.as_mut().unwrap();
         h.count = hunters;
