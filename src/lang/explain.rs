@@ -13,8 +13,8 @@ use std::fmt::Write;
 use crate::model::param::{format_number, TeamParam};
 use crate::model::settings::{self, Block};
 use crate::model::{
-    defaults, DistanceKind, Experiment, Footprint, MapOp, Moves, ParamPath, PlanOn, Point, Role, Scenario,
-    Start, StrategySpec, Subject, TestMargin, Value,
+    defaults, DistanceKind, Experiment, Footprint, MapOp, Moves, ParamPath, PlanOn, Point, Role,
+    Scenario, Start, StrategySpec, Subject, TestMargin, Value,
 };
 
 /// The scenario (and its experiment) in `.hgs` syntax, every setting written out.
