@@ -186,6 +186,15 @@ impl CachedSearch {
     }
 }
 
+/// The passable cells of the map `kind` as bit rows: the board's, or the true grid's (kept
+/// by the cache, since the true grid never changes).
+fn pass_bits<'m>(maps: &'m Maps, true_pass: &'m BitRows, kind: MapKind) -> &'m BitRows {
+    match kind {
+        MapKind::Board => maps.board.pass_bits(),
+        MapKind::True => true_pass,
+    }
+}
+
 /// The cells within a radius of a cell, with their distances.
 pub type Ball = Rc<Vec<(CellIndex, f64)>>;
 
@@ -595,10 +604,7 @@ impl PathCache {
                 return Rc::clone(w);
             }
         }
-        let pass = match kind {
-            MapKind::Board => maps.board.pass_bits(),
-            MapKind::True => &self.true_pass,
-        };
+        let pass = pass_bits(maps, &self.true_pass, kind);
         let reach = Rc::new(Reach::compute_set(
             pass,
             centre,
@@ -713,10 +719,7 @@ impl PathCache {
             }
             kept.remove(i);
         }
-        let pass = match kind {
-            MapKind::Board => maps.board.pass_bits(),
-            MapKind::True => &self.true_pass,
-        };
+        let pass = pass_bits(maps, &self.true_pass, kind);
         let set = Rc::new(Reach::compute_set(
             pass,
             from,
@@ -801,10 +804,7 @@ impl PathCache {
             Reach::Rows(_) => None,
         };
         self.recycle(found);
-        let pass = match kind {
-            MapKind::Board => maps.board.pass_bits(),
-            MapKind::True => &self.true_pass,
-        };
+        let pass = pass_bits(maps, &self.true_pass, kind);
         let y0 = (centre / self.width) as i64 - r as i64;
         Reach::compute_layers(
             pass,
