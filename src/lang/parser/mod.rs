@@ -266,16 +266,20 @@ impl<'s> Builder<'s> {
         Location::new(self.source, span)
     }
 
-    /// Processes a tolerant body: every child is a statement (given to `stmt`) or junk.
+    /// Processes a tolerant body: every child is a statement (given to `stmt`) or junk. A block
+    /// without a body (its `{` missing) has no statements.
     fn body<T>(
         &mut self,
-        body: Pair<'s, Rule>,
+        body: Option<Pair<'s, Rule>>,
         ctx: Context,
         body_start: usize,
         mut stmt: impl FnMut(&mut Self, Pair<'s, Rule>) -> T,
         junk: impl Fn(Span) -> T,
     ) -> Vec<T> {
         let mut out = Vec::new();
+        let Some(body) = body else {
+            return out;
+        };
         let mut reparse_from = Some(body_start);
         let mut prev_setting: Option<PrevSetting> = None;
         let mut prev_span: Option<Span> = None;
@@ -422,25 +426,22 @@ impl<'s> Builder<'s> {
 
     fn scenario(&mut self, pair: Pair<'s, Rule>) -> ScenarioBlock {
         let (frame, name, body) = self.frame(&pair, "scenario");
-        let stmts = match body {
-            Some(body) => self.body(
-                body,
-                Context::Scenario,
-                frame.open.end,
-                |b, p| {
-                    let inner = p.into_inner().next().expect("a statement has one child");
-                    match inner.as_rule() {
-                        Rule::map_block => ScenarioStmt::Map(b.map_block(inner)),
-                        Rule::settings_block => ScenarioStmt::Settings(b.settings_block(inner)),
-                        Rule::team_block => ScenarioStmt::Team(b.team_block(inner)),
-                        Rule::misplaced_block => ScenarioStmt::Misplaced(b.misplaced(inner)),
-                        _ => ScenarioStmt::Setting(b.setting(inner)),
-                    }
-                },
-                ScenarioStmt::Junk,
-            ),
-            None => Vec::new(),
-        };
+        let stmts = self.body(
+            body,
+            Context::Scenario,
+            frame.open.end,
+            |b, p| {
+                let inner = p.into_inner().next().expect("a statement has one child");
+                match inner.as_rule() {
+                    Rule::map_block => ScenarioStmt::Map(b.map_block(inner)),
+                    Rule::settings_block => ScenarioStmt::Settings(b.settings_block(inner)),
+                    Rule::team_block => ScenarioStmt::Team(b.team_block(inner)),
+                    Rule::misplaced_block => ScenarioStmt::Misplaced(b.misplaced(inner)),
+                    _ => ScenarioStmt::Setting(b.setting(inner)),
+                }
+            },
+            ScenarioStmt::Junk,
+        );
         ScenarioBlock { frame, name, stmts }
     }
 
@@ -450,16 +451,13 @@ impl<'s> Builder<'s> {
             "tasks" => Context::Tasks,
             _ => Context::Knowledge,
         };
-        let stmts = match body {
-            Some(body) => self.settings_body(body, ctx, frame.open.end),
-            None => Vec::new(),
-        };
+        let stmts = self.settings_body(body, ctx, frame.open.end);
         SettingsBlock { frame, stmts }
     }
 
     fn settings_body(
         &mut self,
-        body: Pair<'s, Rule>,
+        body: Option<Pair<'s, Rule>>,
         ctx: Context,
         start: usize,
     ) -> Vec<SettingsStmt> {
@@ -480,23 +478,20 @@ impl<'s> Builder<'s> {
 
     fn team_block(&mut self, pair: Pair<'s, Rule>) -> TeamBlock {
         let (frame, _, body) = self.frame(&pair, "team");
-        let stmts = match body {
-            Some(body) => self.body(
-                body,
-                Context::Team,
-                frame.open.end,
-                |b, p| {
-                    let inner = p.into_inner().next().expect("a statement has one child");
-                    match inner.as_rule() {
-                        Rule::strategy => TeamStmt::Strategy(b.strategy(inner)),
-                        Rule::misplaced_block => TeamStmt::Misplaced(b.misplaced(inner)),
-                        _ => TeamStmt::Setting(b.setting(inner)),
-                    }
-                },
-                TeamStmt::Junk,
-            ),
-            None => Vec::new(),
-        };
+        let stmts = self.body(
+            body,
+            Context::Team,
+            frame.open.end,
+            |b, p| {
+                let inner = p.into_inner().next().expect("a statement has one child");
+                match inner.as_rule() {
+                    Rule::strategy => TeamStmt::Strategy(b.strategy(inner)),
+                    Rule::misplaced_block => TeamStmt::Misplaced(b.misplaced(inner)),
+                    _ => TeamStmt::Setting(b.setting(inner)),
+                }
+            },
+            TeamStmt::Junk,
+        );
         TeamBlock { frame, stmts }
     }
 
@@ -524,7 +519,7 @@ impl<'s> Builder<'s> {
         }
         let settings = match (open, body) {
             (Some(open), Some(body)) => {
-                let stmts = self.settings_body(body, Context::Strategy, open.end);
+                let stmts = self.settings_body(Some(body), Context::Strategy, open.end);
                 Some(SettingsBlock {
                     frame: Frame {
                         keyword: name.clone(),
@@ -547,19 +542,16 @@ impl<'s> Builder<'s> {
 
     fn map_block(&mut self, pair: Pair<'s, Rule>) -> MapBlock {
         let (frame, _, body) = self.frame(&pair, "map");
-        let stmts = match body {
-            Some(body) => self.body(
-                body,
-                Context::Map,
-                frame.open.end,
-                |b, p| {
-                    let inner = p.into_inner().next().expect("a statement has one child");
-                    b.map_stmt(inner)
-                },
-                MapStmt::Junk,
-            ),
-            None => Vec::new(),
-        };
+        let stmts = self.body(
+            body,
+            Context::Map,
+            frame.open.end,
+            |b, p| {
+                let inner = p.into_inner().next().expect("a statement has one child");
+                b.map_stmt(inner)
+            },
+            MapStmt::Junk,
+        );
         MapBlock { frame, stmts }
     }
 
@@ -650,19 +642,16 @@ impl<'s> Builder<'s> {
 
     fn experiment(&mut self, pair: Pair<'s, Rule>) -> ExperimentBlock {
         let (frame, name, body) = self.frame(&pair, "experiment");
-        let stmts = match body {
-            Some(body) => self.body(
-                body,
-                Context::Experiment,
-                frame.open.end,
-                |b, p| {
-                    let inner = p.into_inner().next().expect("a statement has one child");
-                    b.experiment_stmt(inner)
-                },
-                ExperimentStmt::Junk,
-            ),
-            None => Vec::new(),
-        };
+        let stmts = self.body(
+            body,
+            Context::Experiment,
+            frame.open.end,
+            |b, p| {
+                let inner = p.into_inner().next().expect("a statement has one child");
+                b.experiment_stmt(inner)
+            },
+            ExperimentStmt::Junk,
+        );
         ExperimentBlock { frame, name, stmts }
     }
 
@@ -704,40 +693,37 @@ impl<'s> Builder<'s> {
             }
             Rule::variant => {
                 let (frame, name, body) = self.frame(&pair, "variant");
-                let sets = match body {
-                    Some(body) => self.body(
-                        body,
-                        Context::Variant,
-                        frame.open.end,
-                        |b, p| {
-                            let aspan = span_of(&p);
-                            let mut path = Spanned::new(String::new(), aspan);
-                            let mut values = Vec::new();
-                            for c in p.into_inner() {
-                                match c.as_rule() {
-                                    Rule::path => {
-                                        path = Spanned::new(c.as_str().to_string(), span_of(&c))
-                                    }
-                                    Rule::assigned => {
-                                        values = c
-                                            .into_inner()
-                                            .filter(|v| v.as_rule() == Rule::value)
-                                            .map(|v| b.value_lit(v, 0))
-                                            .collect()
-                                    }
-                                    _ => {}
+                let sets = self.body(
+                    body,
+                    Context::Variant,
+                    frame.open.end,
+                    |b, p| {
+                        let aspan = span_of(&p);
+                        let mut path = Spanned::new(String::new(), aspan);
+                        let mut values = Vec::new();
+                        for c in p.into_inner() {
+                            match c.as_rule() {
+                                Rule::path => {
+                                    path = Spanned::new(c.as_str().to_string(), span_of(&c))
                                 }
+                                Rule::assigned => {
+                                    values = c
+                                        .into_inner()
+                                        .filter(|v| v.as_rule() == Rule::value)
+                                        .map(|v| b.value_lit(v, 0))
+                                        .collect()
+                                }
+                                _ => {}
                             }
-                            VariantStmt::Assign {
-                                path,
-                                values,
-                                span: aspan,
-                            }
-                        },
-                        VariantStmt::Junk,
-                    ),
-                    None => Vec::new(),
-                };
+                        }
+                        VariantStmt::Assign {
+                            path,
+                            values,
+                            span: aspan,
+                        }
+                    },
+                    VariantStmt::Junk,
+                );
                 ExperimentStmt::Variant(VariantBlock { frame, name, sets })
             }
             Rule::test => {
