@@ -2,7 +2,9 @@
 //! and `--explain` of each reads back as an equal scenario (LANGUAGE L2.3). A few files have
 //! their lowered values asserted: defaults, Greek aliases, percentages, shared settings.
 
-use std::path::{Path, PathBuf};
+mod corpus;
+
+use std::path::Path;
 
 use hgsim::diagnostic::SourceFile;
 use hgsim::lang::{check_file, check_source, explain};
@@ -10,21 +12,6 @@ use hgsim::model::{
     defaults, Alternative, DistanceKind, Footprint, MapOp, Measure, Moves, ParamPath, PlanOn,
     Point, Role, Scenario, Start, StrategySpec, TestMargin, TieBreak, Value,
 };
-
-fn hgs_files(dir: &Path, out: &mut Vec<PathBuf>) {
-    let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
-        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
-        .map(|e| e.unwrap().path())
-        .collect();
-    entries.sort();
-    for path in entries {
-        if path.is_dir() {
-            hgs_files(&path, out);
-        } else if path.extension().is_some_and(|e| e == "hgs") {
-            out.push(path);
-        }
-    }
-}
 
 fn valid(path: &str) -> Scenario {
     let checked = check_file(Path::new(path));
@@ -66,8 +53,8 @@ fn assert_explain_round_trips(path: &Path, s: &Scenario) {
 #[test]
 fn every_valid_file_and_every_scenario_checks_and_explains_back() {
     let mut files = Vec::new();
-    hgs_files(Path::new("tests/valid"), &mut files);
-    hgs_files(Path::new("scenarios"), &mut files);
+    files.extend(corpus::hgs_files(Path::new("tests/valid")));
+    files.extend(corpus::hgs_files(Path::new("scenarios")));
     assert!(files.len() >= 11, "{files:?}");
     for path in &files {
         let s = valid(path.to_str().unwrap());
