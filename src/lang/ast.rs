@@ -76,7 +76,19 @@ pub enum BlockName {
 pub struct ScenarioBlock {
     pub frame: Frame,
     pub name: Option<BlockName>,
+    /// `extends "base.hgs"` after the name: the base this scenario builds on.
+    pub extends: Option<Extends>,
     pub stmts: Vec<ScenarioStmt>,
+}
+
+/// `extends "path"` in a scenario's header (docs/language.md, "Sharing a base").
+#[derive(Debug, Clone)]
+pub struct Extends {
+    pub keyword: Span,
+    /// The base's path; `None` when nothing follows `extends`.
+    pub path: Option<BlockName>,
+    /// From the keyword to the end of the path.
+    pub span: Span,
 }
 
 #[derive(Debug, Clone)]

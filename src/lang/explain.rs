@@ -60,10 +60,25 @@ impl Writer<'_> {
         let _ = writeln!(self.out, "{:indent$}{text}", "", indent = indent * 2);
     }
 
-    /// A setting line, marked `# default` (in one column) when the file did not give it.
+    /// A setting line, marked `# default` (in one column) when the file did not give it, or
+    /// `# from BASE` when a base of the file gave it (docs/language.md, "Sharing a base").
     fn setting(&mut self, indent: usize, path: &ParamPath, text: String) {
-        let given = self.s.origins.get(&Subject::Param(path.clone())).is_some();
-        self.maybe_default(indent, text, !given);
+        let subject = Subject::Param(path.clone());
+        let given = self.s.origins.get(&subject).is_some();
+        match self.from_base(&subject) {
+            Some(base) => {
+                let line = format!("{:indent$}{text}", "", indent = indent * 2);
+                let _ = writeln!(self.out, "{line:<36} # from {base}");
+            }
+            None => self.maybe_default(indent, text, !given),
+        }
+    }
+
+    /// The base file that wrote `subject`, when that is not the file itself.
+    fn from_base(&self, subject: &Subject) -> Option<String> {
+        let own = self.s.origins.get(&Subject::Scenario)?;
+        let at = self.s.origins.get(subject)?;
+        (at.source.name != own.source.name).then(|| at.source.name.clone())
     }
 
     fn maybe_default(&mut self, indent: usize, text: String, default: bool) {
@@ -250,6 +265,9 @@ impl Writer<'_> {
         self.line(0, "}");
         if let Some(e) = &s.experiment {
             self.out.push('\n');
+            if let Some(base) = self.from_base(&Subject::Experiment) {
+                self.line(0, &format!("# from {base}:"));
+            }
             self.experiment(e);
         }
     }
@@ -269,7 +287,14 @@ impl Writer<'_> {
             ),
         }
         self.block_settings(2, Block::Map, None);
-        for op in &s.map.ops {
+        let mut from = None;
+        for (i, op) in s.map.ops.iter().enumerate() {
+            let here = self.from_base(&Subject::MapOp(i));
+            if here != from {
+                let file = here.as_deref().unwrap_or("this file");
+                self.line(2, &format!("# from {file}:"));
+                from = here;
+            }
             match op {
                 MapOp::Wall { from, to, width } if *width == 1 => {
                     self.line(2, &format!("wall {from} to {to}"))

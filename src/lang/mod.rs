@@ -20,7 +20,7 @@ use std::path::Path;
 use std::sync::Arc;
 
 pub use explain::explain;
-pub use lower::MAX_MAP_FILE_BYTES;
+pub use lower::{MAX_EXTENDS_DEPTH, MAX_MAP_FILE_BYTES};
 pub use parser::MAX_SYNTAX_DIAGNOSTICS;
 
 use crate::diagnostic::{Diagnostic, Location, SourceFile, Span};
@@ -91,6 +91,12 @@ impl Checked {
 /// paths are resolved (the directory of the `.hgs` file). Never panics: every problem, from
 /// a stray byte to a sweep point that breaks a rule, is a diagnostic.
 pub fn check_source(source: Arc<SourceFile>, base_dir: &Path) -> Checked {
+    check_text(source, base_dir, None)
+}
+
+/// [`check_source`] of the text of the file at `own_path` (when known), so that a base
+/// extending that file again is found as a cycle at once.
+fn check_text(source: Arc<SourceFile>, base_dir: &Path, own_path: Option<&Path>) -> Checked {
     if source.text.len() > MAX_SOURCE_BYTES {
         return Checked::failed(
             Diagnostic::error(
@@ -109,7 +115,7 @@ pub fn check_source(source: Arc<SourceFile>, base_dir: &Path) -> Checked {
     }
     let (file, mut diagnostics) = parser::parse_file(&source);
     let syntax_ok = diagnostics.is_empty();
-    let (scenario, more) = lower::lower(&file, &source, base_dir, syntax_ok);
+    let (scenario, more) = lower::lower(&file, &source, base_dir, syntax_ok, own_path);
     diagnostics.extend(more);
     let ok = !diagnostics.iter().any(Diagnostic::is_error);
     let (mut hidden_errors, mut hidden_warnings) = (0, 0);
@@ -194,7 +200,7 @@ pub fn check_file(path: &Path) -> Checked {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => Path::new(".").to_path_buf(),
     };
-    check_source(SourceFile::new(name, text), &base)
+    check_text(SourceFile::new(name, text), &base, Some(path))
 }
 
 /// Parses a value in `.hgs` syntax: `0.6`, `15%`, `"s"`, `(1, 2)`, `10..110`, `nearest`,

@@ -13,6 +13,20 @@ use crate::model::{
 
 impl Lowerer<'_> {
     pub(super) fn experiment(&mut self, b: &ExperimentBlock) {
+        // An experiment replaces a base's as a whole (docs/language.md, "Sharing a base"):
+        // none of the base's experiment may still be pointed at.
+        self.s.origins.spans.retain(|k, _| {
+            !matches!(
+                k,
+                Subject::Experiment
+                    | Subject::Vary(_)
+                    | Subject::Variant(_)
+                    | Subject::Test(_)
+                    | Subject::Plot(_)
+                    | Subject::VaryValue(..)
+                    | Subject::VariantSet(..)
+            )
+        });
         self.origin(Subject::Experiment, b.frame.keyword.span);
         if let Some(name) = &b.name {
             let span = match name {

@@ -12,11 +12,14 @@
 
 use std::collections::HashMap;
 use std::io::Read;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 mod experiment;
+mod extends;
 mod map;
+
+pub use extends::MAX_EXTENDS_DEPTH;
 
 use super::ast::*;
 use crate::diagnostic::{Diagnostic, Location, SourceFile, Span};
@@ -87,19 +90,14 @@ pub(crate) fn lower(
     source: &Arc<SourceFile>,
     base_dir: &Path,
     syntax_ok: bool,
+    own_path: Option<&Path>,
 ) -> (Option<Scenario>, Vec<Diagnostic>) {
-    let mut l = Lowerer {
-        source,
-        base_dir,
-        diags: Vec::new(),
-        s: model::validate::blank_scenario(""),
-        map_broken: false,
-        structure_ok: true,
-        experiment_broken: false,
-        syntax_ok,
-        broken: &file.broken_settings,
-        explained_misplaced: &file.explained_misplaced,
-    };
+    // The file itself heads the chain of bases, so that extending it again is a cycle.
+    let chain = own_path
+        .and_then(|p| std::fs::canonicalize(p).ok())
+        .into_iter()
+        .collect();
+    let mut l = Lowerer::new(source, base_dir, syntax_ok, file, chain);
     let present = l.file(file);
     if !present {
         return (None, l.diags);
@@ -128,6 +126,17 @@ pub(crate) fn lower(
 
 struct Lowerer<'a> {
     source: &'a Arc<SourceFile>,
+    /// The canonical paths of the files whose `extends` led here, outermost first (this
+    /// file's own path last, when it has one): a base met again is a cycle.
+    chain: Vec<PathBuf>,
+    /// Lowering a base for the file that extends it: the checks that need the whole
+    /// scenario (a map at all) wait for the extending file.
+    is_base: bool,
+    /// A `map` block was lowered, here or in a base.
+    map_seen: bool,
+    /// The base could not be loaded or has errors (already reported): the scenario lacks
+    /// what it would have given, so checks that would only say so are skipped.
+    base_failed: bool,
     base_dir: &'a Path,
     diags: Vec<Diagnostic>,
     s: Scenario,
@@ -146,6 +155,33 @@ struct Lowerer<'a> {
     broken: &'a std::collections::HashSet<usize>,
     /// Misplaced blocks a syntax error already explains (see [`File::explained_misplaced`]).
     explained_misplaced: &'a std::collections::HashSet<usize>,
+}
+
+impl<'a> Lowerer<'a> {
+    fn new(
+        source: &'a Arc<SourceFile>,
+        base_dir: &'a Path,
+        syntax_ok: bool,
+        file: &'a File,
+        chain: Vec<PathBuf>,
+    ) -> Lowerer<'a> {
+        Lowerer {
+            source,
+            chain,
+            is_base: false,
+            map_seen: false,
+            base_failed: false,
+            base_dir,
+            diags: Vec::new(),
+            s: model::validate::blank_scenario(""),
+            map_broken: false,
+            structure_ok: true,
+            experiment_broken: false,
+            syntax_ok,
+            broken: &file.broken_settings,
+            explained_misplaced: &file.explained_misplaced,
+        }
+    }
 }
 
 /// Where a generic setting is read: the registry block, and the team for team and strategy
@@ -585,6 +621,9 @@ impl<'a> Lowerer<'a> {
     // ------------------------------------------------------------ scenario
 
     fn scenario(&mut self, b: &ScenarioBlock) {
+        if let Some(ext) = &b.extends {
+            self.extend(ext);
+        }
         let header = match &b.name {
             Some(BlockName::Str(n)) => b.frame.keyword.span.join(n.span),
             _ => b.frame.keyword.span,
@@ -635,7 +674,6 @@ impl<'a> Lowerer<'a> {
                 true
             }
         };
-        let mut map_seen = false;
         for st in &b.stmts {
             match st {
                 ScenarioStmt::Setting(st) => {
@@ -648,7 +686,7 @@ impl<'a> Lowerer<'a> {
                 }
                 ScenarioStmt::Map(m) => {
                     if once(self, "map", m.frame.keyword.span) {
-                        map_seen = true;
+                        self.map_seen = true;
                         self.map(m);
                     }
                 }
@@ -668,7 +706,7 @@ impl<'a> Lowerer<'a> {
                 ScenarioStmt::Junk(_) => {}
             }
         }
-        if !map_seen && self.syntax_ok {
+        if !self.map_seen && self.syntax_ok && !self.is_base && !self.base_failed {
             self.map_broken = true;
             let d = Diagnostic::error("hgs::map-size", "this scenario has no map")
                 .at(self.loc(header), "no `map { … }` block")
@@ -691,6 +729,13 @@ impl<'a> Lowerer<'a> {
                         self.setting(st, &format!("the `{block}` block"), scope, &mut seen)
                     {
                         let path = scope.path(&name);
+                        if path == ParamPath::TasksPlace {
+                            // A base's task cells are replaced, not pointed at.
+                            self.s
+                                .origins
+                                .spans
+                                .retain(|k, _| !matches!(k, Subject::TaskCell(_)));
+                        }
                         if self.apply(path.clone(), &value, span) && path == ParamPath::TasksPlace {
                             for (k, v) in st.values.iter().enumerate() {
                                 if matches!(v.kind, ValueKind::Point(_)) {
@@ -717,11 +762,14 @@ impl<'a> Lowerer<'a> {
             _ => Role::Generalists,
         };
         self.origin(Subject::Team(role), t.frame.keyword.span);
-        let team = TeamSpec::with_defaults(role);
-        match role {
-            Role::Hunters => self.s.hunters = Some(team),
-            Role::Gatherers => self.s.gatherers = Some(team),
-            Role::Generalists => self.s.generalists = Some(team),
+        // A team a base already has is merged into: its settings stay unless written here.
+        if self.s.team(role).is_none() {
+            let team = TeamSpec::with_defaults(role);
+            match role {
+                Role::Hunters => self.s.hunters = Some(team),
+                Role::Gatherers => self.s.gatherers = Some(team),
+                Role::Generalists => self.s.generalists = Some(team),
+            }
         }
         let block = role.name();
         let scope = Scope {
@@ -747,6 +795,13 @@ impl<'a> Lowerer<'a> {
                         continue;
                     }
                     let start = path == ParamPath::Team(role, TeamParam::Start);
+                    if start {
+                        // A base's start cells are replaced, not pointed at.
+                        self.s
+                            .origins
+                            .spans
+                            .retain(|k, _| !matches!(k, Subject::StartCell(r, _) if *r == role));
+                    }
                     if self.apply(path, &value, span) && start {
                         for (k, v) in st.values.iter().enumerate() {
                             if matches!(v.kind, ValueKind::Point(_)) {
@@ -859,18 +914,8 @@ pub(crate) fn literal_values(
     source: &Arc<SourceFile>,
     lits: &[ValueLit],
 ) -> Result<Value, Vec<Diagnostic>> {
-    let mut l = Lowerer {
-        source,
-        base_dir: Path::new("."),
-        diags: Vec::new(),
-        s: model::validate::blank_scenario(""),
-        map_broken: false,
-        structure_ok: true,
-        experiment_broken: false,
-        syntax_ok: true,
-        broken: &Default::default(),
-        explained_misplaced: &Default::default(),
-    };
+    let empty = File::default();
+    let mut l = Lowerer::new(source, Path::new("."), true, &empty, Vec::new());
     match l.values(lits) {
         Some(v) if l.diags.is_empty() => Ok(v),
         _ => Err(l.diags),

@@ -375,6 +375,8 @@ impl<'s> Builder<'s> {
                     keyword = Some(Spanned::new(c.as_str().to_string(), span_of(&c)))
                 }
                 Rule::block_name => name = Some(self.block_name(c)),
+                // Read by `scenario`.
+                Rule::extends => {}
                 Rule::lbrace => open = span_of(&c),
                 Rule::close => {
                     let inner = c.into_inner().next();
@@ -426,6 +428,26 @@ impl<'s> Builder<'s> {
 
     fn scenario(&mut self, pair: Pair<'s, Rule>) -> ScenarioBlock {
         let (frame, name, body) = self.frame(&pair, "scenario");
+        let extends = pair
+            .clone()
+            .into_inner()
+            .find(|c| c.as_rule() == Rule::extends)
+            .map(|e| {
+                let span = span_of(&e);
+                let mut parts = e.into_inner();
+                let keyword = parts.next().map_or(span, |k| span_of(&k));
+                let path = parts.next().map(|p| self.block_name(p));
+                let end = match &path {
+                    Some(BlockName::Str(s)) => s.span.end,
+                    Some(BlockName::Bad(s)) => s.end,
+                    None => keyword.end,
+                };
+                Extends {
+                    keyword,
+                    path,
+                    span: Span::new(keyword.start, end),
+                }
+            });
         let stmts = self.body(
             body,
             Context::Scenario,
@@ -442,7 +464,12 @@ impl<'s> Builder<'s> {
             },
             ScenarioStmt::Junk,
         );
-        ScenarioBlock { frame, name, stmts }
+        ScenarioBlock {
+            frame,
+            name,
+            extends,
+            stmts,
+        }
     }
 
     fn settings_block(&mut self, pair: Pair<'s, Rule>) -> SettingsBlock {

@@ -52,6 +52,7 @@ pub(super) fn rule_words(rule: Rule) -> Option<&'static str> {
         Rule::kw_on => "`on`",
         Rule::kw_scenario => "`scenario`",
         Rule::kw_experiment => "`experiment`",
+        Rule::kw_extends => "`extends`",
         _ => return None,
     })
 }
