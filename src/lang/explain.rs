@@ -65,7 +65,7 @@ impl Writer<'_> {
     fn setting(&mut self, indent: usize, path: &ParamPath, text: String) {
         let subject = Subject::Param(path.clone());
         let given = self.s.origins.get(&subject).is_some();
-        match self.from_base(&subject) {
+        match self.base_of(&subject) {
             Some(base) => {
                 let line = format!("{:indent$}{text}", "", indent = indent * 2);
                 let _ = writeln!(self.out, "{line:<36} # from {base}");
@@ -75,7 +75,7 @@ impl Writer<'_> {
     }
 
     /// The base file that wrote `subject`, when that is not the file itself.
-    fn from_base(&self, subject: &Subject) -> Option<String> {
+    fn base_of(&self, subject: &Subject) -> Option<String> {
         let own = self.s.origins.get(&Subject::Scenario)?;
         let at = self.s.origins.get(subject)?;
         (at.source.name != own.source.name).then(|| at.source.name.clone())
@@ -265,7 +265,7 @@ impl Writer<'_> {
         self.line(0, "}");
         if let Some(e) = &s.experiment {
             self.out.push('\n');
-            if let Some(base) = self.from_base(&Subject::Experiment) {
+            if let Some(base) = self.base_of(&Subject::Experiment) {
                 self.line(0, &format!("# from {base}:"));
             }
             self.experiment(e);
@@ -289,7 +289,7 @@ impl Writer<'_> {
         self.block_settings(2, Block::Map, None);
         let mut from = None;
         for (i, op) in s.map.ops.iter().enumerate() {
-            let here = self.from_base(&Subject::MapOp(i));
+            let here = self.base_of(&Subject::MapOp(i));
             if here != from {
                 let file = here.as_deref().unwrap_or("this file");
                 self.line(2, &format!("# from {file}:"));

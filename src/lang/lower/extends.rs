@@ -67,12 +67,15 @@ impl Lowerer<'_> {
         let path = self.base_dir.join(relative);
         let shown = display_path(&path);
         let canonical = std::fs::canonicalize(&path).map_err(|e| {
-            Diagnostic::error("hgs::extends", format!("cannot read the base `{shown}`: {e}"))
-                .at(here.clone(), "no such base")
-                .with_help(format!(
-                    "the path is relative to the directory of `{}`",
-                    self.source.name
-                ))
+            Diagnostic::error(
+                "hgs::extends",
+                format!("cannot read the base `{shown}`: {e}"),
+            )
+            .at(here.clone(), "no such base")
+            .with_help(format!(
+                "the path is relative to the directory of `{}`",
+                self.source.name
+            ))
         })?;
         if let Some(k) = self.chain.iter().position(|c| *c == canonical) {
             let (message, help) = if k + 1 == self.chain.len() {
@@ -153,11 +156,12 @@ impl Lowerer<'_> {
 /// it is inside the base (a byte that is not UTF-8).
 fn read_base(path: &Path, shown: &str) -> Result<std::sync::Arc<SourceFile>, Diagnostic> {
     let bytes = read_limited(path, MAX_SOURCE_BYTES as u64).map_err(|e| match e {
-        ReadError::Io(e) => {
-            Diagnostic::error("hgs::extends", format!("cannot read the base `{shown}`: {e}"))
-                .with_label("cannot read this base")
-                .with_help("check the path and the file's permissions")
-        }
+        ReadError::Io(e) => Diagnostic::error(
+            "hgs::extends",
+            format!("cannot read the base `{shown}`: {e}"),
+        )
+        .with_label("cannot read this base")
+        .with_help("check the path and the file's permissions"),
         ReadError::TooLarge => Diagnostic::error(
             "hgs::extends",
             format!(
@@ -173,8 +177,14 @@ fn read_base(path: &Path, shown: &str) -> Result<std::sync::Arc<SourceFile>, Dia
         .map_err(|e| {
             let at = e.utf8_error().valid_up_to();
             let lossy = SourceFile::new(shown, String::from_utf8_lossy(e.as_bytes()).into_owned());
-            Diagnostic::error("hgs::extends", format!("the base `{shown}` is not UTF-8 text"))
-                .at(Location::new(&lossy, Span::new(at, at + 1)), "this byte is not UTF-8")
-                .with_help("`.hgs` files are UTF-8 (docs/language.md, “Lexical rules”)")
+            Diagnostic::error(
+                "hgs::extends",
+                format!("the base `{shown}` is not UTF-8 text"),
+            )
+            .at(
+                Location::new(&lossy, Span::new(at, at + 1)),
+                "this byte is not UTF-8",
+            )
+            .with_help("`.hgs` files are UTF-8 (docs/language.md, “Lexical rules”)")
         })
 }
