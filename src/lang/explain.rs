@@ -22,6 +22,7 @@ pub fn explain(s: &Scenario) -> String {
     let mut w = Writer {
         out: String::new(),
         s,
+        tag: None,
     };
     w.scenario();
     w.out
@@ -30,6 +31,8 @@ pub fn explain(s: &Scenario) -> String {
 struct Writer<'a> {
     out: String,
     s: &'a Scenario,
+    /// The base that gave what the next line writes, said at its end (`# from BASE`).
+    tag: Option<String>,
 }
 
 fn string(text: &str) -> String {
@@ -57,7 +60,12 @@ enum Shown {
 
 impl Writer<'_> {
     fn line(&mut self, indent: usize, text: &str) {
-        let _ = writeln!(self.out, "{:indent$}{text}", "", indent = indent * 2);
+        let line = format!("{:indent$}{text}", "", indent = indent * 2);
+        match self.tag.take() {
+            Some(base) => writeln!(self.out, "{line:<36} # from {base}"),
+            None => writeln!(self.out, "{line}"),
+        }
+        .ok();
     }
 
     /// A setting line, marked `# default` (in one column) when the file did not give it, or
@@ -65,11 +73,9 @@ impl Writer<'_> {
     fn setting(&mut self, indent: usize, path: &ParamPath, text: String) {
         let subject = Subject::Param(path.clone());
         let given = self.s.origins.get(&subject).is_some();
-        match self.base_of(&subject) {
-            Some(base) => {
-                let line = format!("{:indent$}{text}", "", indent = indent * 2);
-                let _ = writeln!(self.out, "{line:<36} # from {base}");
-            }
+        self.tag = self.base_of(&subject);
+        match self.tag {
+            Some(_) => self.line(indent, &text),
             None => self.maybe_default(indent, text, !given),
         }
     }
@@ -265,9 +271,7 @@ impl Writer<'_> {
         self.line(0, "}");
         if let Some(e) = &s.experiment {
             self.out.push('\n');
-            if let Some(base) = self.base_of(&Subject::Experiment) {
-                self.line(0, &format!("# from {base}:"));
-            }
+            self.tag = self.base_of(&Subject::Experiment);
             self.experiment(e);
         }
     }
@@ -287,14 +291,8 @@ impl Writer<'_> {
             ),
         }
         self.block_settings(2, Block::Map, None);
-        let mut from = None;
         for (i, op) in s.map.ops.iter().enumerate() {
-            let here = self.base_of(&Subject::MapOp(i));
-            if here != from {
-                let file = here.as_deref().unwrap_or("this file");
-                self.line(2, &format!("# from {file}:"));
-                from = here;
-            }
+            self.tag = self.base_of(&Subject::MapOp(i));
             match op {
                 MapOp::Wall { from, to, width } if *width == 1 => {
                     self.line(2, &format!("wall {from} to {to}"))

@@ -4,8 +4,8 @@
 
 use crate::diagnostic::Span;
 use crate::lang::ast::{
-    ExperimentStmt, File, Frame, MapStmt, ScenarioStmt, Setting, SettingsStmt, TeamStmt, TopItem,
-    VariantStmt,
+    BlockName, ExperimentStmt, File, Frame, MapStmt, ScenarioStmt, Setting, SettingsStmt, TeamStmt,
+    TopItem, VariantStmt,
 };
 use crate::model::Role;
 
@@ -36,6 +36,10 @@ pub enum Word {
     Path(String),
     /// The path of `file "…"` in a map block, as written.
     MapFile(String),
+    /// The `extends` keyword of a scenario's header.
+    Extends,
+    /// The path after `extends`, as written (relative to the document).
+    BaseFile(String),
 }
 
 fn inside(frame: &Frame, offset: usize) -> bool {
@@ -77,6 +81,18 @@ fn setting_word(place: &Place, s: &Setting, offset: usize) -> Option<Word> {
 
 fn locate(file: &File, offset: usize) -> (Place, Option<Word>) {
     for item in &file.items {
+        if let TopItem::Scenario(s) = item {
+            if let Some(ext) = &s.extends {
+                if on(ext.keyword, offset) {
+                    return (Place::Top, Some(Word::Extends));
+                }
+                if let Some(BlockName::Str(path)) = &ext.path {
+                    if on(path.span, offset) {
+                        return (Place::Top, Some(Word::BaseFile(path.node.clone())));
+                    }
+                }
+            }
+        }
         match item {
             TopItem::Scenario(s) if inside(&s.frame, offset) => {
                 let here = Place::Scenario;

@@ -11,7 +11,7 @@ use lsp_types::{
 use super::text::{self, Encoding};
 use super::Doc;
 use crate::diagnostic::{Diagnostic, Severity, SourceFile, Span};
-use crate::lang::ast::{MapStmt, ScenarioStmt, TopItem};
+use crate::lang::ast::{BlockName, MapStmt, ScenarioStmt, TopItem};
 
 /// The document's diagnostics (`None`) and those of other files, by file.
 pub fn convert(
@@ -21,6 +21,7 @@ pub fn convert(
 ) -> Vec<(Option<Uri>, Vec<lsp_types::Diagnostic>)> {
     let own_name = &doc.text.name;
     let map_files = map_file_statements(doc);
+    let extends = extends_span(doc);
     let mut own = Vec::new();
     let mut others: Vec<(Uri, Vec<lsp_types::Diagnostic>)> = Vec::new();
     for d in diagnostics {
@@ -46,11 +47,14 @@ pub fn convert(
             };
             list.push(lsp(d, range, d.message.clone(), related.clone()));
         }
+        // On the statement that loads that file; a base's own base is shown on `extends`.
         let at = map_files
             .iter()
             .find(|(name, _)| name == &loc.source.name)
-            .map_or_else(Range::default, |(_, span)| {
-                text::range(&doc.text.text, *span, enc)
+            .map(|(_, span)| *span)
+            .or(extends)
+            .map_or_else(Range::default, |span| {
+                text::range(&doc.text.text, span, enc)
             });
         let mut related = related;
         if let Some(uri) = uri {
@@ -123,7 +127,26 @@ fn uri_of(source: &SourceFile, doc: &Doc) -> Option<Uri> {
     text::path_to_uri(Path::new(&source.name))
 }
 
-/// Each `file "…"` statement of the document: the name its map's diagnostics carry (the path
+/// A path joined to the document's directory as lowering names its source.
+fn shown_path(base: &Path, path: &str) -> String {
+    let shown = base.join(path).to_string_lossy().replace('\\', "/");
+    let mut shown = shown.as_str();
+    while let Some(rest) = shown.strip_prefix("./") {
+        shown = rest;
+    }
+    shown.to_string()
+}
+
+/// The span of the document's `extends "…"`, where problems of its bases' bases are shown.
+fn extends_span(doc: &Doc) -> Option<Span> {
+    let (file, _) = crate::lang::parse(&doc.text);
+    file.items.iter().find_map(|item| match item {
+        TopItem::Scenario(s) => s.extends.as_ref().map(|e| e.span),
+        _ => None,
+    })
+}
+
+/// Each `file "…"` statement (and the `extends "…"`) of the document: the name its map's diagnostics carry (the path
 /// joined to the document's directory, as lowering shows it) and the span of its path.
 fn map_file_statements(doc: &Doc) -> Vec<(String, Span)> {
     let (file, _) = crate::lang::parse(&doc.text);
@@ -131,16 +154,14 @@ fn map_file_statements(doc: &Doc) -> Vec<(String, Span)> {
     let mut out = Vec::new();
     for item in &file.items {
         let TopItem::Scenario(s) = item else { continue };
+        if let Some(BlockName::Str(path)) = s.extends.as_ref().and_then(|e| e.path.as_ref()) {
+            out.push((shown_path(&base, &path.node), path.span));
+        }
         for stmt in &s.stmts {
             let ScenarioStmt::Map(m) = stmt else { continue };
             for stmt in &m.stmts {
                 if let MapStmt::File { path, .. } = stmt {
-                    let shown = base.join(&path.node).to_string_lossy().replace('\\', "/");
-                    let mut shown = shown.as_str();
-                    while let Some(rest) = shown.strip_prefix("./") {
-                        shown = rest;
-                    }
-                    out.push((shown.to_string(), path.span));
+                    out.push((shown_path(&base, &path.node), path.span));
                 }
             }
         }

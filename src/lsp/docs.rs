@@ -89,6 +89,13 @@ fn strategy_markdown(s: &StrategyInfo) -> String {
     out
 }
 
+/// The hover text of `extends` (docs/language.md, "Sharing a base").
+const EXTENDS_DOC: &str = "**`extends \"base.hgs\"`**: this scenario builds on a base file \
+(its path relative to this file). Settings written here override the base's, one by one; a \
+block written here merges into the base's block (map primitives are added after the base's); \
+an `experiment` block here replaces the base's. A base may extend another (up to 16 files, no \
+cycles). `hgsim check --explain` shows the merged scenario and which file gave each value.";
+
 /// The hover text of a documented word, in Markdown.
 pub fn hover(word: &Word) -> Option<String> {
     match word {
@@ -107,7 +114,8 @@ pub fn hover(word: &Word) -> Option<String> {
             };
             Some(setting_markdown(s, role))
         }
-        Word::MapFile(_) => None,
+        Word::Extends => Some(EXTENDS_DOC.to_string()),
+        Word::MapFile(_) | Word::BaseFile(_) => None,
     }
 }
 

@@ -335,8 +335,9 @@ impl Server {
 
     fn definition(&self, p: GotoDefinitionParams) -> Option<GotoDefinitionResponse> {
         let (doc, offset, file) = self.at(&p.text_document_position_params)?;
-        let context::Word::MapFile(path) = context::word(&file, offset)? else {
-            return None;
+        let path = match context::word(&file, offset)? {
+            context::Word::MapFile(path) | context::Word::BaseFile(path) => path,
+            _ => return None,
         };
         let full = doc.base_dir().join(path);
         let uri = text::path_to_uri(&std::path::absolute(&full).ok()?)?;

@@ -65,7 +65,7 @@ impl Lowerer<'_> {
             ));
         }
         let path = self.base_dir.join(relative);
-        let shown = display_path(&path);
+        let mut shown = display_path(&path);
         let canonical = std::fs::canonicalize(&path).map_err(|e| {
             Diagnostic::error(
                 "hgs::extends",
@@ -77,6 +77,15 @@ impl Lowerer<'_> {
                 self.source.name
             ))
         })?;
+        // `figures/../simple.hgs` is shown as `simple.hgs` when that names the same file
+        // (it may not, through a symbolic link).
+        let tidy = lexically_normal(&path);
+        let path = if std::fs::canonicalize(&tidy).is_ok_and(|t| t == canonical) {
+            shown = display_path(&tidy);
+            tidy
+        } else {
+            path
+        };
         if let Some(k) = self.chain.iter().position(|c| *c == canonical) {
             let (message, help) = if k + 1 == self.chain.len() {
                 (
@@ -150,6 +159,25 @@ impl Lowerer<'_> {
         self.experiment_broken |= base.experiment_broken;
         Ok(())
     }
+}
+
+/// `path` with each `dir/..` pair removed, without asking the file system.
+fn lexically_normal(path: &Path) -> PathBuf {
+    use std::path::Component;
+    let mut out: Vec<Component> = Vec::new();
+    for c in path.components() {
+        match c {
+            Component::CurDir => {}
+            Component::ParentDir if matches!(out.last(), Some(Component::Normal(_))) => {
+                out.pop();
+            }
+            c => out.push(c),
+        }
+    }
+    if out.is_empty() {
+        return PathBuf::from(".");
+    }
+    out.iter().collect()
 }
 
 /// Reads a base file as UTF-8 within [`MAX_SOURCE_BYTES`]; the error has no location unless

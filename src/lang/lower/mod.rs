@@ -588,6 +588,7 @@ impl<'a> Lowerer<'a> {
             settings::did_you_mean(raw, offered.iter().copied()),
             home_of(raw),
         ) {
+            _ if raw == "extends" => "`extends` goes in the scenario's header, after its name: `scenario \"name\" extends \"base.hgs\" {` (docs/language.md, “Sharing a base”)".to_string(),
             (Some(c), _) => c,
             (None, _) if other_team.is_some() => other_team.expect("checked"),
             (None, Some(home)) => format!("`{raw}` is a setting of {home}"),
@@ -860,6 +861,7 @@ impl<'a> Lowerer<'a> {
     /// both give them, `validate` checks that they agree.
     fn reconcile_negotiation(&mut self) {
         for setting in set::SHARED_NEGOTIATION {
+            // Where the team gave it: in this file, or in a base.
             let given = |role| {
                 self.s
                     .origins
@@ -867,14 +869,27 @@ impl<'a> Lowerer<'a> {
                         role,
                         TeamParam::StrategySetting(setting.to_string()),
                     )))
-                    .is_some()
+                    .map(|l| Arc::ptr_eq(&l.source, self.source))
             };
-            match (given(Role::Hunters), given(Role::Gatherers)) {
-                (true, false) => set::share_negotiation(&mut self.s, Role::Hunters, Some(setting)),
-                (false, true) => {
-                    set::share_negotiation(&mut self.s, Role::Gatherers, Some(setting))
-                }
-                _ => {}
+            // Given by one team, or written here over what a base gave the other team: that
+            // value holds for both (docs/language.md, "Sharing a base").
+            let (from, to) = match (given(Role::Hunters), given(Role::Gatherers)) {
+                (Some(_), None) | (Some(true), Some(false)) => (Role::Hunters, Role::Gatherers),
+                (None, Some(_)) | (Some(false), Some(true)) => (Role::Gatherers, Role::Hunters),
+                _ => continue,
+            };
+            set::share_negotiation(&mut self.s, from, Some(setting));
+            let path = |role| {
+                Subject::Param(ParamPath::Team(
+                    role,
+                    TeamParam::StrategySetting(setting.to_string()),
+                ))
+            };
+            if let (Some(at), Some(_)) = (
+                self.s.origins.get(&path(from)).cloned(),
+                self.s.origins.get(&path(to)),
+            ) {
+                self.s.origins.set(path(to), at);
             }
         }
     }
