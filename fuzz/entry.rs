@@ -1,5 +1,5 @@
 //! The one entry point that the fuzz target (`fuzz/fuzz_targets/check.rs`) and the bounded
-//! mutation loop run under `cargo test` (`tests/fuzz_loop.rs`) both drive: a scenario text
+//! mutation loop run under `cargo test` (`tests/suite/fuzz_loop.rs`) both drive: a scenario text
 //! through everything `hgsim check` and a short `hgsim run` do with it. It panics, which
 //! is what a fuzzer reports, when any step breaks a promise (LANGUAGE L3.3: no input makes
 //! hgsim panic, hang or allocate without bound).

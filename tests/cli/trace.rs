@@ -27,7 +27,9 @@ fn a_recorded_trace_is_the_golden_snapshot_of_its_scenario() {
     // The golden-trace snapshots are exactly what `hgsim trace --out` writes.
     let dir = tempfile::tempdir().unwrap();
     let recorded = std::fs::read_to_string(record(dir.path())).unwrap();
-    let snapshot = std::fs::read_to_string("tests/snapshots/golden_traces__cpm-lock.snap").unwrap();
+    let snapshot =
+        std::fs::read_to_string("tests/suite/snapshots/suite__golden_traces__cpm-lock.snap")
+            .unwrap();
     // An insta snapshot: a `---` header of metadata, then the body.
     let body = snapshot.splitn(3, "---\n").nth(2).unwrap();
     assert_eq!(recorded.trim_end(), body.trim_end());

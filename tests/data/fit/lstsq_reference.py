@@ -1,8 +1,8 @@
-"""Reference least-squares fits for tests/fit_optimum.rs, by numpy's lstsq.
+"""Reference least-squares fits for tests/suite/fit_optimum.rs, by numpy's lstsq.
 
 Run: python3 tests/data/fit/lstsq_reference.py   (numpy 2.4.6 made the stored values)
 
-The data are deterministic (no random generator), so tests/fit_optimum.rs rebuilds them
+The data are deterministic (no random generator), so tests/suite/fit_optimum.rs rebuilds them
 exactly: `two_parameter_data` and `one_parameter_data` there follow these loops.
 """
 import math

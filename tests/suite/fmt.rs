@@ -10,7 +10,7 @@ use hgsim::diagnostic::SourceFile;
 use hgsim::lang::{check_file, check_source, explain, fmt::format_source};
 use proptest::prelude::*;
 
-mod corpus;
+use crate::corpus;
 
 /// Every valid `.hgs` file of the corpora, with its text.
 fn corpus() -> Vec<(PathBuf, String)> {

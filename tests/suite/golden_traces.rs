@@ -8,7 +8,7 @@
 //! behaviour, not only when the trace changes. Each `.hgs` file says in its opening comment
 //! what it shows, with which agents, cells and times.
 //!
-//! New or changed snapshots: `INSTA_UPDATE=always cargo test --test golden_traces`, then read
+//! New or changed snapshots: `INSTA_UPDATE=always cargo test --test suite golden_traces::`, then read
 //! the diff.
 
 use std::path::Path;
@@ -580,7 +580,9 @@ fn every_golden_scenario_says_what_it_shows_and_has_its_snapshot() {
             text.starts_with("# Golden trace: ") || text.starts_with("# Trace check"),
             "{name}.hgs opens with the behaviour it shows"
         );
-        let snapshot = root.join(format!("tests/snapshots/golden_traces__{name}.snap"));
+        let snapshot = root.join(format!(
+            "tests/suite/snapshots/suite__golden_traces__{name}.snap"
+        ));
         assert_eq!(
             snapshot.exists(),
             !WITHOUT_SNAPSHOT.contains(&name.as_str()),

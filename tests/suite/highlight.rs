@@ -17,7 +17,7 @@ use syntect::parsing::{
 };
 use syntect::util::LinesWithEndings;
 
-mod corpus;
+use crate::corpus;
 
 const GRAMMAR: &str = "editors/vscode/syntaxes/hgs.tmLanguage.json";
 const TWIN: &str = "editors/hgs.sublime-syntax";
@@ -104,7 +104,7 @@ fn sublime_syntax(g: &Value) -> String {
         "contexts": contexts,
     });
     format!(
-        "%YAML 1.2\n---\n# Generated from {GRAMMAR} by tests/highlight.rs: edit that file, then run\n# `HGSIM_BLESS=1 cargo test --test highlight`.\n{}\n",
+        "%YAML 1.2\n---\n# Generated from {GRAMMAR} by tests/suite/highlight.rs: edit that file, then run\n# `HGSIM_BLESS=1 cargo test --test suite highlight::`.\n{}\n",
         integer_keys(&serde_json::to_string_pretty(&doc).unwrap())
     )
 }
@@ -196,7 +196,7 @@ fn the_sublime_syntax_twin_is_the_converted_grammar() {
     let committed = std::fs::read_to_string(TWIN).unwrap_or_default();
     assert!(
         committed == expected,
-        "{TWIN} is not the conversion of {GRAMMAR}: run `HGSIM_BLESS=1 cargo test --test highlight`"
+        "{TWIN} is not the conversion of {GRAMMAR}: run `HGSIM_BLESS=1 cargo test --test suite highlight::`"
     );
 }
 

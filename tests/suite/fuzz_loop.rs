@@ -5,7 +5,7 @@
 //! rendering, the `--explain` round trip and a short mission, for a bounded time
 //! (`HGSIM_FUZZ_SECONDS`, default 20).
 
-#[path = "../fuzz/entry.rs"]
+#[path = "../../fuzz/entry.rs"]
 mod entry;
 
 use std::path::{Path, PathBuf};

@@ -2,7 +2,7 @@
 //! and `--explain` of each reads back as an equal scenario (LANGUAGE L2.3). A few files have
 //! their lowered values asserted: defaults, Greek aliases, percentages, shared settings.
 
-mod corpus;
+use crate::corpus;
 
 use std::path::Path;
 

@@ -1,5 +1,5 @@
 //! The `.hgs` corpora for the suites that read every bundled or valid scenario (validity,
-//! formatting, highlighting). Each includes it with `mod corpus;`.
+//! formatting, highlighting), shared as `crate::corpus`.
 
 use std::path::Path;
 
