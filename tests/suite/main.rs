@@ -12,6 +12,7 @@ mod corpus;
 mod browser_replay;
 mod check_valid;
 mod engine_props;
+mod extends;
 mod fast_paths;
 mod fit_optimum;
 mod fmt;
