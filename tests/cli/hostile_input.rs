@@ -260,3 +260,71 @@ fn variant_names_that_look_like_formulas_are_neutralised_in_runs_csv() {
         .collect();
     assert_eq!(cells, ["'=HYPERLINK(1)", "'@x", "ok"], "{csv}");
 }
+
+/// Issue 11.7: bases given by `extends` are read like any input. A chain of generated files
+/// as long as anyone likes, a file extending itself, a base larger than the source limit, a
+/// directory, a device and bytes that are no text each get a diagnostic, at once, exit 1.
+#[test]
+fn hostile_bases_of_extends_are_refused_at_once_without_panic() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    for k in 0..1000 {
+        file(
+            d,
+            &format!("c{k}.hgs"),
+            &format!("scenario \"c{k}\" extends \"c{}.hgs\" {{}}\n", k + 1),
+        );
+    }
+    file(
+        d,
+        "self.hgs",
+        "scenario \"self\" extends \"./self.hgs\" {}\n",
+    );
+    let huge = format!(
+        "scenario \"huge\" {{ {SMALL} }}\n#{}\n",
+        "x".repeat(hgsim::lang::MAX_SOURCE_BYTES)
+    );
+    file(d, "huge.hgs", &huge);
+    file(d, "to-huge.hgs", "scenario \"t\" extends \"huge.hgs\" {}\n");
+    std::fs::create_dir(d.join("folder.hgs")).unwrap();
+    file(
+        d,
+        "to-folder.hgs",
+        "scenario \"t\" extends \"folder.hgs\" {}\n",
+    );
+    file(
+        d,
+        "to-device.hgs",
+        "scenario \"t\" extends \"/dev/zero\" {}\n",
+    );
+    std::fs::write(d.join("noise.hgs"), [0u8, 159, 146, 150, 255, 10, 123, 125]).unwrap();
+    file(
+        d,
+        "to-noise.hgs",
+        "scenario \"t\" extends \"noise.hgs\" {}\n",
+    );
+    let cases = [
+        ("c0.hgs", "more than 16 files in a chain of `extends`"),
+        ("self.hgs", "extends itself"),
+        (
+            "to-huge.hgs",
+            "is larger than the 1 MiB a scenario file may have",
+        ),
+        ("to-folder.hgs", "cannot read the base"),
+        ("to-device.hgs", "is not a `.hgs` scenario file"),
+        ("to-noise.hgs", "is not UTF-8 text"),
+    ];
+    for (name, message) in cases {
+        let start = Instant::now();
+        let out = hgsim(&["check", s(&d.join(name))]);
+        let err = unwrapped(&text(&out.stderr));
+        assert_eq!(out.status.code(), Some(1), "{name}: {err}");
+        assert!(err.contains(message), "{name}: {err}");
+        assert!(!err.contains("panicked"), "{name}: {err}");
+        assert!(
+            start.elapsed() < Duration::from_secs(20),
+            "{name} took {:?}",
+            start.elapsed()
+        );
+    }
+}

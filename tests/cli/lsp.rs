@@ -357,6 +357,62 @@ fn a_broken_map_file_is_reported_in_the_map_and_on_its_file_statement_and_defini
 }
 
 #[test]
+fn a_wrong_base_is_reported_in_the_base_and_on_extends_and_hover_and_definition_know_it() {
+    // Issue 11.7: `scenario "x" extends "base.hgs"`.
+    let dir = tempfile::tempdir().unwrap();
+    let base = dir.path().join("base.hgs");
+    let base_text = "scenario \"b\" {\n  map { size 9 x 9 }\n  hunters { count 1 speed -1 }\n  gatherers { count 1 }\n}\n";
+    std::fs::write(&base, base_text).unwrap();
+    let text = "scenario \"s\" extends \"base.hgs\" {\n  runs 2\n}\n";
+    let path = dir.path().join("s.hgs");
+    std::fs::write(&path, text).unwrap();
+    let doc = uri(&path);
+    let mut c = Client::start();
+    c.request(
+        "initialize",
+        json!({"capabilities": {"general": {"positionEncodings": ["utf-8"]}}}),
+    );
+    c.notify("initialized", json!({}));
+    c.notify(
+        "textDocument/didOpen",
+        json!({"textDocument": {"uri": doc, "languageId": "hgs", "version": 1, "text": text}}),
+    );
+    let in_base = c.diagnostics_for(&uri(&base));
+    assert_eq!(in_base.len(), 1, "{in_base:?}");
+    let at = base_text.find("-1").unwrap() - base_text.find("  hunters").unwrap();
+    assert_eq!(
+        in_base[0]["range"]["start"],
+        json!({"line": 2, "character": at}),
+        "at the base's own line and column"
+    );
+    let own = c.diagnostics_for(&doc);
+    assert_eq!(own.len(), 1, "{own:?}");
+    assert_eq!(
+        own[0]["range"]["start"],
+        json!({"line": 0, "character": text.find("\"base.hgs\"").unwrap()}),
+        "shown on the base's path"
+    );
+    assert!(
+        own[0]["message"].as_str().unwrap().contains("base.hgs"),
+        "{own:?}"
+    );
+    let hover = c.request(
+        "textDocument/hover",
+        json!({"textDocument": {"uri": doc}, "position": {"line": 0, "character": 15}}),
+    );
+    let shown = hover["result"]["contents"]["value"].as_str().unwrap();
+    assert!(shown.contains("builds on a base file"), "{hover}");
+    let def = c.request(
+        "textDocument/definition",
+        json!({"textDocument": {"uri": doc}, "position": {"line": 0, "character": 25}}),
+    );
+    assert_eq!(def["result"]["uri"], uri(&base), "{def}");
+    drop(c.stdin);
+    let status = wait(&mut c.child);
+    assert!(status.success(), "{status:?}");
+}
+
+#[test]
 fn requests_before_initialize_are_refused() {
     let mut c = Client::start();
     let r = c.request("textDocument/hover", json!({}));

@@ -211,6 +211,24 @@ fn the_grammars_setting_strategy_and_measure_names_are_hgsims() {
     let mut words = hgsim::model::settings::words();
     words.sort();
     assert_eq!(listed, words);
+    // Every keyword of the language's grammar that is no setting has a scope of its own.
+    let pest = std::fs::read_to_string("grammar/hgs.pest").unwrap();
+    let rule = &pest[pest.find("\nkeyword = ").unwrap()..];
+    let rule = &rule[..rule.find("~ !(").unwrap()];
+    let scoped: String = ["block", "extends", "statement", "strategy"]
+        .iter()
+        .map(|r| g["repository"][*r]["match"].as_str().unwrap())
+        .collect();
+    for kw in rule.split('"').skip(1).step_by(2) {
+        assert!(
+            words.contains(&kw)
+                || scoped.contains(&format!("({kw}|"))
+                || scoped.contains(&format!("|{kw}|"))
+                || scoped.contains(&format!("|{kw})"))
+                || scoped.contains(&format!("({kw})")),
+            "the keyword `{kw}` of grammar/hgs.pest has no scope in {GRAMMAR}"
+        );
+    }
     let measures = g["repository"]["measure"]["match"].as_str().unwrap();
     for m in hgsim::model::Measure::ALL {
         assert!(measures.contains(m.name()), "{}", m.name());
@@ -271,6 +289,13 @@ fn every_bundled_scenario_highlights_with_the_right_scopes() {
             "`{needle}`+{skip}: {got}, not {scope}"
         );
     }
+    // Issue 11.7: a file that extends a base.
+    let child = std::fs::read_to_string("scenarios/paper/figures/fig5-fairness.hgs").unwrap();
+    let spans = scopes(&set, &child);
+    let got = scope_at(&spans, &child, "extends \"../simple.hgs\"", 0);
+    assert!(got.ends_with("keyword.control.extends.hgs"), "{got}");
+    let got = scope_at(&spans, &child, "\"../simple.hgs\"", 1);
+    assert!(got.ends_with("string.quoted.double.hgs"), "{got}");
     let variants = std::fs::read_to_string("scenarios/paper/figures/fig9-simple.hgs").unwrap();
     let spans = scopes(&set, &variants);
     let got = scope_at(&spans, &variants, "= negotiation", 2);
