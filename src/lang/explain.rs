@@ -214,6 +214,14 @@ impl Writer<'_> {
             )),
             (StrategySpec::Negotiation(n), "wait") => v(format_number(n.wait)),
             (StrategySpec::Negotiation(n), "queue") => v(n.queue.to_string()),
+            (StrategySpec::Named { .. }, _) => match strategy.value(name) {
+                Some(value) => v(value.to_string()),
+                None => settings::strategy(strategy.name())
+                    .and_then(|i| i.settings().find(|s| s.name == name))
+                    .map_or(Shown::Nothing, |s| {
+                        Shown::Comment(format!("{name}: by default {}", s.default))
+                    }),
+            },
             _ => Shown::Nothing,
         }
     }

@@ -4,7 +4,7 @@
 use lsp_types::{CompletionItem, CompletionItemKind, Documentation, MarkupContent, MarkupKind};
 
 use super::context::{Place, Word};
-use crate::model::settings::{self, Block, Kind, Setting, StrategyInfo, SETTINGS, STRATEGIES};
+use crate::model::settings::{self, Block, Kind, Setting, StrategyInfo, STRATEGIES};
 use crate::model::{Measure, ParamPath, Role};
 
 /// The settings block a place is.
@@ -150,7 +150,7 @@ fn value_item(label: &str, detail: String, doc: Option<String>) -> CompletionIte
 /// Every parameter path `vary` and variants may name, with its setting.
 fn paths() -> Vec<(String, &'static Setting, Option<Role>)> {
     let mut out = Vec::new();
-    for s in SETTINGS {
+    for s in settings::all() {
         match s.block {
             Block::Team | Block::Strategy(_) => {
                 let roles: &[Role] = match s.block {

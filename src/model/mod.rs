@@ -388,10 +388,14 @@ pub enum StrategySpec {
     Partition,
     /// The negotiation benchmark (M8.4).
     Negotiation(NegotiationSpec),
-    /// A rule known by its name alone, with no settings of its own: one registered at run time
-    /// (`settings::register_strategy`), or a built-in declared in `settings::STRATEGIES`
-    /// without a variant here.
-    Registered(&'static str),
+    /// Any other rule: one registered at run time (`settings::register_strategy`), or a
+    /// built-in of `src/strategy/table.rs` without a variant here, with the values its file
+    /// gave its settings (checked against their rows' kinds; unset ones are absent, and the
+    /// rule applies its default).
+    Named {
+        name: &'static str,
+        values: Vec<(&'static str, Value)>,
+    },
 }
 
 impl StrategySpec {
@@ -403,7 +407,18 @@ impl StrategySpec {
             StrategySpec::RandomWalk { .. } => "random-walk",
             StrategySpec::Partition => "partition",
             StrategySpec::Negotiation(_) => "negotiation",
-            StrategySpec::Registered(name) => name,
+            StrategySpec::Named { name, .. } => name,
+        }
+    }
+
+    /// The value given to the strategy setting `setting`, for rules without a variant of
+    /// their own; `None` when unset (or for the rules with variants).
+    pub fn value(&self, setting: &str) -> Option<&Value> {
+        match self {
+            StrategySpec::Named { values, .. } => {
+                values.iter().find(|(n, _)| *n == setting).map(|(_, v)| v)
+            }
+            _ => None,
         }
     }
 }

@@ -9,6 +9,7 @@
 
 use super::limits::*;
 use super::param::{closest, format_number, TeamParam, Value};
+use super::settings::Kind;
 use super::{
     defaults, settings, DistanceKind, Footprint, Moves, NegotiationSpec, ParamPath, PlanOn, Point,
     Role, Scenario, Start, StrategySpec, TeamSpec, TieBreak,
@@ -45,7 +46,10 @@ pub fn default_strategy(name: &str, role: Role) -> Option<StrategySpec> {
         "random-walk" => StrategySpec::RandomWalk { flight: None },
         "partition" => StrategySpec::Partition,
         "negotiation" => StrategySpec::Negotiation(default_negotiation(role)),
-        _ => StrategySpec::Registered(settings::strategy(name)?.name),
+        _ => StrategySpec::Named {
+            name: settings::strategy(name)?.name,
+            values: Vec::new(),
+        },
     })
 }
 
@@ -396,9 +400,92 @@ fn strategy_setting(
                 "a queue capacity q_g ≥ 1, e.g. `1`",
             )? as u32;
         }
+        (StrategySpec::Named { name: rule, values }, _) => {
+            let row = settings::strategy(rule)
+                .and_then(|i| i.settings().find(|s| s.name == setting))
+                .expect("a known setting of a known strategy");
+            let checked = of_kind(row.kind, value, name)?;
+            match values.iter_mut().find(|(n, _)| *n == row.name) {
+                Some(slot) => slot.1 = checked,
+                None => values.push((row.name, checked)),
+            }
+        }
         _ => unreachable!("every known strategy setting is handled"),
     }
     Ok(())
+}
+
+/// `value` checked against `kind` alone (its shape and range, from the setting's row), in
+/// its canonical form: numbers as numbers (fractions and levels without `%`), words as
+/// words, `off` as the word `off`. This is how the settings of a rule without a
+/// `StrategySpec` variant of its own are checked.
+pub fn of_kind(kind: Kind, value: &Value, name: &str) -> Result<Value, Diagnostic> {
+    let off = matches!(value, Value::Word(w) if w == "off");
+    let example = kind.describe();
+    let list = |v: Vec<f64>| match v[..] {
+        [one] => Value::Number(one),
+        _ => Value::List(v.into_iter().map(Value::Number).collect()),
+    };
+    Ok(match kind {
+        Kind::Whole { min, max } => Value::Number(whole(value, name, min, max, &example)? as f64),
+        Kind::Number { min, max, unit } => Value::Number(within(
+            number(value, name, &example)?,
+            name,
+            min,
+            max,
+            unit,
+        )?),
+        Kind::NumberOrOff { .. } | Kind::TimeOrOff if off => Value::Word("off".into()),
+        Kind::NumberOrOff { min, max, unit } => Value::Number(within(
+            number(value, name, &example)?,
+            name,
+            min,
+            max,
+            unit,
+        )?),
+        Kind::TimeOrOff => {
+            let t = number(value, name, &example)?;
+            Value::Number(time_span(t, name, "time", MAX_HORIZON)?)
+        }
+        Kind::Level => {
+            let level = match value {
+                Value::Percent(p) => *p,
+                other => number(other, name, &example)?,
+            };
+            if !(level > 0.0 && level < 1.0) {
+                return Err(kind_error(
+                    name,
+                    "a level strictly between 0 and 1",
+                    value,
+                    "e.g. `0.05` or `5%`",
+                ));
+            }
+            Value::Number(level)
+        }
+        Kind::Switch => Value::Word(if switch(value, name)? { "on" } else { "off" }.into()),
+        Kind::Choice(words) => Value::Word(word(value, name, words)?.to_string()),
+        Kind::Numbers(n) => list(numbers(value, name, n, &example)?),
+        Kind::Fractions(n) => list(fractions(value, name, n, &example)?),
+        Kind::Range => match value {
+            Value::Range(a, b) if a.is_finite() && b.is_finite() && a <= b => value.clone(),
+            other => {
+                return Err(kind_error(
+                    name,
+                    "a range `a .. b` with a ≤ b",
+                    other,
+                    "e.g. `10 .. 110`",
+                ))
+            }
+        },
+        Kind::Cells | Kind::Start | Kind::Strategy => {
+            return Err(Diagnostic::error(
+                "hgs::kind",
+                format!("`{name}` has a kind that only its own block reads"),
+            )
+            .with_label("not a strategy setting's kind")
+            .with_help("a strategy's settings are numbers, words, switches, ranges or levels"))
+        }
+    })
 }
 
 /// Copies the shared negotiation settings (MODEL M8.6: incomes, waiting limit and queue) of
@@ -897,6 +984,50 @@ mod tests {
             n.margins,
             defaults::NEGOTIATION_GATHERER_MARGINS,
             "margins are the team's own"
+        );
+    }
+
+    #[test]
+    fn a_rule_without_a_variant_has_its_settings_checked_by_their_rows_kinds() {
+        // The checks `StrategySpec::Named` settings get, from the kinds of their rows.
+        let n = |x| Value::Number(x);
+        let queue = Kind::Whole { min: 1, max: 9 };
+        assert_eq!(of_kind(queue, &n(3.0), "q").unwrap(), n(3.0));
+        assert!(of_kind(queue, &n(0.0), "q")
+            .unwrap_err()
+            .message
+            .contains("outside 1 ..= 9"));
+        assert!(of_kind(queue, &n(2.5), "q").is_err(), "not whole");
+        let flight = Kind::Number {
+            min: 1.0,
+            max: 10.0,
+            unit: "cells",
+        };
+        assert!(of_kind(flight, &n(11.0), "f").is_err());
+        let margins = Kind::Fractions(2);
+        assert_eq!(
+            of_kind(
+                margins,
+                &Value::List(vec![Value::Percent(0.1), n(0.5)]),
+                "m"
+            )
+            .unwrap(),
+            Value::List(vec![n(0.1), n(0.5)])
+        );
+        assert!(of_kind(margins, &n(0.5), "m").is_err(), "one of two");
+        let radius = Kind::NumberOrOff {
+            min: 0.0,
+            max: 5.0,
+            unit: "cells",
+        };
+        assert_eq!(
+            of_kind(radius, &Value::Word("off".into()), "r").unwrap(),
+            Value::Word("off".into())
+        );
+        assert!(of_kind(Kind::Choice(&["a", "b"]), &Value::Word("c".into()), "w").is_err());
+        assert_eq!(
+            of_kind(Kind::Switch, &Value::List(vec![]), "s").unwrap(),
+            Value::Word("on".into())
         );
     }
 

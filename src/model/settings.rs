@@ -9,8 +9,10 @@
 //! the grammar's keyword list (checked by a test). What a value is checked against beyond its
 //! kind lives with the setting's application in [`super::set`].
 //!
-//! The strategies a team block may name are [`STRATEGIES`]; `crate::strategy::registry`
-//! pairs each with the rule that implements it.
+//! The strategies a team block may name are [`STRATEGIES`], with their settings: the
+//! declaring columns of the one row per rule in `src/strategy/table.rs`, whose constructor
+//! columns `crate::strategy::registry` reads (see that file: the model compiles no rule).
+//! [`all`] is every setting, the strategies' included.
 
 use super::limits::*;
 use super::param::{ParamPath, TeamParam};
@@ -506,84 +508,6 @@ pub static SETTINGS: &[Setting] = &[
         target: Target::Team(TeamParam::Strategy),
         doc: "The team's decision rule, `strategy NAME { settings }` (docs/model.md, “Margins, counters and expected gain”, M8).",
     },
-    // ---------------------------------------------------------------- strategies
-    Setting {
-        name: "flight",
-        aliases: &[],
-        block: Block::Strategy("random-walk"),
-        teams: &[Role::Hunters],
-        in_block: true,
-        kind: Kind::Number { min: 1.0, max: MAX_RADIUS, unit: "cells" },
-        default: "the map's larger side / 4",
-        target: Target::StrategySetting,
-        doc: "L_max, the longest flight of the truncated power law (docs/model.md, “Strategies”).",
-    },
-    Setting {
-        name: "incomes",
-        aliases: &[],
-        block: Block::Strategy("negotiation"),
-        teams: SPECIALISTS,
-        in_block: true,
-        kind: Kind::Numbers(3),
-        default: "140 140 140",
-        target: Target::StrategySetting,
-        doc: "I_h I_g I_ex, the incomes of hunting, gathering and exploring; shared by both teams (docs/model.md, “Strategies”, M8.6).",
-    },
-    Setting {
-        name: "margins",
-        aliases: &[],
-        block: Block::Strategy("negotiation"),
-        teams: SPECIALISTS,
-        in_block: true,
-        kind: Kind::Fractions(2),
-        default: "hunters 0.1 0.1, gatherers 0.45 0.45",
-        target: Target::StrategySetting,
-        doc: "α β, this team's bargaining margins (docs/model.md, “Strategies”).",
-    },
-    Setting {
-        name: "margins.alpha",
-        aliases: &[],
-        block: Block::Strategy("negotiation"),
-        teams: SPECIALISTS,
-        in_block: false,
-        kind: Kind::Fractions(1),
-        default: "hunters 0.1, gatherers 0.45",
-        target: Target::StrategySetting,
-        doc: "α alone, for sweeps such as the platform's α_h ∈ [0, 0.15] (docs/model.md, “Strategies”).",
-    },
-    Setting {
-        name: "margins.beta",
-        aliases: &[],
-        block: Block::Strategy("negotiation"),
-        teams: SPECIALISTS,
-        in_block: false,
-        kind: Kind::Fractions(1),
-        default: "hunters 0.1, gatherers 0.45",
-        target: Target::StrategySetting,
-        doc: "β alone, for sweeps such as the platform's β_h ∈ [0, 0.15] (docs/model.md, “Strategies”).",
-    },
-    Setting {
-        name: "wait",
-        aliases: &[],
-        block: Block::Strategy("negotiation"),
-        teams: SPECIALISTS,
-        in_block: true,
-        kind: Kind::Number { min: 0.0, max: MAX_HORIZON, unit: "time units" },
-        default: "50",
-        target: Target::StrategySetting,
-        doc: "t_h, how long a hunter waits for a gatherer to trade with; shared by both teams (docs/model.md, “Strategies”, M8.6).",
-    },
-    Setting {
-        name: "queue",
-        aliases: &[],
-        block: Block::Strategy("negotiation"),
-        teams: SPECIALISTS,
-        in_block: true,
-        kind: Kind::Whole { min: 1, max: MAX_QUEUE as u64 },
-        default: "1",
-        target: Target::StrategySetting,
-        doc: "q_g, how many bought tasks a gatherer may queue; shared by both teams (docs/model.md, “Strategies”, M8.6).",
-    },
     // ---------------------------------------------------------------- experiment
     Setting {
         name: "runs",
@@ -623,46 +547,46 @@ pub struct StrategyInfo {
 
 impl StrategyInfo {
     /// Its settings, in table order.
-    pub fn settings(&self) -> impl Iterator<Item = &'static Setting> + '_ {
-        SETTINGS
-            .iter()
-            .filter(move |s| s.block == Block::Strategy(self.name))
+    pub fn settings(&self) -> impl Iterator<Item = &'static Setting> {
+        let own = STRATEGIES.iter().position(|s| s.name == self.name);
+        own.map_or(&[][..], |i| STRATEGY_SETTINGS[i]).iter()
     }
 }
 
-/// The built-in strategies, in the order messages list them.
-pub static STRATEGIES: &[StrategyInfo] = &[
-    StrategyInfo {
-        name: "eg",
-        teams: ALL_TEAMS,
-        why_not: "",
-        doc: "The paper's expected-gain rule (docs/model.md, “Margins, counters and expected gain”).",
-    },
-    StrategyInfo {
-        name: "nearest",
-        teams: ALL_TEAMS,
-        why_not: "",
-        doc: "The nearest selectable job (docs/model.md, “Strategies”).",
-    },
-    StrategyInfo {
-        name: "random-walk",
-        teams: &[Role::Hunters],
-        why_not: "a random walk explores; it is a hunters' strategy (docs/model.md, “Strategies”)",
-        doc: "Truncated power-law random walk of hunters (docs/model.md, “Strategies”).",
-    },
-    StrategyInfo {
-        name: "partition",
-        teams: &[Role::Hunters],
-        why_not: "scene partitioning splits frontiers among hunters (docs/model.md, “Strategies”)",
-        doc: "Voronoi scene partitioning of frontiers among hunters (docs/model.md, “Strategies”).",
-    },
-    StrategyInfo {
-        name: "negotiation",
-        teams: SPECIALISTS,
-        why_not: "generalists decide by the expected-gain rule or by nearest job (docs/model.md, “Strategies”)",
-        doc: "The negotiation benchmark: hunters sell detected tasks to gatherers (docs/model.md, “Strategies”).",
-    },
-];
+/// The built-in strategies, in the order messages list them: the declaring columns of
+/// `src/strategy/table.rs`, whose macro drops the constructor columns unexpanded (so this
+/// module names no rule type), and their settings.
+macro_rules! strategy_table {
+    ($({
+        name: $name:literal,
+        teams: $teams:expr,
+        why_not: $why_not:literal,
+        doc: $doc:literal,
+        settings: $settings:expr,
+        build: $build:expr,
+        protocol: $protocol:expr $(,)?
+    }),* $(,)?) => {
+        /// The built-in strategies, in the order messages list them (`src/strategy/table.rs`).
+        pub static STRATEGIES: &[StrategyInfo] = &[$(StrategyInfo {
+            name: $name,
+            teams: $teams,
+            why_not: $why_not,
+            doc: $doc,
+        }),*];
+
+        /// The settings of each of [`STRATEGIES`], in the same order.
+        static STRATEGY_SETTINGS: &[&[Setting]] = &[$($settings),*];
+    };
+}
+
+include!("../strategy/table.rs");
+
+/// Every setting: [`SETTINGS`], then the built-in strategies' settings in table order.
+pub fn all() -> impl Iterator<Item = &'static Setting> {
+    SETTINGS
+        .iter()
+        .chain(STRATEGY_SETTINGS.iter().flat_map(|s| s.iter()))
+}
 
 /// Strategies registered at run time ([`register_strategy`]), after the built-ins.
 static REGISTERED: std::sync::RwLock<Vec<&'static StrategyInfo>> =
@@ -721,22 +645,18 @@ pub fn register_strategy(info: StrategyInfo) -> Result<&'static StrategyInfo, St
 
 /// The setting written `name` (or an alias) in `block`; for team blocks, whichever team.
 pub fn lookup(block: Block, name: &str) -> Option<&'static Setting> {
-    SETTINGS
-        .iter()
-        .find(|s| s.block == block && s.in_block && s.is_called(name))
+    all().find(|s| s.block == block && s.in_block && s.is_called(name))
 }
 
 /// The setting written `name` in a block the parser calls `word` (`team`, `strategy`: any
 /// team or strategy), for the shapes of syntax messages.
 pub fn lookup_word(word: &str, name: &str) -> Option<&'static Setting> {
-    SETTINGS
-        .iter()
-        .find(|s| s.block.word() == word && s.in_block && s.is_called(name))
+    all().find(|s| s.block.word() == word && s.in_block && s.is_called(name))
 }
 
 /// The setting a parameter path names.
 pub fn by_path(path: &ParamPath) -> Option<&'static Setting> {
-    SETTINGS.iter().find(|s| match (&s.target, path) {
+    all().find(|s| match (&s.target, path) {
         (Target::Fixed(p), q) => p == q,
         (Target::Team(t), ParamPath::Team(_, u)) => t == u,
         (Target::StrategySetting, ParamPath::Team(_, TeamParam::StrategySetting(n))) => s.name == n,
@@ -746,16 +666,13 @@ pub fn by_path(path: &ParamPath) -> Option<&'static Setting> {
 
 /// The settings written in `block` (for a team block, those `role` accepts), in table order.
 pub fn in_block(block: Block, role: Option<Role>) -> impl Iterator<Item = &'static Setting> {
-    SETTINGS
-        .iter()
-        .filter(move |s| s.block == block && s.in_block && role.is_none_or(|r| s.accepted_by(r)))
+    all().filter(move |s| s.block == block && s.in_block && role.is_none_or(|r| s.accepted_by(r)))
 }
 
 /// The canonical name of a setting or path segment written with an alias (`μ` →
 /// `coordination`); other words unchanged.
 pub fn unalias(word: &str) -> &str {
-    SETTINGS
-        .iter()
+    all()
         .find(|s| s.aliases.contains(&word))
         .map_or(word, |s| s.name)
 }
@@ -807,7 +724,7 @@ pub fn did_you_mean<'a>(
 /// The blocks that have a setting called `name`, for "`decay` is a setting of …" help.
 pub fn homes(name: &str) -> Vec<Block> {
     let mut out: Vec<Block> = Vec::new();
-    for s in SETTINGS.iter().filter(|s| s.in_block && s.is_called(name)) {
+    for s in all().filter(|s| s.in_block && s.is_called(name)) {
         if !out.contains(&s.block) {
             out.push(s.block);
         }
@@ -819,7 +736,7 @@ pub fn homes(name: &str) -> Vec<Block> {
 /// keywords so that a new setting on the same line ends the previous one's values.
 pub fn words() -> Vec<&'static str> {
     let mut out: Vec<&'static str> = Vec::new();
-    for s in SETTINGS.iter().filter(|s| s.in_block) {
+    for s in all().filter(|s| s.in_block) {
         for w in std::iter::once(s.name).chain(s.aliases.iter().copied()) {
             if !out.contains(&w) {
                 out.push(w);
@@ -965,7 +882,7 @@ mod tests {
 
     #[test]
     fn every_path_names_exactly_one_setting() {
-        for s in SETTINGS {
+        for s in all() {
             for role in s.teams.iter().copied().chain([Role::Hunters]) {
                 if let Some(p) = s.path(role) {
                     assert_eq!(by_path(&p), Some(s), "{p}");
@@ -986,8 +903,9 @@ mod tests {
 
     #[test]
     fn names_are_unique_within_a_block() {
-        for (i, a) in SETTINGS.iter().enumerate() {
-            for b in &SETTINGS[i + 1..] {
+        let every: Vec<&Setting> = all().collect();
+        for (i, a) in every.iter().enumerate() {
+            for b in &every[i + 1..] {
                 if a.block == b.block {
                     assert!(!b.is_called(a.name), "{} twice in {:?}", a.name, a.block);
                     for alias in a.aliases {
@@ -1013,7 +931,7 @@ mod tests {
 
     #[test]
     fn strategy_settings_belong_to_teams_that_may_use_the_strategy() {
-        for s in SETTINGS {
+        for s in all() {
             if let Block::Strategy(name) = s.block {
                 let st = strategy(name).expect("a known strategy");
                 assert!(s.teams.iter().all(|r| st.teams.contains(r)), "{}", s.name);

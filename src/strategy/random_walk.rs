@@ -6,7 +6,7 @@
 //! at an obstacle of the hunter's planning map, or at a bump, and asks for the next one at
 //! once. Walkers hold no jobs.
 
-use crate::model::Moves;
+use crate::model::{Moves, StrategySpec};
 use crate::rng::RngExt;
 use crate::world::decision::{DecisionCtx, Flight, Plan, Strategy};
 use crate::world::paths::SQRT2;
@@ -40,6 +40,18 @@ pub struct RandomWalk {
 }
 
 impl RandomWalk {
+    /// The walk `strategy random-walk { flight L }` asks for; without `flight`, L_max is a
+    /// quarter of the map's larger side (MODEL M8.2), and never below one cell.
+    pub fn for_spec(spec: &StrategySpec, ctx: &super::registry::BuildCtx) -> RandomWalk {
+        let flight = match spec {
+            StrategySpec::RandomWalk { flight } => *flight,
+            _ => None,
+        };
+        RandomWalk {
+            max_flight: flight.unwrap_or(ctx.larger_side / 4.0).max(1.0),
+        }
+    }
+
     /// The steps of a flight for the uniform draw `u` (M8.6): `max(1, ⌊L/ℓ⌋)` with
     /// `L = 1 / (1 − u (1 − 1/L_max))`.
     pub fn flight_steps(u: f64, max_flight: f64, step_length: f64) -> u32 {

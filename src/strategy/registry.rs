@@ -1,8 +1,9 @@
 //! The table of decision rules: for each strategy a `.hgs` file may name, the rule that
-//! implements it. Names, the teams that may use each strategy and their settings (kinds,
-//! ranges, defaults, docs) are declared once in [`crate::model::settings`], which checking
-//! reads; this table adds the constructors (of one agent's rule, and of the team protocol for
-//! the rules that have one), so that building a run's rules is a lookup.
+//! implements it. A built-in rule is one row of `src/strategy/table.rs` (name, teams, why not,
+//! doc, settings with kinds and defaults, constructors), read twice: [`crate::model::settings`]
+//! keeps the declaring columns, which checking reads, and this module the constructors (of one
+//! agent's rule, and of the team protocol for the rules that have one), so that building a
+//! run's rules is a lookup. Rules from outside the crate join with [`register`].
 //!
 //! ```
 //! use hgsim::strategy::registry;
@@ -50,47 +51,28 @@ impl Rule {
     }
 }
 
-/// The built-in rules, in the order of [`settings::STRATEGIES`].
-static RULES: &[Rule] = &[
-    Rule {
-        name: "eg",
-        build: |_, _, _| Box::new(ExpectedGain),
-        protocol: None,
-    },
-    Rule {
-        name: "nearest",
-        build: |_, _, _| Box::new(Nearest),
-        protocol: None,
-    },
-    Rule {
-        name: "random-walk",
-        build: |spec, _, ctx| {
-            let flight = match spec {
-                StrategySpec::RandomWalk { flight } => *flight,
-                _ => None,
-            };
-            Box::new(RandomWalk {
-                max_flight: flight.unwrap_or(ctx.larger_side / 4.0).max(1.0),
-            })
-        },
-        protocol: None,
-    },
-    Rule {
-        name: "partition",
-        build: |_, _, _| Box::new(Partition),
-        protocol: None,
-    },
-    Rule {
-        // Negotiating hunters explore by nearest frontier, negotiating gatherers walk their
-        // queues; the trading between them is the team protocol (MODEL M8.4).
-        name: "negotiation",
-        build: |_, role, _| match role {
-            Role::Gatherers => Box::new(QueueNearest),
-            _ => Box::new(Nearest),
-        },
-        protocol: Some(negotiation::protocol),
-    },
-];
+/// The constructor columns of `src/strategy/table.rs`; its declaring columns are
+/// `model::settings`'s, so both read one row per rule.
+macro_rules! strategy_table {
+    ($({
+        name: $name:literal,
+        teams: $teams:expr,
+        why_not: $why_not:literal,
+        doc: $doc:literal,
+        settings: $settings:expr,
+        build: $build:expr,
+        protocol: $protocol:expr $(,)?
+    }),* $(,)?) => {
+        /// The built-in rules, in the order of [`settings::STRATEGIES`].
+        static RULES: &[Rule] = &[$(Rule {
+            name: $name,
+            build: $build,
+            protocol: $protocol,
+        }),*];
+    };
+}
+
+include!("table.rs");
 
 /// Rules registered at run time ([`register`]), after the built-ins.
 static REGISTERED: RwLock<Vec<&'static Rule>> = RwLock::new(Vec::new());

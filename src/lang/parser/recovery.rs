@@ -162,8 +162,7 @@ pub(super) fn inside_point(text: &str, pos: usize) -> bool {
 /// "numbers take no units", for the unit `unit` written after a value of `setting`; the help
 /// says what the setting is measured in, from the settings registry.
 pub(crate) fn units_diagnostic(setting: &str, unit: &str, at: Location) -> Diagnostic {
-    let measured = crate::model::settings::SETTINGS
-        .iter()
+    let measured = crate::model::settings::all()
         .find(|s| s.is_called(setting))
         .and_then(|s| match s.kind {
             crate::model::settings::Kind::Number { unit, .. }

@@ -1,0 +1,146 @@
+// The table of built-in strategies: one row per rule a `.hgs` file may name (MODEL M8,
+// LANGUAGE L2.2). Not a module: this file is one `strategy_table!` invocation, `include!`d
+// twice, and each place defines the macro to keep its own columns (an "X-macro"):
+//
+// - `crate::model::settings` keeps name, teams, why_not, doc and settings: what checking,
+//   `--set`, `check --explain`, the help text, the error messages and `docs/settings.md` read.
+//   Its macro drops `build` and `protocol` unexpanded, so the model's compiled code names no
+//   rule and the model still imports nothing above it.
+// - `crate::strategy::registry` keeps name, build and protocol: the constructors of one
+//   agent's rule and of the team protocol, which it resolves against `crate::strategy`.
+//
+// Adding a built-in rule: its own file in src/strategy/ (with its `mod` line) and one row
+// here. A setting of it is a `Setting` in its row's `settings` (block `Strategy(its name)`);
+// a rule without a `StrategySpec` variant of its own keeps its values in
+// `StrategySpec::Named` and reads them with `StrategySpec::value`.
+strategy_table! {
+    {
+        name: "eg",
+        teams: ALL_TEAMS,
+        why_not: "",
+        doc: "The paper's expected-gain rule (docs/model.md, “Margins, counters and expected gain”).",
+        settings: &[],
+        build: |_, _, _| Box::new(ExpectedGain),
+        protocol: None,
+    },
+    {
+        name: "nearest",
+        teams: ALL_TEAMS,
+        why_not: "",
+        doc: "The nearest selectable job (docs/model.md, “Strategies”).",
+        settings: &[],
+        build: |_, _, _| Box::new(Nearest),
+        protocol: None,
+    },
+    {
+        name: "random-walk",
+        teams: &[Role::Hunters],
+        why_not: "a random walk explores; it is a hunters' strategy (docs/model.md, “Strategies”)",
+        doc: "Truncated power-law random walk of hunters (docs/model.md, “Strategies”).",
+        settings: &[
+            Setting {
+                name: "flight",
+                aliases: &[],
+                block: Block::Strategy("random-walk"),
+                teams: &[Role::Hunters],
+                in_block: true,
+                kind: Kind::Number { min: 1.0, max: MAX_RADIUS, unit: "cells" },
+                default: "the map's larger side / 4",
+                target: Target::StrategySetting,
+                doc: "L_max, the longest flight of the truncated power law (docs/model.md, “Strategies”).",
+            },
+        ],
+        build: |spec, _, ctx| Box::new(RandomWalk::for_spec(spec, ctx)),
+        protocol: None,
+    },
+    {
+        name: "partition",
+        teams: &[Role::Hunters],
+        why_not: "scene partitioning splits frontiers among hunters (docs/model.md, “Strategies”)",
+        doc: "Voronoi scene partitioning of frontiers among hunters (docs/model.md, “Strategies”).",
+        settings: &[],
+        build: |_, _, _| Box::new(Partition),
+        protocol: None,
+    },
+    {
+        name: "negotiation",
+        teams: SPECIALISTS,
+        why_not: "generalists decide by the expected-gain rule or by nearest job (docs/model.md, “Strategies”)",
+        doc: "The negotiation benchmark: hunters sell detected tasks to gatherers (docs/model.md, “Strategies”).",
+        settings: &[
+            Setting {
+                name: "incomes",
+                aliases: &[],
+                block: Block::Strategy("negotiation"),
+                teams: SPECIALISTS,
+                in_block: true,
+                kind: Kind::Numbers(3),
+                default: "140 140 140",
+                target: Target::StrategySetting,
+                doc: "I_h I_g I_ex, the incomes of hunting, gathering and exploring; shared by both teams (docs/model.md, “Strategies”, M8.6).",
+            },
+            Setting {
+                name: "margins",
+                aliases: &[],
+                block: Block::Strategy("negotiation"),
+                teams: SPECIALISTS,
+                in_block: true,
+                kind: Kind::Fractions(2),
+                default: "hunters 0.1 0.1, gatherers 0.45 0.45",
+                target: Target::StrategySetting,
+                doc: "α β, this team's bargaining margins (docs/model.md, “Strategies”).",
+            },
+            Setting {
+                name: "margins.alpha",
+                aliases: &[],
+                block: Block::Strategy("negotiation"),
+                teams: SPECIALISTS,
+                in_block: false,
+                kind: Kind::Fractions(1),
+                default: "hunters 0.1, gatherers 0.45",
+                target: Target::StrategySetting,
+                doc: "α alone, for sweeps such as the platform's α_h ∈ [0, 0.15] (docs/model.md, “Strategies”).",
+            },
+            Setting {
+                name: "margins.beta",
+                aliases: &[],
+                block: Block::Strategy("negotiation"),
+                teams: SPECIALISTS,
+                in_block: false,
+                kind: Kind::Fractions(1),
+                default: "hunters 0.1, gatherers 0.45",
+                target: Target::StrategySetting,
+                doc: "β alone, for sweeps such as the platform's β_h ∈ [0, 0.15] (docs/model.md, “Strategies”).",
+            },
+            Setting {
+                name: "wait",
+                aliases: &[],
+                block: Block::Strategy("negotiation"),
+                teams: SPECIALISTS,
+                in_block: true,
+                kind: Kind::Number { min: 0.0, max: MAX_HORIZON, unit: "time units" },
+                default: "50",
+                target: Target::StrategySetting,
+                doc: "t_h, how long a hunter waits for a gatherer to trade with; shared by both teams (docs/model.md, “Strategies”, M8.6).",
+            },
+            Setting {
+                name: "queue",
+                aliases: &[],
+                block: Block::Strategy("negotiation"),
+                teams: SPECIALISTS,
+                in_block: true,
+                kind: Kind::Whole { min: 1, max: MAX_QUEUE as u64 },
+                default: "1",
+                target: Target::StrategySetting,
+                doc: "q_g, how many bought tasks a gatherer may queue; shared by both teams (docs/model.md, “Strategies”, M8.6).",
+            },
+        ],
+        // Negotiating hunters explore by nearest frontier, negotiating gatherers walk their
+        // queues; the trading between them is the team protocol (MODEL M8.4).
+        build: |_, role, _| match role {
+            Role::Gatherers => Box::new(QueueNearest),
+            _ => Box::new(Nearest),
+        },
+        protocol: Some(negotiation::protocol),
+    },
+}
