@@ -338,14 +338,36 @@ impl Writer<'_> {
         self.line(2, "}");
     }
 
+    /// The experiment's value of its setting `name`, and whether it is the default (the
+    /// experiment's settings have no paths, so they are named by the table's names).
+    fn experiment_value(&self, e: &Experiment, name: &str) -> (Shown, bool) {
+        match name {
+            "runs" => match e.runs {
+                Some(r) => (Shown::Value(r.to_string()), false),
+                None => (
+                    Shown::Comment(format!("runs: the scenario's ({})", self.s.runs)),
+                    false,
+                ),
+            },
+            "alpha" => (
+                Shown::Value(format_number(e.alpha)),
+                e.alpha == defaults::ALPHA,
+            ),
+            _ => (Shown::Nothing, false),
+        }
+    }
+
     fn experiment(&mut self, e: &Experiment) {
         self.line(0, "experiment {");
-        match e.runs {
-            Some(r) => self.line(1, &format!("runs {r}")),
-            None => self.line(1, &format!("# runs: the scenario's ({})", self.s.runs)),
+        for setting in settings::in_block(Block::Experiment, None) {
+            match self.experiment_value(e, setting.name) {
+                (Shown::Value(v), default) => {
+                    self.maybe_default(1, format!("{} {v}", setting.name), default)
+                }
+                (Shown::Comment(c), _) => self.line(1, &format!("# {c}")),
+                (Shown::Nothing, _) => {}
+            }
         }
-        let alpha = format!("alpha {}", format_number(e.alpha));
-        self.maybe_default(1, alpha, e.alpha == defaults::ALPHA);
         for v in &e.varies {
             self.line(
                 1,
@@ -391,5 +413,33 @@ impl Writer<'_> {
             self.line(1, &format!("plot {}", p.measure.name()));
         }
         self.line(0, "}");
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_experiment_setting_of_the_table_is_written() {
+        // A row added to the table's experiment block and not taught here would vanish from
+        // `--explain` (and from the canonical form) without this.
+        let s = crate::model::validate::blank_scenario("");
+        let w = Writer {
+            out: String::new(),
+            s: &s,
+        };
+        let e = Experiment {
+            runs: None,
+            varies: Vec::new(),
+            variants: Vec::new(),
+            tests: Vec::new(),
+            plots: Vec::new(),
+            alpha: defaults::ALPHA,
+        };
+        for setting in settings::in_block(Block::Experiment, None) {
+            let (shown, _) = w.experiment_value(&e, setting.name);
+            assert!(!matches!(shown, Shown::Nothing), "{}", setting.name);
+        }
     }
 }
