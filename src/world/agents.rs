@@ -44,10 +44,10 @@ pub struct Agent {
     pub job: Option<Job>,
     /// The step being taken; its arrival is scheduled.
     pub in_flight: Option<Step>,
-    /// The flight it walks without a job, with the steps left (MODEL M8.2).
+    /// The flight its rule planned, taken without a job, with the steps left ([`Plan::Flight`](super::decision::Plan::Flight)).
     pub flight: Option<Flight>,
-    /// Stopped by its team's protocol ([`super::TeamProtocol::stops_on_sighting`], e.g. a
-    /// negotiating hunter trading a task it detected, MODEL M8.4) until the protocol resumes it.
+    /// Stopped by its team's protocol ([`super::TeamProtocol::stops_on_sighting`]) until the
+    /// protocol resumes it.
     pub paused: bool,
     /// Since when it has been idle (MODEL M5.7), if it is.
     pub idle_since: Option<Tick>,

@@ -52,8 +52,8 @@ pub struct World {
     pub respawn: bool,
     /// m, the number of tasks.
     pub task_count: u32,
-    /// Per agent: the tasks its team's protocol assigned to it ([`Ops::assign`], e.g. the
-    /// negotiation benchmark's agreements, MODEL M8.4), in assignment order. An assigned task
+    /// Per agent: the tasks its team's protocol assigned to it ([`Ops::assign`]), in
+    /// assignment order. An assigned task
     /// is held locked by its agent until gathered, whatever the agent's job.
     pub assigned: Vec<Vec<TaskId>>,
 }

@@ -23,7 +23,7 @@ impl Mission {
         );
         let saw_tasks = self.world.team_of(a).sensor.is_some() && self.sense(a, sink);
         if saw_tasks && self.stops_on_sighting(a) {
-            // E.g. a negotiating hunter stops to trade what it saw (M8.6).
+            // The protocol stops the agent at a sighting (it acts on what was seen).
             self.pause(a, sink);
             return;
         }

@@ -1,5 +1,5 @@
 //! Plans and steps (MODEL M4.7, M5, M9.5, M9.6): asking a strategy for a plan, applying it
-//! (a job, a flight, idleness), planning the next step, bumps, and walking flights (M8.2).
+//! (a job, a flight, idleness), planning the next step, bumps, and stepping flights.
 
 use super::*;
 use crate::model::TieBreak;
@@ -16,7 +16,7 @@ impl Mission {
                 let free = task
                     .hold
                     .is_none_or(|h| h.agent == a || h.status == HoldStatus::Pending);
-                // E.g. negotiating gatherers gather only the tasks they agreed to (M8.4).
+                // A team protocol may restrict what its gatherers gather.
                 let agreed = self.may_gather(a, t);
                 if task.is_detected() && free && agreed {
                     self.gather(a, t, sink);
@@ -81,7 +81,7 @@ impl Mission {
         bumped
     }
 
-    /// The agent starts walking `f` (MODEL M8.2): it is no longer idle.
+    /// The agent starts the flight `f` its rule planned: it is no longer idle.
     pub(super) fn start_flight(&mut self, a: AgentId, f: Flight, sink: &mut dyn Sink<Event>) {
         let now = self.world.now;
         let agent = &mut self.world.agents[a as usize];
@@ -100,7 +100,7 @@ impl Mission {
         );
     }
 
-    /// The next step of the agent's flight (MODEL M8.2, M8.6): a step off the grid or into an
+    /// The next step of the agent's flight (MODEL M9.6): a step off the grid or into an
     /// obstacle of its planning map ends the flight, and so does a bump (which marks the
     /// obstacle); its rule plans again at once. An agent boxed in on every side is idle after
     /// a bounded number of plans, until the board changes.
@@ -119,7 +119,7 @@ impl Mission {
             };
             let pos = self.world.agents[a as usize].pos;
             let step = (flight.steps > 0)
-                .then(|| self.walk_step(kind, pos, flight.dx, flight.dy))
+                .then(|| self.flight_step(kind, pos, flight.dx, flight.dy))
                 .flatten();
             let Some(step) = step else {
                 // The flight is over or blocked: plan the next move now.
@@ -151,7 +151,7 @@ impl Mission {
 
     /// The step from `pos` in direction `(dx, dy)` if the planning map allows it (on the grid,
     /// not an obstacle, and for a diagonal both cells it passes open).
-    pub(super) fn walk_step(
+    pub(super) fn flight_step(
         &self,
         kind: MapKind,
         pos: CellIndex,

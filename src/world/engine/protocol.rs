@@ -12,8 +12,8 @@ use std::sync::Arc;
 
 use super::*;
 
-/// A rule that acts between decisions for a whole scenario (the negotiation benchmark's
-/// trading, MODEL M8.4, is one). Queries get a read-only [`View`]; the `on_*` hooks act on the
+/// A rule that acts between decisions for a whole scenario (the strategies' table says which
+/// rules have one). Queries get a read-only [`View`]; the `on_*` hooks act on the
 /// mission only through [`Ops`]. Every method has a default that leaves the engine's own
 /// behaviour alone.
 pub trait TeamProtocol: Send + Sync {

@@ -23,7 +23,7 @@ impl Mission {
         for &q in &observed {
             self.observe_cell(q, now);
             if let Some(t) = self.world.tasks.at(q).filter(|_| detects) {
-                // E.g. a negotiating hunter ignores the tasks it abandoned (M8.6).
+                // A team protocol may have its agents ignore some tasks.
                 let ignored = self.ignores(a, t);
                 let task = self.world.tasks.get_mut(t);
                 if task.seen_by.is_none() && !ignored {
