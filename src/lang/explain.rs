@@ -180,6 +180,12 @@ impl Writer<'_> {
                     }),
                     TeamParam::Strategy => v(t.strategy.name().to_string()),
                     TeamParam::StrategySetting(name) => self.strategy_value(&t.strategy, name),
+                    TeamParam::Named(name) => match t.value(name) {
+                        Some(value) => v(value.to_string()),
+                        None => settings::by_path(path).map_or(Shown::Nothing, |s| {
+                            Shown::Comment(format!("{name}: by default {}", s.default))
+                        }),
+                    },
                 }
             }
         }

@@ -339,6 +339,9 @@ pub struct TeamSpec {
     pub coordination: f64,
     pub plan: PlanOn,
     pub strategy: StrategySpec,
+    /// The values given to team settings declared with `TeamParam::Named` paths (settings
+    /// without a field of their own), checked by their rows' kinds; unset ones are absent.
+    pub named: Vec<(&'static str, Value)>,
 }
 
 impl TeamSpec {
@@ -371,7 +374,14 @@ impl TeamSpec {
             coordination: COORDINATION,
             plan,
             strategy: StrategySpec::Eg,
+            named: Vec::new(),
         }
+    }
+
+    /// The value given to the team setting `name` (one declared with a `TeamParam::Named`
+    /// path); `None` when unset, and the reader applies the row's default.
+    pub fn value(&self, name: &str) -> Option<&Value> {
+        self.named.iter().find(|(n, _)| *n == name).map(|(_, v)| v)
     }
 }
 

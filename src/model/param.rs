@@ -31,6 +31,9 @@ pub enum TeamParam {
     Strategy,
     /// A setting of the team's strategy (`hunters.strategy.flight`).
     StrategySetting(String),
+    /// A team setting without a field of its own in `TeamSpec`: its row's name. Its value is
+    /// checked by the row's kind and kept in `TeamSpec::named` (`TeamSpec::value` reads it).
+    Named(&'static str),
 }
 
 /// A path to one setting (LANGUAGE L2.4, plus `tasks.respawn`, `map.moves` and strategy

@@ -306,6 +306,23 @@ fn team_setting(
         TeamParam::StrategySetting(setting) => {
             strategy_setting(&mut team.strategy, setting, value, name)?
         }
+        TeamParam::Named(setting) => {
+            let row = settings::by_path(&ParamPath::Team(role, param.clone()))
+                .expect("a named team path has its row");
+            if !row.teams.contains(&role) {
+                let teams: Vec<&str> = row.teams.iter().map(|r| r.name()).collect();
+                return Err(not_for_team(
+                    name,
+                    &format!("`{setting}` is a setting of {}", teams.join(", ")),
+                    &format!("Remove it: {} have no `{setting}`", role.name()),
+                ));
+            }
+            let checked = of_kind(row.kind, value, name)?;
+            match team.named.iter_mut().find(|(n, _)| n == setting) {
+                Some(slot) => slot.1 = checked,
+                None => team.named.push((row.name, checked)),
+            }
+        }
     }
     Ok(())
 }
