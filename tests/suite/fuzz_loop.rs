@@ -42,6 +42,7 @@ fn corpus() -> Vec<(Vec<u8>, PathBuf)> {
 
 const TOKENS: &[&str] = &[
     "scenario",
+    "extends",
     "experiment",
     "map",
     "tasks",

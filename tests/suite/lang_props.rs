@@ -64,6 +64,7 @@ fn seeds() -> Vec<(Vec<u8>, PathBuf)> {
 
 const TOKENS: &[&str] = &[
     "scenario",
+    "extends",
     "experiment",
     "map",
     "tasks",
