@@ -457,6 +457,7 @@ mod tests {
         let w = Writer {
             out: String::new(),
             s: &s,
+            tag: None,
         };
         let e = Experiment {
             runs: None,
