@@ -53,6 +53,7 @@ impl Lowerer<'_> {
             }
         };
         let here = self.loc(at);
+        self.extends_at = Some(here.clone());
         let relative = Path::new(&raw);
         if relative.extension().is_none_or(|e| e != "hgs") {
             return Err(Diagnostic::error(

@@ -118,6 +118,17 @@ pub(crate) fn lower(
                 cross.extend(model::sweep::check_experiment_points(&l.s));
             }
         }
+        // A problem of the merged scenario found in a base's text (a base's wall beyond the
+        // size this file set) also names the `extends` that brought the base in.
+        if let Some(at) = &l.extends_at {
+            for d in &mut cross {
+                let located_here = |loc: &Location| Arc::ptr_eq(&loc.source, source);
+                let elsewhere = d.location.as_ref().is_some_and(|loc| !located_here(loc));
+                if elsewhere && !d.related.iter().any(|(loc, _)| located_here(loc)) {
+                    d.related.push((at.clone(), "extended here".to_string()));
+                }
+            }
+        }
         l.diags.extend(cross);
     }
     let ok = syntax_ok && !l.diags.iter().any(Diagnostic::is_error);
@@ -134,6 +145,8 @@ struct Lowerer<'a> {
     is_base: bool,
     /// A `map` block was lowered, here or in a base.
     map_seen: bool,
+    /// Where this file names its base (the path after `extends`).
+    extends_at: Option<Location>,
     /// The base could not be loaded or has errors (already reported): the scenario lacks
     /// what it would have given, so checks that would only say so are skipped.
     base_failed: bool,
@@ -170,6 +183,7 @@ impl<'a> Lowerer<'a> {
             chain,
             is_base: false,
             map_seen: false,
+            extends_at: None,
             base_failed: false,
             base_dir,
             diags: Vec::new(),
