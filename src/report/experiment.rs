@@ -13,7 +13,7 @@ use serde::Serialize;
 
 use crate::experiment::fit::{self, Fit, Kind as FitKind};
 use crate::experiment::journal::Row;
-use crate::experiment::plan::{Kind, Plan, Unit};
+use crate::experiment::plan::{Kind, Plan, Point, Unit};
 use crate::experiment::stats::{self, Summary, TTest};
 use crate::model::sweep::variant_file_stems;
 use crate::model::{Alternative, Measure, ParamPath, TestMargin, TestSpec};
@@ -61,6 +61,27 @@ pub struct TestSummary {
     pub a: String,
     pub b: String,
     pub measure: String,
+    pub result: Option<TTest>,
+    pub verdict: String,
+    /// The same test against the toughest variant of the baseline's family, when the family
+    /// has more than one variant (absent otherwise).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub against_best: Option<AgainstBest>,
+}
+
+/// A test repeated against the best of the baseline's family: the variants, other than the
+/// test's first, that set the same parameters as the baseline (to other values) — a sweep
+/// written out as variants, such as Figure 9's benchmark over its margins. "Best" is the
+/// toughest baseline for the test's direction: the highest mean of the measure for `>` and
+/// `!=`, the lowest for `<` (the first in file order on a tie). It is chosen from the same
+/// runs the test uses, so its mean is biased towards the extreme: a test of `a > best` that
+/// rejects H0 does so against a baseline that is, if anything, flattered.
+#[derive(Debug, Clone, Serialize)]
+pub struct AgainstBest {
+    /// The best variant (it may be the baseline itself).
+    pub b: String,
+    /// How many variants the family has, the baseline included.
+    pub family: usize,
     pub result: Option<TTest>,
     pub verdict: String,
 }
@@ -246,13 +267,25 @@ impl Results {
         s
     }
 
-    /// The lines printed at the end of an experiment: each test's verdict.
+    /// The lines printed at the end of an experiment: each test's verdict, and after it the
+    /// verdict against the best of the baseline's family where there is one.
     pub fn verdicts(&self) -> Vec<String> {
-        self.summary
-            .tests
-            .iter()
-            .map(|t| format!("{}: {}", t.test, t.verdict))
-            .collect()
+        let mut lines = Vec::new();
+        for t in &self.summary.tests {
+            lines.push(format!("{}: {}", t.test, t.verdict));
+            if let Some(best) = &t.against_best {
+                let which = if best.b == t.b {
+                    format!("\"{}\" is itself the best", t.b)
+                } else {
+                    format!("the best is \"{}\"", best.b)
+                };
+                lines.push(format!(
+                    "  against the best of the {} variants that set what \"{}\" sets ({which}): {}",
+                    best.family, t.b, best.verdict
+                ));
+            }
+        }
+        lines
     }
 
     /// The points that were not run, as `(label, reason)`.
@@ -544,9 +577,32 @@ fn describe_test(t: &TestSpec) -> String {
 }
 
 fn test_summary(plan: &Plan, outcomes: &[Vec<RunOutcome>], t: &TestSpec) -> TestSummary {
-    let find = |name: &str| plan.points.iter().find(|p| p.label == name);
+    let (result, verdict) = paired(plan, outcomes, t, &t.b);
+    TestSummary {
+        test: describe_test(t),
+        a: t.a.clone(),
+        b: t.b.clone(),
+        measure: t.measure.name().to_string(),
+        result,
+        verdict,
+        against_best: against_best(plan, outcomes, t),
+    }
+}
+
+/// The paired test `t` with `b` as its baseline: the result, and the verdict or why there is
+/// no test.
+fn paired(
+    plan: &Plan,
+    outcomes: &[Vec<RunOutcome>],
+    t: &TestSpec,
+    b: &str,
+) -> (Option<TTest>, String) {
     let values = |name: &str| -> Result<Vec<Option<f64>>, String> {
-        let p = find(name).ok_or_else(|| format!("no variant \"{name}\""))?;
+        let p = plan
+            .points
+            .iter()
+            .find(|p| p.label == name)
+            .ok_or_else(|| format!("no variant \"{name}\""))?;
         if let Err(reason) = &p.scenario {
             return Err(format!("variant \"{name}\" was skipped: {reason}"));
         }
@@ -555,30 +611,61 @@ fn test_summary(plan: &Plan, outcomes: &[Vec<RunOutcome>], t: &TestSpec) -> Test
             .map(|o| measure_of(o, t.measure))
             .collect())
     };
-    let test = describe_test(t);
     let result = values(&t.a).and_then(|a| {
-        let b = values(&t.b)?;
+        let b = values(b)?;
         stats::paired_t_test(&a, &b, t.alternative, t.margin, plan.experiment.alpha)
             .map_err(|e| format!("no test: {e}"))
     });
     match result {
-        Ok(r) => TestSummary {
-            verdict: r.verdict(t.measure.name(), &t.a, &t.b),
-            test,
-            a: t.a.clone(),
-            b: t.b.clone(),
-            measure: t.measure.name().to_string(),
-            result: Some(r),
-        },
-        Err(reason) => TestSummary {
-            verdict: reason,
-            test,
-            a: t.a.clone(),
-            b: t.b.clone(),
-            measure: t.measure.name().to_string(),
-            result: None,
-        },
+        Ok(r) => {
+            let verdict = r.verdict(t.measure.name(), &t.a, b);
+            (Some(r), verdict)
+        }
+        Err(reason) => (None, reason),
     }
+}
+
+/// The parameters a variant sets, each once, in a fixed order.
+fn set_paths(p: &Point) -> Vec<&ParamPath> {
+    let mut v: Vec<&ParamPath> = p.sets.iter().map(|(path, _)| path).collect();
+    v.sort();
+    v.dedup();
+    v
+}
+
+/// `t` against the best of its baseline's family ([`AgainstBest`]), if the family has more
+/// than one variant that ran.
+fn against_best(plan: &Plan, outcomes: &[Vec<RunOutcome>], t: &TestSpec) -> Option<AgainstBest> {
+    let baseline = plan.points.iter().find(|p| p.label == t.b)?;
+    let family: Vec<_> = plan
+        .points
+        .iter()
+        .filter(|p| p.label != t.a && p.scenario.is_ok() && set_paths(p) == set_paths(baseline))
+        .collect();
+    if family.len() < 2 {
+        return None;
+    }
+    let mean = |p: &Point| summary_of(&outcomes[p.index], t.measure).mean;
+    let tougher = |x: f64, than: f64| match t.alternative {
+        Alternative::Less => x < than,
+        Alternative::Greater | Alternative::TwoSided => x > than,
+    };
+    let mut best: Option<(&Point, f64)> = None;
+    for p in &family {
+        if let Some(m) = mean(p) {
+            if best.is_none_or(|(_, b)| tougher(m, b)) {
+                best = Some((p, m));
+            }
+        }
+    }
+    let (best, _) = best?;
+    let (result, verdict) = paired(plan, outcomes, t, &best.label);
+    Some(AgainstBest {
+        b: best.label.clone(),
+        family: family.len(),
+        result,
+        verdict,
+    })
 }
 
 /// A measure's axis label, with its unit.
@@ -674,7 +761,7 @@ fn charts(plan: &Plan, outcomes: &[Vec<RunOutcome>], m: Measure) -> Vec<(String,
     let title_of = |what: &str| format!("{} — {what}", plan.base.name);
     match plan.kind {
         Kind::Variants => {
-            let run = |p: &&crate::experiment::plan::Point| p.scenario.is_ok();
+            let run = |p: &&Point| p.scenario.is_ok();
             let bars = plan
                 .points
                 .iter()
@@ -872,4 +959,145 @@ fn agents_charts(
         ));
     }
     charts
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::Role;
+    use crate::world::AgentOutcome;
+
+    /// A plan of four variants: "b low" and "b high" set the same parameter (a family),
+    /// "other" sets another one, "eg" none.
+    fn family_plan() -> Plan {
+        let src = r#"scenario "s" { map { size 10 x 10 } hunters { count 1 } gatherers { count 1 } }
+            experiment { runs 4
+              variant "eg" { }
+              variant "b low" { gatherers.coordination = 0.1 }
+              variant "b high" { gatherers.coordination = 0.9 }
+              variant "other" { hunters.strategy = nearest }
+              test paired "eg" > "b low"
+              test paired "eg" < "b high"
+              test paired "other" > "eg" }"#;
+        let checked = crate::lang::check_source(
+            crate::diagnostic::SourceFile::new("t.hgs", src),
+            std::path::Path::new("."),
+        );
+        Plan::new(&checked.scenario.expect("valid"), None).unwrap()
+    }
+
+    fn row(point: usize, run: u32, eta: f64) -> (Unit, Row) {
+        let agent = |id: u32, team| AgentOutcome {
+            id,
+            team,
+            index: 0,
+            distance: 10.0,
+            tasks: 1,
+            hunted: 1,
+            eta: Some(0.1),
+            idle: 0.0,
+        };
+        let outcome = RunOutcome {
+            run,
+            seed: run as u64,
+            eta_total: Some(eta),
+            cost_total: 10.0,
+            tasks_gathered: 1,
+            tasks_detected: 1,
+            area_explored: 0.5,
+            area_series: vec![0.0, 0.5],
+            gather_delay: None,
+            idle_time: 0.0,
+            events: 10,
+            end_time: 100.0,
+            agents: vec![agent(0, Role::Hunters), agent(1, Role::Gatherers)],
+        };
+        (
+            Unit { point, run },
+            Row {
+                point,
+                run,
+                outcome,
+            },
+        )
+    }
+
+    #[test]
+    fn a_test_is_repeated_against_the_toughest_variant_of_its_baselines_family() {
+        let plan = family_plan();
+        let etas: [[f64; 4]; 4] = [
+            [5.0, 6.0, 7.0, 8.5],  // eg
+            [1.0, 2.0, 3.0, 4.0],  // b low
+            [3.0, 4.5, 5.0, 6.5],  // b high: the family's highest mean
+            [9.0, 9.5, 9.0, 10.0], // other
+        ];
+        let rows: BTreeMap<Unit, Row> = (0..4)
+            .flat_map(|p| (0..4).map(move |r| row(p, r as u32, etas[p][r])))
+            .collect();
+        let results = Results::new(&plan, &rows).unwrap();
+        let tests = &results.summary.tests;
+
+        // `>`: the toughest baseline is the family's highest mean, "b high", not the "b low"
+        // written; the repeated test is exactly the paired test against it.
+        let best = tests[0].against_best.as_ref().expect("a family of two");
+        assert_eq!((best.b.as_str(), best.family), ("b high", 2));
+        let by_hand = stats::paired_t_test(
+            &etas[0].map(Some),
+            &etas[2].map(Some),
+            Alternative::Greater,
+            TestMargin::Absolute(0.0),
+            0.05,
+        )
+        .unwrap();
+        let got = best.result.as_ref().unwrap();
+        assert_eq!((got.t, got.mean_b), (by_hand.t, by_hand.mean_b));
+        assert_ne!(got.t, tests[0].result.as_ref().unwrap().t);
+
+        // `<`: the toughest is the lowest mean, "b low"; the baseline "b high" is not it.
+        let best = tests[1].against_best.as_ref().unwrap();
+        assert_eq!(best.b, "b low");
+
+        // "eg"'s family, "other" excepted, is "eg" alone: no repeat.
+        assert!(tests[2].against_best.is_none());
+
+        let lines = results.verdicts();
+        assert_eq!(lines.len(), 5, "{lines:#?}");
+        assert!(lines[1].starts_with(
+            "  against the best of the 2 variants that set what \"b low\" sets (the best is \"b high\"): "
+        ), "{}", lines[1]);
+        assert!(lines[1].ends_with(&best_verdict(&results, 0)));
+        // The summary keeps the field only where there is a family.
+        let json = results.summary_json();
+        assert_eq!(json.matches("\"against_best\"").count(), 2);
+    }
+
+    fn best_verdict(r: &Results, test: usize) -> String {
+        r.summary.tests[test]
+            .against_best
+            .as_ref()
+            .unwrap()
+            .verdict
+            .clone()
+    }
+
+    #[test]
+    fn the_baseline_that_is_its_familys_best_is_named_as_such() {
+        let plan = family_plan();
+        let rows: BTreeMap<Unit, Row> = (0..4)
+            .flat_map(|p| {
+                (0..4u32).map(move |r| {
+                    row(
+                        p,
+                        r,
+                        [4.0, 3.0, 1.0, 2.0][p] + r as f64 * 0.5 + (p as u32 * r) as f64 * 0.1,
+                    )
+                })
+            })
+            .collect();
+        let results = Results::new(&plan, &rows).unwrap();
+        let best = results.summary.tests[0].against_best.as_ref().unwrap();
+        assert_eq!(best.b, "b low");
+        assert_eq!(best.verdict, results.summary.tests[0].verdict);
+        assert!(results.verdicts()[1].contains("(\"b low\" is itself the best)"));
+    }
 }
