@@ -1084,3 +1084,34 @@ fn after_a_failed_trade_the_task_is_not_shown_again_and_is_abandoned_at_the_wait
     assert_eq!(g.tick(abandons[0]), 13000);
     insta::assert_snapshot!("negotiation-failed", g.text);
 }
+
+#[test]
+fn a_maps_density_stops_its_scatter_at_the_first_block_that_reaches_it() {
+    // LANGUAGE L2.1: 16 of the 80 cells (20%) are obstacles, at most one 2 × 2 block over;
+    // they are obstacles of the 40-block map too (the same draws, stopped early); every step
+    // lands on a free cell of the density map.
+    let g = golden("scatter-density");
+    let grid = &g.scenario.grid;
+    let obstacles = grid.obstacle_count();
+    assert!((16..16 + 4).contains(&obstacles), "{obstacles} obstacles");
+    let mut all = g.scenario.clone();
+    hgsim::lang::apply_sets(&mut all, &["map.density=off"]).expect("valid flag");
+    assert!(
+        all.grid.obstacle_count() > 2 * obstacles,
+        "40 blocks cover more"
+    );
+    for y in 0..grid.height() as i64 {
+        for x in 0..grid.width() as i64 {
+            let p = Point::new(x, y);
+            assert!(grid.is_free_at(p) || !all.grid.is_free_at(p), "{p}");
+        }
+    }
+    let arrivals = g.find(|e| matches!(e, Event::Arrive { .. }));
+    assert!(arrivals.len() >= 10, "{}", g.text);
+    for i in arrivals {
+        if let Event::Arrive { cell, .. } = &g.events[i].1 {
+            assert!(grid.is_free_at(Point::new(cell.0 as i64, cell.1 as i64)));
+        }
+    }
+    insta::assert_snapshot!("scatter-density", g.text);
+}

@@ -91,3 +91,25 @@ fn map_file_header_problems_are_reported_with_their_line() {
     assert_eq!(e[0].position().unwrap(), ("h.map".to_string(), 3, 1));
     assert!(e[0].message.contains("widht"));
 }
+
+#[test]
+fn the_sparse_density_family_holds_sparse_hgs_own_map_and_nests() {
+    // scenarios/paper/sparse-density.hgs at its own density 8.28% is sparse.hgs's 70-block
+    // map, cell for cell; its densest point (25%) keeps every obstacle of it.
+    let family = check_file(Path::new("scenarios/paper/sparse-density.hgs"))
+        .scenario
+        .expect("valid");
+    let sparse = check_file(Path::new("scenarios/paper/sparse.hgs"))
+        .scenario
+        .expect("valid");
+    assert_eq!(family.grid, sparse.grid);
+    let path: hgsim::model::ParamPath = "map.density".parse().unwrap();
+    let densest = family
+        .with_sets(&[(path, hgsim::model::Value::Percent(0.25))])
+        .expect("valid");
+    let cells = densest.grid.len();
+    assert!(densest.grid.obstacle_count() * 4 >= cells);
+    for (i, &free) in sparse.grid.cells().iter().enumerate() {
+        assert!(free || !densest.grid.cells()[i], "cell {i}");
+    }
+}

@@ -143,6 +143,10 @@ impl Writer<'_> {
                 Moves::Four => "4".into(),
                 Moves::Eight => "8".into(),
             }),
+            ParamPath::MapDensity => match s.map.density {
+                Some(d) => v(format!("{}%", crate::model::param::format_percent(d))),
+                None => Shown::Nothing,
+            },
             ParamPath::Team(role, param) => {
                 let Some(t) = s.team(*role) else {
                     return Shown::Nothing;

@@ -190,6 +190,10 @@ pub struct MapSpec {
     /// `size W x H`; when absent, the size of the first `file` or `ascii` primitive.
     pub size: Option<(u32, u32)>,
     pub moves: Moves,
+    /// `density D`: each `scatter` stops at the first block that makes obstacles cover at
+    /// least this fraction of the map's cells (its `N blocks` the most it draws); `None`:
+    /// every scatter draws its N blocks.
+    pub density: Option<f64>,
     pub ops: Vec<MapOp>,
 }
 

@@ -33,7 +33,7 @@ pub enum TeamParam {
     StrategySetting(String),
 }
 
-/// A path to one setting (LANGUAGE L2.4, plus `tasks.respawn`, `map.moves` and strategy
+/// A path to one setting (LANGUAGE L2.4, plus `tasks.respawn`, `map.moves`, `map.density` and strategy
 /// settings, which the contract's list does not forbid and sweeps need).
 #[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum ParamPath {
@@ -46,6 +46,7 @@ pub enum ParamPath {
     KnowledgeDecay,
     KnowledgeDistance,
     MapMoves,
+    MapDensity,
     Team(Role, TeamParam),
 }
 

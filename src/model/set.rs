@@ -93,6 +93,7 @@ pub fn apply(s: &mut Scenario, path: &ParamPath, value: &Value) -> Result<(), Di
             }
         }
         ParamPath::MapMoves => s.map.moves = moves(value, &name)?,
+        ParamPath::MapDensity => s.map.density = density(value, &name)?,
         ParamPath::Team(role, param) => {
             let Some(team) = s.team_mut(*role) else {
                 return Err(Diagnostic::error(
@@ -554,6 +555,30 @@ fn numbers(v: &Value, name: &str, n: usize, example: &str) -> Result<Vec<f64>, D
         });
     }
     items.iter().map(|i| number(i, name, example)).collect()
+}
+
+/// `map.density`: a fraction of the map's cells in [0, 1] (a number or a percentage), or `off`.
+fn density(v: &Value, name: &str) -> Result<Option<f64>, Diagnostic> {
+    if matches!(v, Value::Word(w) if w == "off") {
+        return Ok(None);
+    }
+    let example = "a fraction of the map's cells, e.g. `15%` or `0.15`, or `off`";
+    let d = match v {
+        Value::Percent(p) => *p,
+        other => number(other, name, example)?,
+    };
+    if !(0.0..=1.0).contains(&d) {
+        return Err(Diagnostic::error(
+            "hgs::range",
+            format!(
+                "`{name}` must be a fraction from 0 to 1 of the map's cells, found {}",
+                format_number(d)
+            ),
+        )
+        .with_label("not a fraction")
+        .with_help(format!("write {example}")));
+    }
+    Ok(Some(d))
 }
 
 /// Exactly `n` fractions in [0, 1], as numbers or percentages.

@@ -305,6 +305,8 @@ pub static SETTINGS: &[Setting] = &[
         target: Target::Fixed(ParamPath::MapMoves),
         doc: "4-connected moves, or 8-connected octile moves (docs/model.md, “Space and time”).",
     },
+    Setting { name: "density", aliases: &[], block: Block::Map, teams: &[], in_block: true, kind: Kind::NumberOrOff { min: 0.0, max: 1.0, unit: "of the cells (or a percentage)" }, default: "off", target: Target::Fixed(ParamPath::MapDensity),
+        doc: "Each `scatter` stops at the first block that makes obstacles cover this fraction of the map's cells, its N blocks the most it draws; the same draws as without it, so sparser maps are parts of denser ones (docs/language.md, “The map”).", },
     // ---------------------------------------------------------------- tasks
     Setting {
         name: "count",

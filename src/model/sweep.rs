@@ -4,7 +4,7 @@
 //! [`Scenario::with_sets`] is what the experiment layer calls for every variant and point: it
 //! applies the settings in order with the same per-setting checks as the file
 //! ([`super::set::apply`]), rebuilds the grid when the map depends on them (a `scatter` with a
-//! new seed or new fixed starts), and re-runs the cross-setting checks
+//! new seed, new fixed starts or a new `map.density`), and re-runs the cross-setting checks
 //! ([`super::validate::check`]). A sweep point that breaks a rule is skipped, with the reason:
 //! [`check_experiment`] reports such points as warnings.
 
@@ -93,7 +93,12 @@ fn apply_sets(base: &Scenario, sets: &[SetAt], cache: &mut FactsCache) -> Applie
                     share_after(&mut s, *role, param, &before);
                 }
                 rebuild |= has_scatter
-                    && matches!(path, ParamPath::Seed | ParamPath::Team(_, TeamParam::Start));
+                    && matches!(
+                        path,
+                        ParamPath::Seed
+                            | ParamPath::MapDensity
+                            | ParamPath::Team(_, TeamParam::Start)
+                    );
             }
             Err(d) => {
                 set_ok.push(false);
@@ -220,8 +225,9 @@ impl Experiment {
 }
 
 /// The estimated work of rebuilding `s`'s map for one sweep point, in cell writes: 0 when
-/// no point rebuilds it (the map depends on the seed and the fixed starts only through
-/// `scatter`), else the grid's cells plus every scatter block at its largest.
+/// no point rebuilds it (the map depends on the seed, the fixed starts and the density only
+/// through `scatter`), else the grid's cells (twice with a density, which counts them) plus
+/// every scatter block at its largest.
 pub fn rebuild_work(s: &Scenario, exp: &Experiment) -> u64 {
     let scatter: u64 = s
         .map
@@ -242,11 +248,14 @@ pub fn rebuild_work(s: &Scenario, exp: &Experiment) -> u64 {
     let rebuilds = exp.varies.iter().any(|v| {
         matches!(
             v.path,
-            ParamPath::Seed | ParamPath::Team(_, TeamParam::Start)
+            ParamPath::Seed | ParamPath::MapDensity | ParamPath::Team(_, TeamParam::Start)
         )
     });
     if has_scatter && rebuilds {
-        (s.grid.len() as u64).saturating_add(scatter)
+        let density =
+            s.map.density.is_some() || exp.varies.iter().any(|v| v.path == ParamPath::MapDensity);
+        let counted = if density { s.grid.len() as u64 } else { 0 };
+        (s.grid.len() as u64 + counted).saturating_add(scatter)
     } else {
         0
     }
@@ -741,6 +750,43 @@ mod tests {
             .with_sets(&[(ParamPath::Seed, Value::Number(s.seed as f64))])
             .unwrap();
         assert_eq!(same.grid, s.grid);
+    }
+
+    #[test]
+    fn a_new_density_rebuilds_a_scattered_map_and_bad_densities_are_refused() {
+        let mut s = base();
+        s.map.ops.push(MapOp::Scatter {
+            count: 100,
+            min: 1,
+            max: 2,
+        });
+        assert!(validate::finish(&mut s).is_empty());
+        let path: ParamPath = "map.density".parse().unwrap();
+        let at = |v: Value| s.with_sets(&[(path.clone(), v)]);
+        let tenth = at(Value::Percent(0.1)).unwrap();
+        assert_eq!(tenth.map.density, Some(0.1));
+        assert_ne!(tenth.grid, s.grid, "the grid is rebuilt, and sparser");
+        let cells = tenth.grid.len() as f64;
+        assert!(tenth.grid.obstacle_count() as f64 >= 0.1 * cells);
+        assert_eq!(
+            at(Value::Number(0.1)).unwrap().grid,
+            tenth.grid,
+            "0.1 is 10%"
+        );
+        let off = at(Value::Word("off".into())).unwrap();
+        assert_eq!((off.map.density, &off.grid), (None, &s.grid));
+        for bad in [
+            Value::Number(1.5),
+            Value::Percent(-0.1),
+            Value::Word("dense".into()),
+        ] {
+            let e = at(bad.clone()).unwrap_err();
+            assert!(
+                e[0].message.contains("map.density"),
+                "{bad}: {}",
+                e[0].message
+            );
+        }
     }
 
     #[test]

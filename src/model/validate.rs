@@ -16,7 +16,7 @@ use super::grid::Grid;
 use super::param::{format_number, TeamParam};
 use super::set::SHARED_NEGOTIATION;
 use super::{
-    defaults, DistanceKind, KnowledgeSpec, MapSpec, Moves, Origins, ParamPath, Point, Role,
+    defaults, DistanceKind, KnowledgeSpec, MapOp, MapSpec, Moves, Origins, ParamPath, Point, Role,
     Scenario, Start, StrategySpec, Subject, TaskSpec,
 };
 
@@ -31,6 +31,7 @@ pub fn blank_scenario(name: &str) -> Scenario {
         map: MapSpec {
             size: None,
             moves: Moves::default(),
+            density: None,
             ops: Vec::new(),
         },
         grid: Arc::new(Grid::new(1, 1).expect("1 × 1 is within the limits")),
@@ -140,6 +141,7 @@ pub fn check(s: &Scenario, facts: Option<&GridFacts>) -> Vec<Diagnostic> {
     check_runs(s, &mut out);
     check_teams(s, &mut out);
     check_sensors(s, &mut out);
+    check_density(s, &mut out);
     check_margins(s, &mut out);
     check_negotiation(s, &mut out);
     if let Some(facts) = facts {
@@ -252,6 +254,27 @@ fn check_sensors(s: &Scenario, out: &mut Vec<Diagnostic>) {
                 .with_help("give the team a sensor radius too, e.g. `sensor 1` (docs/model.md, “Knowledge: the shared board”), or remove the footprint"),
             );
         }
+    }
+}
+
+/// A `density` without a `scatter` to stop has no effect: a warning, as for a footprint
+/// without a sensor.
+fn check_density(s: &Scenario, out: &mut Vec<Diagnostic>) {
+    let scatters = s
+        .map
+        .ops
+        .iter()
+        .any(|op| matches!(op, MapOp::Scatter { .. }));
+    if s.map.density.is_none() || scatters {
+        return;
+    }
+    if let Some(l) = s.origins.get(&Subject::Param(ParamPath::MapDensity)) {
+        out.push(
+            Diagnostic::warning("hgs::scatter", "the map's `density` is given, but the map has no `scatter`")
+                .located(l.clone())
+                .with_label("no effect")
+                .with_help("`density D` stops each `scatter N blocks size a .. b` once obstacles cover D of the cells: add one, e.g. `scatter 10000 blocks size 2 .. 5`, or remove the density"),
+        );
     }
 }
 

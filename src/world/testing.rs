@@ -43,6 +43,7 @@ pub fn scenario(
         map: MapSpec {
             size: Some((grid.width(), grid.height())),
             moves: Moves::Four,
+            density: None,
             ops: Vec::new(),
         },
         grid: Arc::new(grid),

@@ -157,7 +157,9 @@ pub fn build_grid(
             MapOp::Block { from, to } => primitives::area(c, i, *from, *to, false),
             MapOp::Free { from, to } => primitives::area(c, i, *from, *to, true),
             MapOp::Room { from, to, doors } => primitives::room(c, i, *from, *to, doors),
-            MapOp::Scatter { count, min, max } => primitives::scatter(c, i, *count, *min, *max),
+            MapOp::Scatter { count, min, max } => {
+                primitives::scatter(c, i, *count, (*min, *max), map.density)
+            }
             MapOp::File { grid, .. } | MapOp::Ascii { grid } => primitives::copy(c, i, op, grid),
         };
         if let Flow::Stop = flow {
@@ -201,6 +203,7 @@ mod tests {
         MapSpec {
             size: Some(size),
             moves: Moves::Four,
+            density: None,
             ops,
         }
     }
@@ -384,6 +387,59 @@ mod tests {
         assert!(built.warnings[0].diagnostic.message.contains("3 of 3"));
     }
 
+    /// The sparse map's scatter (`scatter N blocks size 2 .. 5` on 100 × 100) with a density.
+    fn dense(count: u32, density: Option<f64>) -> BuiltMap {
+        let mut map = spec(
+            (100, 100),
+            vec![MapOp::Scatter {
+                count,
+                min: 2,
+                max: 5,
+            }],
+        );
+        map.density = density;
+        build_grid(&map, 2021, &[]).unwrap()
+    }
+
+    #[test]
+    fn density_stops_scatter_at_the_first_block_that_reaches_it_and_the_maps_nest() {
+        let mut sparser: Option<Grid> = None;
+        for d in [0.05, 0.10, 0.15, 0.20, 0.25] {
+            let built = dense(10_000, Some(d));
+            assert!(built.warnings.is_empty(), "{d}: reached, no warning");
+            let g = built.grid;
+            let fraction = g.obstacle_count() as f64 / g.len() as f64;
+            // At least D, and over it by less than one block of at most 5 × 5.
+            assert!(
+                fraction >= d && fraction < d + 25.0 / 10_000.0,
+                "{d}: {fraction}"
+            );
+            if let Some(s) = &sparser {
+                for p in obstacles(s) {
+                    assert!(
+                        !g.is_free_at(p),
+                        "{d}: the sparser map's obstacle {p} is free"
+                    );
+                }
+            }
+            sparser = Some(g);
+        }
+        // Without a density the same draws give N blocks: 70 blocks are the 70-block map, and
+        // a density that 70 blocks do not reach gives that map with a warning.
+        let plain = dense(70, None);
+        assert!(plain.warnings.is_empty());
+        let short = dense(70, Some(0.9));
+        assert_eq!(short.grid, plain.grid);
+        assert_eq!(short.warnings.len(), 1);
+        let message = &short.warnings[0].diagnostic.message;
+        assert!(
+            message.contains("short of the map's `density 90%`"),
+            "{message}"
+        );
+        // Density 0 draws nothing.
+        assert_eq!(dense(70, Some(0.0)).grid.obstacle_count(), 0);
+    }
+
     #[test]
     fn huge_scatter_is_refused_before_any_work() {
         let ops = vec![MapOp::Scatter {
@@ -413,6 +469,7 @@ mod tests {
         let map = MapSpec {
             size: None,
             moves: Moves::Four,
+            density: None,
             ops: vec![MapOp::Ascii { grid: small }],
         };
         let g = build_grid(&map, 1, &[]).unwrap().grid;
@@ -420,6 +477,7 @@ mod tests {
         let none = MapSpec {
             size: None,
             moves: Moves::Four,
+            density: None,
             ops: vec![],
         };
         assert_eq!(

@@ -6,6 +6,7 @@ use crate::diagnostic::Diagnostic;
 use crate::rng::RngExt;
 
 use super::super::limits::{MAX_MAP_WORK, MAX_SCATTER_BLOCKS, SCATTER_TRIES};
+use super::super::param::format_percent;
 use super::super::{Grid, MapOp, Point, Subject};
 use super::geometry::{on_room_border, rect, wall_cells};
 use super::{Canvas, Flow, MapProblem};
@@ -146,8 +147,17 @@ pub(super) fn room(c: &mut Canvas, i: usize, from: Point, to: Point, doors: &[Po
 }
 
 /// `scatter N blocks size a .. b`: blocks drawn from the map stream, never over a fixed start
-/// (a block whose every draw covers one is left out, with a warning).
-pub(super) fn scatter(c: &mut Canvas, i: usize, count: u32, min: u32, max: u32) -> Flow {
+/// (a block whose every draw covers one is left out, with a warning). With the map's
+/// `density D` it stops at the first block after which obstacles cover at least D of the
+/// map's cells: the draws are those without `density`, so a sparser map's blocks are the
+/// first blocks of a denser one (a sweep over D compares nested maps).
+pub(super) fn scatter(
+    c: &mut Canvas,
+    i: usize,
+    count: u32,
+    (min, max): (u32, u32),
+    density: Option<f64>,
+) -> Flow {
     let (width, height) = (c.width, c.height);
     if min == 0 || min > max {
         c.problems.push(MapProblem::new(
@@ -180,8 +190,22 @@ pub(super) fn scatter(c: &mut Canvas, i: usize, count: u32, min: u32, max: u32) 
         ));
         return Flow::Next;
     }
+    // Obstacle cells wanted and had, when the map asks for a density.
+    let mut fill = match density {
+        None => None,
+        Some(d) => {
+            if let Err(stop) = spend(c, i, cells) {
+                return stop;
+            }
+            let target = (d * cells as f64).ceil() as u64;
+            Some((target, c.grid.obstacle_count() as u64))
+        }
+    };
     let mut skipped = 0u32;
     for _ in 0..count {
+        if fill.is_some_and(|(target, had)| had >= target) {
+            break;
+        }
         let mut placed = None;
         for _ in 0..SCATTER_TRIES {
             // The draw order is part of the language (LANGUAGE L2.1, docs/language.md).
@@ -206,6 +230,9 @@ pub(super) fn scatter(c: &mut Canvas, i: usize, count: u32, min: u32, max: u32) 
                 if let Err(stop) = spend(c, i, (bw * bh) as u64) {
                     return stop;
                 }
+                if let Some((_, had)) = fill.as_mut() {
+                    *had += free_cells(&c.grid, x, y, bw, bh);
+                }
                 c.grid.fill_rect(x, y, x + bw - 1, y + bh - 1, false);
             }
             None => skipped += 1,
@@ -219,7 +246,32 @@ pub(super) fn scatter(c: &mut Canvas, i: usize, count: u32, min: u32, max: u32) 
                 .with_help("use smaller blocks or fewer fixed start cells, or accept the sparser map"),
         ));
     }
+    if let (Some((target, had)), Some(d)) = (fill, density) {
+        if had < target {
+            let reached = had as f64 / cells as f64;
+            c.warnings.push(MapProblem::new(
+                Subject::MapOp(i),
+                Diagnostic::warning("hgs::scatter", format!(
+                    "`scatter {count} blocks` made obstacles of {}% of the map's cells, short of the map's `density {}%`",
+                    format_percent(reached), format_percent(d)
+                ))
+                .with_label("too few blocks for the density")
+                .with_help("give more blocks (with `density`, N is only the most drawn), e.g. `scatter 10000 blocks`"),
+            ));
+        }
+    }
     Flow::Next
+}
+
+/// How many cells of the `bw × bh` rectangle at (x, y) are free.
+fn free_cells(g: &Grid, x: i64, y: i64, bw: i64, bh: i64) -> u64 {
+    let mut n = 0;
+    for yy in y..y + bh {
+        for xx in x..x + bw {
+            n += g.is_free_at(Point::new(xx, yy)) as u64;
+        }
+    }
+    n
 }
 
 /// `file "….map"` and `ascii """…"""`: the map `g` copied from the top-left corner.
