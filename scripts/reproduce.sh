@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Runs every experiment behind docs/REPRODUCTION.md: the paper's Figures 5, 6 (coarse grids),
-# 8, 9, 10 and 11, and the single-team missions of Section 4.5, into OUT (default results/).
+# 8, 9 (eg against the benchmark at 16 pairs of its margins), 10 and 11, the single-team
+# missions of Section 4.5, the readings (footprint and ties, the authors' platform preset,
+# the platform's sensing on Figures 8 and 9) and the sparse map's density sweep, into OUT
+# (default results/).
 # Each experiment writes OUT/<name>/{runs.csv,summary.json,plots/}; a second call resumes
 # what an interrupted one left (--resume) and skips what is complete.
 # Usage: scripts/reproduce.sh [OUT] [extra hgsim experiment flags, e.g. --jobs 2]
@@ -13,8 +16,9 @@ cargo build --release --quiet --bin hgsim
 hgsim=./target/release/hgsim
 mkdir -p "$out"
 
-experiment() { # NAME FILE
+experiment() { # NAME FILE [hgsim experiment flags for this one]
   local name=$1 file=$2
+  shift 2
   if [ -f "$out/$name/summary.json" ]; then
     echo "== $name: done"
     return
@@ -23,7 +27,7 @@ experiment() { # NAME FILE
   [ -d "$out/$name" ] && resume=(--resume)
   echo "== $name: $file"
   local start=$SECONDS
-  "$hgsim" experiment "$file" --out "$out/$name" -q "${resume[@]}" "${extra[@]}"  # its summary is on stderr
+  "$hgsim" experiment "$file" --out "$out/$name" -q "${resume[@]}" "$@" "${extra[@]}"  # its summary is on stderr
   echo "   ($((SECONDS - start)) s)"
 }
 
@@ -45,3 +49,14 @@ experiment fig6b scenarios/paper/figures/fig6b-gatherer-margins.hgs
 experiment authors-map1 scenarios/paper/authors-map1.hgs
 experiment lanes-simple scenarios/paper/readings/lanes-simple.hgs
 experiment authors-platform scenarios/paper/authors-platform.hgs
+experiment sparse-density scenarios/paper/sparse-density.hgs
+for map in simple sparse confined; do # the benchmark beyond the platform's margins
+  experiment "benchmark-margins-$map" "scenarios/paper/readings/benchmark-margins-$map.hgs"
+done
+# The platform's sensing (hunters d < 3 without line of sight, gatherers their own cell) on
+# the paper's maps: the μ tests at 200 runs, Figure 9 at 100 runs per variant.
+platform=(--set hunters.footprint=platform --set gatherers.sensor=1 --set gatherers.footprint=platform)
+for map in simple sparse confined; do
+  experiment "platform-fig8-$map-mu-test" "scenarios/paper/figures/fig8-$map-mu-test.hgs" "${platform[@]}"
+  experiment "platform-fig9-$map" "scenarios/paper/figures/fig9-$map.hgs" --runs 100 "${platform[@]}"
+done
