@@ -100,6 +100,7 @@ const TOKENS: &[&str] = &[
     "to",
     "width",
     "moves",
+    "density",
     "8",
     "respawn",
     "decay",
