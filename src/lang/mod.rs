@@ -530,4 +530,36 @@ mod tests {
         assert!(text.contains("count 25"), "{text}");
         assert!(text.contains("# default"), "{text}");
     }
+
+    #[test]
+    fn a_density_explains_as_a_percentage_and_without_a_scatter_is_a_located_warning() {
+        let src =
+            "scenario \"s\" { map { size 20 x 20 density 12.5% scatter 400 blocks size 1 .. 2 } \
+                   hunters { count 1 } gatherers { count 1 } }";
+        let c = check_source(SourceFile::new("s.hgs", src), Path::new("."));
+        assert!(c.diagnostics.is_empty(), "{:#?}", c.diagnostics);
+        let s = c.scenario.unwrap();
+        assert_eq!(s.map.density, Some(0.125));
+        assert_eq!(
+            s.grid.obstacle_count(),
+            50,
+            "the 50th cell stops the scatter: 12.5% of 400"
+        );
+        assert!(
+            explain(&s).contains("    density 12.5%\n"),
+            "{}",
+            explain(&s)
+        );
+
+        let src = "scenario \"s\" { map { size 20 x 20 density 10% } hunters { count 1 } gatherers { count 1 } }";
+        let c = check_source(SourceFile::new("s.hgs", src), Path::new("."));
+        assert!(c.scenario.is_some(), "a warning, not an error");
+        let w = &c.diagnostics[0];
+        assert!(
+            !w.is_error() && w.message.contains("no `scatter`"),
+            "{w:#?}"
+        );
+        let at = w.location.as_ref().expect("located at the setting");
+        assert_eq!(&src[at.span.start..at.span.end], "10%", "the value written");
+    }
 }
