@@ -12,6 +12,10 @@ cd "$(dirname "$0")/.."
 out=${1:-results}
 shift || true
 extra=("$@")
+extra_runs=no
+for flag in ${extra[@]+"${extra[@]}"}; do
+  case $flag in --runs | --runs=* | -n | -n*) extra_runs=yes ;; esac
+done
 cargo build --release --quiet --bin hgsim
 hgsim=./target/release/hgsim
 mkdir -p "$out"
@@ -19,6 +23,12 @@ mkdir -p "$out"
 experiment() { # NAME FILE [hgsim experiment flags for this one]
   local name=$1 file=$2
   shift 2
+  local own=()
+  while [ $# -gt 0 ]; do # a --runs given on this script's command line wins over the file's own
+    if [ "$1" = --runs ] && [ "$extra_runs" = yes ]; then shift 2; continue; fi
+    own+=("$1")
+    shift
+  done
   if [ -f "$out/$name/summary.json" ]; then
     echo "== $name: done"
     return
@@ -27,7 +37,7 @@ experiment() { # NAME FILE [hgsim experiment flags for this one]
   [ -d "$out/$name" ] && resume=(--resume)
   echo "== $name: $file"
   local start=$SECONDS
-  "$hgsim" experiment "$file" --out "$out/$name" -q "${resume[@]}" "$@" "${extra[@]}"  # its summary is on stderr
+  "$hgsim" experiment "$file" --out "$out/$name" -q ${resume[@]+"${resume[@]}"} ${own[@]+"${own[@]}"} ${extra[@]+"${extra[@]}"}  # its summary is on stderr
   echo "   ($((SECONDS - start)) s)"
 }
 
