@@ -158,20 +158,20 @@ impl Diagnostic {
 
     /// Points the diagnostic at a location and keeps its label: for problems found where the
     /// text was not known (model-level checks), located afterwards by the caller.
-    pub fn located(mut self, location: Location) -> Diagnostic {
+    pub(crate) fn located(mut self, location: Location) -> Diagnostic {
         self.location = Some(location);
         self
     }
 
     /// Points the diagnostic at `location` unless it already has a location.
-    pub fn or_located(self, location: Option<Location>) -> Diagnostic {
+    pub(crate) fn or_located(self, location: Option<Location>) -> Diagnostic {
         match (&self.location, location) {
             (None, Some(l)) => self.located(l),
             _ => self,
         }
     }
 
-    pub fn with_label(mut self, label: impl Into<String>) -> Diagnostic {
+    pub(crate) fn with_label(mut self, label: impl Into<String>) -> Diagnostic {
         self.label = label.into();
         self
     }
@@ -181,7 +181,11 @@ impl Diagnostic {
         self
     }
 
-    pub fn with_related(mut self, location: Location, label: impl Into<String>) -> Diagnostic {
+    pub(crate) fn with_related(
+        mut self,
+        location: Location,
+        label: impl Into<String>,
+    ) -> Diagnostic {
         self.related.push((location, label.into()));
         self
     }
@@ -448,7 +452,7 @@ pub fn render_all(diagnostics: &[Diagnostic], options: RenderOptions) -> String 
 /// `text` with control characters escaped (`\u{1b}`), for printing names that come from a
 /// file onto a terminal: an escape sequence in a scenario or variant name must not reach it
 /// raw (issue 12).
-pub fn escape_controls(text: &str) -> std::borrow::Cow<'_, str> {
+pub(crate) fn escape_controls(text: &str) -> std::borrow::Cow<'_, str> {
     if !text.chars().any(char::is_control) {
         return std::borrow::Cow::Borrowed(text);
     }

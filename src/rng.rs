@@ -24,7 +24,7 @@ pub enum Stream {
 }
 
 /// SplitMix64's finaliser: a bijective mix of 64 bits.
-pub fn mix64(mut z: u64) -> u64 {
+pub(crate) fn mix64(mut z: u64) -> u64 {
     z = z.wrapping_add(0x9e37_79b9_7f4a_7c15);
     z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
@@ -32,7 +32,7 @@ pub fn mix64(mut z: u64) -> u64 {
 }
 
 /// The seed of run `run` of a scenario with seed `scenario_seed` (MODEL M7.1).
-pub fn run_seed(scenario_seed: u64, run: u64) -> u64 {
+pub(crate) fn run_seed(scenario_seed: u64, run: u64) -> u64 {
     mix64(mix64(scenario_seed) ^ run.wrapping_mul(0xd1b5_4a32_d192_ed03))
 }
 
@@ -52,7 +52,7 @@ pub fn stream(run_seed: u64, which: Stream) -> StreamRng {
 }
 
 /// The scenario's map stream (LANGUAGE L2.1 `scatter`): from the scenario seed alone.
-pub fn map_stream(scenario_seed: u64) -> StreamRng {
+pub(crate) fn map_stream(scenario_seed: u64) -> StreamRng {
     let mut rng = StreamRng::seed_from_u64(mix64(scenario_seed ^ 0x6d61_705f_7374_726d));
     rng.long_jump();
     rng

@@ -73,7 +73,7 @@ fn plural(n: u64, one: &str, many: &str) -> String {
 }
 
 /// A count with thousands separated by commas (`49,999`).
-pub fn grouped(n: u64) -> String {
+pub(crate) fn grouped(n: u64) -> String {
     let digits = n.to_string();
     let mut out = String::new();
     for (i, c) in digits.chars().enumerate() {
@@ -86,7 +86,7 @@ pub fn grouped(n: u64) -> String {
 }
 
 /// [`counts`] of a checked file, saying how many were shown when not all were.
-pub fn counts_of(checked: &lang::Checked) -> String {
+pub(crate) fn counts_of(checked: &lang::Checked) -> String {
     let mut s = counts(checked.error_count(), checked.warning_count());
     if checked.hidden_errors + checked.hidden_warnings > 0 {
         s.push_str(&format!(", the first {} shown", checked.shown_count()));

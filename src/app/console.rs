@@ -64,7 +64,7 @@ impl<W: Write> Write for Tracked<W> {
 }
 
 /// `-` names standard output wherever a command takes an output file.
-pub fn is_stdout(path: &Path) -> bool {
+pub(crate) fn is_stdout(path: &Path) -> bool {
     path.as_os_str() == "-"
 }
 
@@ -78,7 +78,7 @@ pub fn describe(path: &Path) -> String {
 }
 
 /// Where a command's data goes: a file written whole or not at all, or standard output.
-pub enum Destination {
+pub(crate) enum Destination {
     File(Pending),
     Stdout,
 }
@@ -86,7 +86,7 @@ pub enum Destination {
 impl Destination {
     /// Reserves `path` (before any work, so that an unwritable path fails at once); `-` is
     /// standard output.
-    pub fn reserve(path: &Path) -> io::Result<Destination> {
+    pub(crate) fn reserve(path: &Path) -> io::Result<Destination> {
         if is_stdout(path) {
             Ok(Destination::Stdout)
         } else {

@@ -63,11 +63,11 @@ pub struct ExperimentOptions {
 }
 
 /// The format of `manifest.json`.
-pub const MANIFEST_FORMAT: u32 = 1;
+pub(crate) const MANIFEST_FORMAT: u32 = 1;
 
 /// What an output directory holds the results of.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
-pub struct Manifest {
+pub(crate) struct Manifest {
     pub format: u32,
     pub hgsim: String,
     pub scenario: String,
@@ -96,7 +96,7 @@ impl Manifest {
 }
 
 /// The default output directory of a scenario file: `<stem>-results`.
-pub fn default_out(file: &Path) -> PathBuf {
+pub(crate) fn default_out(file: &Path) -> PathBuf {
     let stem = file
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
@@ -105,20 +105,20 @@ pub fn default_out(file: &Path) -> PathBuf {
 }
 
 /// The journal of a shard inside an output directory.
-pub fn journal_path(dir: &Path, shard: Shard) -> PathBuf {
+pub(crate) fn journal_path(dir: &Path, shard: Shard) -> PathBuf {
     dir.join("shards")
         .join(format!("{}.jsonl", shard.file_stem()))
 }
 
 /// A scenario file and its settings, loaded, planned and fingerprinted.
-pub struct Prepared {
+pub(crate) struct Prepared {
     pub plan: Plan,
     pub manifest: Manifest,
 }
 
 /// Loads `file` with `overrides` and plans its experiment, for `shards` shards. Prints the
 /// diagnostics of an invalid file.
-pub fn prepare(
+pub(crate) fn prepare(
     file: &Path,
     overrides: &Overrides,
     shards: u32,
@@ -182,7 +182,7 @@ pub fn prepare(
 }
 
 /// Reads `DIR/manifest.json`, if there is one.
-pub fn read_manifest(dir: &Path) -> Result<Option<Manifest>, String> {
+pub(crate) fn read_manifest(dir: &Path) -> Result<Option<Manifest>, String> {
     let path = dir.join("manifest.json");
     match std::fs::read(&path) {
         Ok(bytes) => {
@@ -292,7 +292,7 @@ pub fn execute(options: &ExperimentOptions, io: &mut Io) -> Exit {
 }
 
 /// Makes `dir` this experiment's output directory, or says why it cannot be.
-pub fn claim_dir(
+pub(crate) fn claim_dir(
     dir: &Path,
     manifest: &Manifest,
     options: &ExperimentOptions,

@@ -10,7 +10,7 @@ use crate::model::Scenario;
 use super::{Exit, Io};
 
 /// Prints diagnostics on stderr as miette reports.
-pub fn print_diagnostics(io: &mut Io, diagnostics: &[Diagnostic]) {
+pub(crate) fn print_diagnostics(io: &mut Io, diagnostics: &[Diagnostic]) {
     if diagnostics.is_empty() {
         return;
     }

@@ -37,10 +37,10 @@ pub struct Io<'a> {
 
 /// The most worker threads `--jobs` takes: far above any core count, and low enough that
 /// starting them cannot exhaust the machine (`--jobs 100000` used to hang).
-pub const MAX_JOBS: usize = 1024;
+pub(crate) const MAX_JOBS: usize = 1024;
 
 /// Parses `--jobs N`: 0 (one per core) to [`MAX_JOBS`].
-pub fn parse_jobs(text: &str) -> Result<usize, String> {
+pub(crate) fn parse_jobs(text: &str) -> Result<usize, String> {
     let n: usize = text
         .parse()
         .map_err(|_| format!("`{text}` is not a number of threads, e.g. `--jobs 4`"))?;
@@ -55,7 +55,12 @@ pub fn parse_jobs(text: &str) -> Result<usize, String> {
 
 /// A progress bar on standard error: `len` steps of `what`, with the time left. `None`
 /// unless standard error is a terminal and the command is not quiet.
-pub fn progress_bar(len: u64, what: &str, quiet: bool, io: &Io) -> Option<indicatif::ProgressBar> {
+pub(crate) fn progress_bar(
+    len: u64,
+    what: &str,
+    quiet: bool,
+    io: &Io,
+) -> Option<indicatif::ProgressBar> {
     if quiet || !io.terminal || len == 0 {
         return None;
     }

@@ -7,7 +7,7 @@ use std::path::Path;
 /// so that the file is either the old one or the whole new one, never a part. On error no
 /// temporary file is left behind. A path that names a device or a pipe (`/dev/stdout`) is
 /// written in place instead, since renaming onto it would replace it.
-pub fn write_whole(path: &Path, contents: &[u8]) -> std::io::Result<()> {
+pub(crate) fn write_whole(path: &Path, contents: &[u8]) -> std::io::Result<()> {
     let mut pending = Pending::create(path)?;
     pending.write(contents)?;
     pending.commit()

@@ -51,7 +51,7 @@ use super::output::Pending;
 use super::{Exit, Io};
 
 /// The number of array tasks when `--array` is not given (fewer when there are fewer runs).
-pub const DEFAULT_ARRAY: u32 = 4;
+pub(crate) const DEFAULT_ARRAY: u32 = 4;
 
 /// `--slurm`'s flags as given on the command line, before validation (clap parses them
 /// under their own heading of `hgsim experiment --help`).
@@ -203,7 +203,7 @@ fn check_time(t: &str) -> Result<(), String> {
 
 /// Quotes `s` for a POSIX shell (shlex): as it is when it holds only safe characters,
 /// otherwise quoted so that the shell reads back exactly `s`.
-pub fn shell_quote(s: &str) -> String {
+pub(crate) fn shell_quote(s: &str) -> String {
     // shlex refuses only NUL, which neither a command-line argument nor a path can hold.
     shlex::try_quote(s).map_or_else(
         |_| format!("'{}'", s.replace(['\0', '\''], "")),
@@ -623,7 +623,7 @@ pub fn execute(options: &SlurmOptions, io: &mut Io) -> Exit {
 
 /// The dependency that re-arms a merge job after a task failed: `afterok` on each task.
 /// (`afterok:ARRAY` stays failed once any task of the array failed, even after a requeue.)
-pub fn rearm(array: &str, tasks: u32) -> String {
+pub(crate) fn rearm(array: &str, tasks: u32) -> String {
     if tasks > 64 {
         return format!(
             "afterok:{array}_0:{array}_1:…:{array}_{} (every task)",

@@ -14,7 +14,7 @@ use super::{Exit, Io};
 
 /// What `hgsim trace` does with the trace.
 #[derive(Debug, Clone)]
-pub enum TraceAction {
+pub(crate) enum TraceAction {
     /// Write it to a file.
     Record(PathBuf),
     /// Compare it with a golden trace file.
@@ -49,7 +49,7 @@ pub struct TraceOptions {
 
 impl TraceOptions {
     /// What to do with the trace, in order.
-    pub fn actions(&self) -> Vec<TraceAction> {
+    pub(crate) fn actions(&self) -> Vec<TraceAction> {
         let mut actions = Vec::new();
         if let Some(p) = &self.out {
             actions.push(TraceAction::Record(p.clone()));

@@ -38,9 +38,9 @@ use thiserror::Error;
 use crate::rng::StreamRng;
 
 /// Bootstrap resamples behind a confidence region.
-pub const REPLICATES: usize = 1000;
+pub(crate) const REPLICATES: usize = 1000;
 /// The confidence level of the region.
-pub const LEVEL: f64 = 0.95;
+pub(crate) const LEVEL: f64 = 0.95;
 /// The bootstrap's fixed seed, so the same runs always give the same region.
 pub const BOOTSTRAP_SEED: u64 = 0x6667_6974_2d62_6f6f;
 
@@ -570,7 +570,7 @@ fn nearest(
 
 /// The convex hull of points, counter-clockwise from the lowest-leftmost, without collinear
 /// vertices (Andrew's monotone chain). One or two points give themselves.
-pub fn convex_hull(points: &[Point2<f64>]) -> Vec<Point2<f64>> {
+pub(crate) fn convex_hull(points: &[Point2<f64>]) -> Vec<Point2<f64>> {
     let mut p: Vec<Point2<f64>> = points.to_vec();
     p.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
     p.dedup();

@@ -123,7 +123,7 @@ fn parse(path: &Path, bytes: &[u8]) -> Result<Contents, JournalError> {
 
 /// A journal open for appending, locked against other writers.
 #[derive(Debug)]
-pub struct Journal {
+pub(crate) struct Journal {
     path: PathBuf,
     file: File,
 }
@@ -178,10 +178,6 @@ impl Journal {
                 path: self.path.clone(),
                 source,
             })
-    }
-
-    pub fn path(&self) -> &Path {
-        &self.path
     }
 }
 

@@ -119,7 +119,7 @@ impl Plan {
     }
 
     /// How many units there are: runs × the points that run.
-    pub fn unit_count(&self) -> u64 {
+    pub(crate) fn unit_count(&self) -> u64 {
         let running = self.points.iter().filter(|p| p.scenario.is_ok()).count() as u64;
         running * self.runs as u64
     }

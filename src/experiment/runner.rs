@@ -26,7 +26,7 @@ pub fn run_one(
 /// to `observe` after time 0 and after every kernel event (see [`Mission::run_observed`]):
 /// what replays and pictures record. Returns the outcome and the mission, whose world is the
 /// one at the end.
-pub fn run_watched(
+pub(crate) fn run_watched(
     scenario: &Scenario,
     run: u32,
     sink: &mut dyn Sink<Event>,
@@ -56,7 +56,7 @@ pub fn run_all(scenario: &Scenario, runs: u32, jobs: usize) -> Result<Vec<RunOut
 
 /// [`run_all`], calling `finished` once after each run (from the worker that ran it), e.g. to
 /// advance a progress bar.
-pub fn run_all_observed(
+pub(crate) fn run_all_observed(
     scenario: &Scenario,
     runs: u32,
     jobs: usize,

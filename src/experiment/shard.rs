@@ -12,7 +12,7 @@ use std::str::FromStr;
 use super::plan::{Plan, Unit};
 
 /// The most shards an experiment may be split into.
-pub const MAX_SHARDS: u32 = 100_000;
+pub(crate) const MAX_SHARDS: u32 = 100_000;
 
 /// `I/N`: shard `index` (from 1) of `count`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -34,7 +34,7 @@ impl Shard {
     }
 
     /// How many units this shard has.
-    pub fn unit_count(self, plan: &Plan) -> u64 {
+    pub(crate) fn unit_count(self, plan: &Plan) -> u64 {
         let (total, skip) = (plan.unit_count(), (self.index - 1) as u64);
         if total <= skip {
             0

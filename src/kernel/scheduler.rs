@@ -160,7 +160,7 @@ impl<K: Hash + Eq + Clone> Scheduler<K> {
     }
 
     /// Adds a lane of `slots` dense keys `0..slots`.
-    pub fn add_lane(&mut self, slots: usize) -> LaneId {
+    pub(crate) fn add_lane(&mut self, slots: usize) -> LaneId {
         self.lanes.push(Lane {
             live: vec![NONE; slots],
             due: vec![0; slots],
@@ -172,7 +172,7 @@ impl<K: Hash + Eq + Clone> Scheduler<K> {
 
     /// Schedules (or moves) lane slot `index` to tick `at`. Times must not decrease from one
     /// lane call to the next; that is what makes a lane a FIFO.
-    pub fn schedule_lane(
+    pub(crate) fn schedule_lane(
         &mut self,
         lane: LaneId,
         index: usize,
@@ -223,7 +223,7 @@ impl<K: Hash + Eq + Clone> Scheduler<K> {
     }
 
     /// The tick of the next event, if any.
-    pub fn peek_time(&mut self) -> Option<Tick> {
+    pub(crate) fn peek_time(&mut self) -> Option<Tick> {
         self.next().map(|((at, _), _)| at)
     }
 
@@ -234,7 +234,7 @@ impl<K: Hash + Eq + Clone> Scheduler<K> {
 
     /// Delivers the next event if its tick is at most `limit`; otherwise leaves everything,
     /// the clock included, as it is.
-    pub fn pop_until(&mut self, limit: Tick) -> Option<(Tick, Fired<K>)> {
+    pub(crate) fn pop_until(&mut self, limit: Tick) -> Option<(Tick, Fired<K>)> {
         let ((at, _), lane) = self.next()?;
         if at > limit {
             return None;

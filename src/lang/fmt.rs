@@ -41,7 +41,7 @@ pub fn format_source(source: &Arc<SourceFile>, base_dir: &Path) -> Result<String
 
 /// Reads and formats a `.hgs` file: `(original text, formatted text)`. Unreadable files and
 /// files with errors give the diagnostics `hgsim check` gives.
-pub fn format_file(path: &Path) -> Result<(String, String), Vec<Diagnostic>> {
+pub(crate) fn format_file(path: &Path) -> Result<(String, String), Vec<Diagnostic>> {
     let checked = check_file(path);
     if checked.scenario.is_none() {
         return Err(checked.diagnostics);

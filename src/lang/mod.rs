@@ -35,7 +35,7 @@ pub const MAX_SOURCE_BYTES: usize = 1 << 20;
 /// last diagnostic.
 pub const MAX_DIAGNOSTICS: usize = 100;
 /// The code of the line that stands for the diagnostics beyond [`MAX_DIAGNOSTICS`].
-pub const MORE_CODE: &str = "hgs::more";
+pub(crate) const MORE_CODE: &str = "hgs::more";
 
 /// The outcome of checking a scenario file.
 #[derive(Debug, Clone)]
@@ -62,7 +62,7 @@ impl Checked {
 
     /// Whether the file could not be read at all (an I/O error, exit 2 by LANGUAGE L4.7,
     /// rather than invalid input).
-    pub fn is_unreadable(&self) -> bool {
+    pub(crate) fn is_unreadable(&self) -> bool {
         self.diagnostics.iter().any(|d| d.code == "hgs::io")
     }
 
@@ -78,7 +78,7 @@ impl Checked {
     }
 
     /// How many problems are shown (without the `hgs::more` line).
-    pub fn shown_count(&self) -> usize {
+    pub(crate) fn shown_count(&self) -> usize {
         self.shown().count()
     }
 

@@ -11,7 +11,7 @@ use crate::diagnostic::{Diagnostic, Location, SourceFile, Span};
 use crate::model::grid::{self, Grid, SizeError};
 
 /// Whether a MovingAI cell character is passable (MODEL M9.12).
-pub fn is_free_char(c: char) -> bool {
+pub(crate) fn is_free_char(c: char) -> bool {
     matches!(c, '.' | 'G' | 'S')
 }
 

@@ -27,7 +27,7 @@ pub enum Place {
 
 /// A word under the cursor that has documentation.
 #[derive(Debug, Clone, PartialEq)]
-pub enum Word {
+pub(crate) enum Word {
     /// A setting's name in the block at `place`.
     Setting { place: Place, name: String },
     /// The name after `strategy`.

@@ -33,7 +33,7 @@ fn teams(roles: &[Role]) -> String {
 
 /// A setting's documentation in Markdown: what it is, its kind and range, its default and
 /// its parameter path.
-pub fn setting_markdown(s: &Setting, role: Option<Role>) -> String {
+pub(crate) fn setting_markdown(s: &Setting, role: Option<Role>) -> String {
     let mut out = format!("**`{}`**", s.name);
     if !s.aliases.is_empty() {
         let aliases: Vec<String> = s.aliases.iter().map(|a| format!("`{a}`")).collect();

@@ -37,7 +37,7 @@ use crate::lang::ast;
 use text::Encoding;
 
 /// Serves one session over `input` and `output` until `exit`, or the end of `input`.
-pub fn serve(mut input: &mut dyn BufRead, mut output: &mut dyn Write) -> io::Result<()> {
+pub(crate) fn serve(mut input: &mut dyn BufRead, mut output: &mut dyn Write) -> io::Result<()> {
     let mut server = Server::default();
     while let Some(message) = Message::read(&mut input)? {
         match message {

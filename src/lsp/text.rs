@@ -9,7 +9,7 @@ use crate::diagnostic::Span;
 
 /// How a position's `character` counts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Encoding {
+pub(crate) enum Encoding {
     Utf8,
     Utf16,
 }
@@ -70,7 +70,7 @@ pub fn offset(text: &str, pos: Position, enc: Encoding) -> usize {
 }
 
 /// The path of a `file:` URI (percent-escapes decoded); `None` for other schemes.
-pub fn uri_to_path(uri: &Uri) -> Option<PathBuf> {
+pub(crate) fn uri_to_path(uri: &Uri) -> Option<PathBuf> {
     let rest = uri.as_str().strip_prefix("file://")?;
     // `file:///p` (empty host) or `file://localhost/p`.
     let path = rest.strip_prefix("localhost").unwrap_or(rest);
@@ -96,7 +96,7 @@ pub fn uri_to_path(uri: &Uri) -> Option<PathBuf> {
 }
 
 /// The `file:` URI of an absolute path, escaping what a URI path may not hold.
-pub fn path_to_uri(path: &Path) -> Option<Uri> {
+pub(crate) fn path_to_uri(path: &Path) -> Option<Uri> {
     let text = path.to_str()?;
     let mut out = String::from("file://");
     for b in text.bytes() {

@@ -3,10 +3,10 @@
 use serde::{Deserialize, Serialize};
 
 /// Largest accepted side, in cells. Checked before anything is allocated.
-pub const MAX_SIDE: u32 = 8192;
+pub(crate) const MAX_SIDE: u32 = 8192;
 /// Largest accepted number of cells (W × H), checked before anything is allocated.
 /// 2^24 cells: a few hundred MB of engine state at most.
-pub const MAX_CELLS: u64 = 1 << 24;
+pub(crate) const MAX_CELLS: u64 = 1 << 24;
 
 /// A cell index `y * W + x` (MODEL M1.1).
 pub type CellIndex = u32;
@@ -60,7 +60,7 @@ pub enum SizeError {
 }
 
 /// Checks a size against the limits, without allocating.
-pub fn check_size(width: u64, height: u64) -> Result<(u32, u32), SizeError> {
+pub(crate) fn check_size(width: u64, height: u64) -> Result<(u32, u32), SizeError> {
     if width == 0 || height == 0 {
         return Err(SizeError::Empty);
     }
@@ -104,7 +104,7 @@ impl Grid {
     }
 
     /// A grid from rows of booleans (`true` = free). All rows must have `width` entries.
-    pub fn from_cells(width: u32, height: u32, free: Vec<bool>) -> Result<Grid, SizeError> {
+    pub(crate) fn from_cells(width: u32, height: u32, free: Vec<bool>) -> Result<Grid, SizeError> {
         check_size(width as u64, height as u64)?;
         assert_eq!(free.len(), width as usize * height as usize, "cell count");
         Ok(Grid {
@@ -151,7 +151,7 @@ impl Grid {
         self.index(p).is_some_and(|i| self.free[i as usize])
     }
 
-    pub fn is_free(&self, i: CellIndex) -> bool {
+    pub(crate) fn is_free(&self, i: CellIndex) -> bool {
         self.free[i as usize]
     }
 
@@ -169,7 +169,7 @@ impl Grid {
     /// Sets every cell of the rectangle with corners `(x0, y0)` and `(x1, y1)` (inclusive,
     /// `x0 ≤ x1`, `y0 ≤ y1`), clipped to the grid. A row at a time, so that large map
     /// primitives cost a memset per row.
-    pub fn fill_rect(&mut self, x0: i64, y0: i64, x1: i64, y1: i64, free: bool) {
+    pub(crate) fn fill_rect(&mut self, x0: i64, y0: i64, x1: i64, y1: i64, free: bool) {
         let (w, h) = (self.width as i64, self.height as i64);
         let (x0, x1) = (x0.max(0), x1.min(w - 1));
         let (y0, y1) = (y0.max(0), y1.min(h - 1));

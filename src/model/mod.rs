@@ -34,45 +34,45 @@ pub mod defaults {
     /// Not given by the paper; any fixed value keeps runs reproducible.
     pub const SEED: u64 = 1;
     /// τ_max = 1000 iterations (paper §4).
-    pub const HORIZON: f64 = 1000.0;
+    pub(crate) const HORIZON: f64 = 1000.0;
     /// The paper's fairness study ran 100 missions (§4.1).
     pub const RUNS: u32 = 100;
     /// m_p = 25 tasks (paper §4).
-    pub const TASKS: u32 = 25;
+    pub(crate) const TASKS: u32 = 25;
     /// "There are always m tasks" (paper §4; MODEL M3.4).
-    pub const RESPAWN: bool = true;
+    pub(crate) const RESPAWN: bool = true;
     /// n_h = 4, n_g = 2 (paper §4). Generalists: the same six robots as one team.
     pub const HUNTERS: u32 = 4;
     pub const GATHERERS: u32 = 2;
-    pub const GENERALISTS: u32 = 6;
+    pub(crate) const GENERALISTS: u32 = 6;
     /// Cells per time unit: one step per iteration.
-    pub const SPEED: f64 = 1.0;
+    pub(crate) const SPEED: f64 = 1.0;
     /// The authors' platform (MODEL M2.4): hunters and generalists sense with radius 3;
     /// gatherers have no sensor (M2.5).
-    pub const SENSOR: f64 = 3.0;
+    pub(crate) const SENSOR: f64 = 3.0;
     /// Hunters' best margins, R_c = 10, R_u = 110 (paper §4.2, Figure 6a).
-    pub const HUNTER_MARGINS: (f64, f64) = (10.0, 110.0);
+    pub(crate) const HUNTER_MARGINS: (f64, f64) = (10.0, 110.0);
     /// Gatherers' best margins, R_c = 30, R_u = 40 (paper §4.2, Figure 6b).
-    pub const GATHERER_MARGINS: (f64, f64) = (30.0, 40.0);
+    pub(crate) const GATHERER_MARGINS: (f64, f64) = (30.0, 40.0);
     /// Generalists have no margins of their own in the paper; they use the gatherers'
     /// certainty radius and the hunters' uncertainty radius so that they see tasks and
     /// frontiers as far as either specialist would.
-    pub const GENERALIST_MARGINS: (f64, f64) = (30.0, 110.0);
+    pub(crate) const GENERALIST_MARGINS: (f64, f64) = (30.0, 110.0);
     /// ρ_h / ρ_g = 0.2 (paper §4).
-    pub const HUNTER_WEIGHT: f64 = 0.2;
-    pub const GATHERER_WEIGHT: f64 = 1.0;
+    pub(crate) const HUNTER_WEIGHT: f64 = 0.2;
+    pub(crate) const GATHERER_WEIGHT: f64 = 1.0;
     /// One heavy robot type doing both jobs (MODEL M8.5).
-    pub const GENERALIST_WEIGHT: f64 = 1.0;
+    pub(crate) const GENERALIST_WEIGHT: f64 = 1.0;
     /// μ: the paper's optimum on its simple map (§4.3); 0.6 sparse, 1.0 confined.
-    pub const COORDINATION: f64 = 0.4;
+    pub(crate) const COORDINATION: f64 = 0.4;
     /// Negotiation benchmark (MODEL M8.4).
-    pub const NEGOTIATION_INCOME: f64 = 140.0;
-    pub const NEGOTIATION_HUNTER_MARGINS: (f64, f64) = (0.1, 0.1);
+    pub(crate) const NEGOTIATION_INCOME: f64 = 140.0;
+    pub(crate) const NEGOTIATION_HUNTER_MARGINS: (f64, f64) = (0.1, 0.1);
     pub const NEGOTIATION_GATHERER_MARGINS: (f64, f64) = (0.45, 0.45);
-    pub const NEGOTIATION_WAIT: f64 = 50.0;
-    pub const NEGOTIATION_QUEUE: u32 = 1;
+    pub(crate) const NEGOTIATION_WAIT: f64 = 50.0;
+    pub(crate) const NEGOTIATION_QUEUE: u32 = 1;
     /// Significance level of every test (paper §4: α = 0.05).
-    pub const ALPHA: f64 = 0.05;
+    pub(crate) const ALPHA: f64 = 0.05;
 }
 
 /// One scenario: everything a mission needs (LANGUAGE L2).
@@ -135,7 +135,7 @@ impl Scenario {
         }
     }
 
-    pub fn team_mut(&mut self, role: Role) -> Option<&mut TeamSpec> {
+    pub(crate) fn team_mut(&mut self, role: Role) -> Option<&mut TeamSpec> {
         match role {
             Role::Hunters => self.hunters.as_mut(),
             Role::Gatherers => self.gatherers.as_mut(),
@@ -150,7 +150,7 @@ impl Scenario {
 }
 
 /// Ticks per time unit (MODEL M1.4).
-pub const TICKS_PER_UNIT: u64 = 1000;
+pub(crate) const TICKS_PER_UNIT: u64 = 1000;
 
 /// Time units to ticks, rounded half up. Callers validate that `t` is finite and ≥ 0.
 pub fn time_to_ticks(t: f64) -> u64 {
@@ -179,7 +179,7 @@ impl Role {
 
     /// Whether agents of this role detect tasks and explore frontiers (MODEL M2.4, M2.5,
     /// M3.2). Gatherers given a sensor reveal cells but detect no task.
-    pub fn senses(self) -> bool {
+    pub(crate) fn senses(self) -> bool {
         !matches!(self, Role::Gatherers)
     }
 }
@@ -346,7 +346,7 @@ pub struct TeamSpec {
 
 impl TeamSpec {
     /// A team with every default of its role.
-    pub fn with_defaults(role: Role) -> TeamSpec {
+    pub(crate) fn with_defaults(role: Role) -> TeamSpec {
         use defaults::*;
         let (count, margins, weight, plan) = match role {
             Role::Hunters => (HUNTERS, HUNTER_MARGINS, HUNTER_WEIGHT, PlanOn::Board),
@@ -556,7 +556,7 @@ impl Measure {
         }
     }
 
-    pub fn from_name(name: &str) -> Option<Measure> {
+    pub(crate) fn from_name(name: &str) -> Option<Measure> {
         Measure::ALL.into_iter().find(|m| m.name() == name)
     }
 }
@@ -613,7 +613,7 @@ impl Origins {
     }
 
     /// Where a setting was written, else its team block, else the scenario header.
-    pub fn of_param(&self, path: &ParamPath) -> Option<&Location> {
+    pub(crate) fn of_param(&self, path: &ParamPath) -> Option<&Location> {
         let team = match path {
             ParamPath::Team(role, _) => Some(Subject::Team(*role)),
             _ => None,

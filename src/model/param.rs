@@ -55,7 +55,7 @@ pub enum ParamPath {
 impl ParamPath {
     /// Every path a team accepts (and every scenario-wide path), in the settings registry's
     /// order: for "did you mean" help and documentation. Strategy settings are not listed.
-    pub fn all_fixed() -> Vec<ParamPath> {
+    pub(crate) fn all_fixed() -> Vec<ParamPath> {
         let mut v = Vec::new();
         for s in SETTINGS {
             match &s.target {
@@ -102,7 +102,7 @@ pub struct UnknownPath {
 
 impl UnknownPath {
     /// The "did you mean" help, if there is a close path.
-    pub fn did_you_mean(&self) -> Option<String> {
+    pub(crate) fn did_you_mean(&self) -> Option<String> {
         let c = self.suggestion.as_ref()?;
         Some(match &self.alias {
             Some(a) => format!("did you mean `{a}` (`{c}`)?"),
@@ -113,7 +113,7 @@ impl UnknownPath {
 
 /// Greek aliases of LANGUAGE L1, applied to one path segment or setting name (the aliases
 /// are declared in the settings registry).
-pub fn unalias(word: &str) -> &str {
+pub(crate) fn unalias(word: &str) -> &str {
     settings::unalias(word)
 }
 
@@ -188,7 +188,7 @@ fn suggest_path(typo: &str) -> UnknownPath {
 }
 
 /// The candidate closest to `word` by edit distance, if it is close enough to be a typo.
-pub fn closest(word: &str, candidates: impl IntoIterator<Item = String>) -> Option<String> {
+pub(crate) fn closest(word: &str, candidates: impl IntoIterator<Item = String>) -> Option<String> {
     let limit = (word.chars().count() / 3).max(1);
     candidates
         .into_iter()
@@ -200,7 +200,7 @@ pub fn closest(word: &str, candidates: impl IntoIterator<Item = String>) -> Opti
 
 /// Edit distance over characters where swapping two neighbours counts as one edit (the
 /// optimal-string-alignment distance), so that `spede` is one edit from `speed`.
-pub fn edit_distance(a: &str, b: &str) -> usize {
+pub(crate) fn edit_distance(a: &str, b: &str) -> usize {
     strsim::osa_distance(a, b)
 }
 
@@ -273,7 +273,7 @@ impl fmt::Display for Value {
 }
 
 /// Formats a number the shortest way that reads back the same (`0.4`, `1000`, `1e-7`).
-pub fn format_number(n: f64) -> String {
+pub(crate) fn format_number(n: f64) -> String {
     if n == n.trunc() && n.abs() < 1e15 {
         format!("{}", n as i64)
     } else if n.is_finite() && n.abs() >= 1e15 {
@@ -286,7 +286,7 @@ pub fn format_number(n: f64) -> String {
 
 /// Formats a fraction as a percentage that reads back (divided by 100) as the same fraction:
 /// `0.15` → `15`, `0.333` → `33.3`.
-pub fn format_percent(p: f64) -> String {
+pub(crate) fn format_percent(p: f64) -> String {
     let x = p * 100.0;
     if !x.is_finite() {
         return format!("{x}");

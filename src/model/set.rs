@@ -22,12 +22,12 @@ pub fn strategy_allowed(role: Role, name: &str) -> bool {
 }
 
 /// The settings of a strategy (LANGUAGE L2.2), by the registry.
-pub fn strategy_settings(name: &str) -> Vec<&'static str> {
+pub(crate) fn strategy_settings(name: &str) -> Vec<&'static str> {
     settings::strategy(name).map_or(Vec::new(), |s| s.settings().map(|s| s.name).collect())
 }
 
 /// Words in backquotes, joined with commas and `last` ("`a`, `b` or `c`").
-pub fn join_quoted<'a>(words: impl IntoIterator<Item = &'a str>, last: &str) -> String {
+pub(crate) fn join_quoted<'a>(words: impl IntoIterator<Item = &'a str>, last: &str) -> String {
     let quoted: Vec<String> = words.into_iter().map(|w| format!("`{w}`")).collect();
     match quoted.split_last() {
         Some((tail, init)) if !init.is_empty() => format!("{} {last} {tail}", init.join(", ")),
@@ -36,10 +36,10 @@ pub fn join_quoted<'a>(words: impl IntoIterator<Item = &'a str>, last: &str) -> 
 }
 
 /// The negotiation settings both teams share (MODEL M8.6).
-pub const SHARED_NEGOTIATION: [&str; 3] = ["incomes", "wait", "queue"];
+pub(crate) const SHARED_NEGOTIATION: [&str; 3] = ["incomes", "wait", "queue"];
 
 /// A strategy with its defaults for a team (MODEL M8.2, M8.4).
-pub fn default_strategy(name: &str, role: Role) -> Option<StrategySpec> {
+pub(crate) fn default_strategy(name: &str, role: Role) -> Option<StrategySpec> {
     Some(match name {
         "eg" => StrategySpec::Eg,
         "nearest" => StrategySpec::Nearest,
@@ -54,7 +54,7 @@ pub fn default_strategy(name: &str, role: Role) -> Option<StrategySpec> {
 }
 
 /// The negotiation benchmark's defaults (MODEL M8.4): the margins depend on the team.
-pub fn default_negotiation(role: Role) -> NegotiationSpec {
+pub(crate) fn default_negotiation(role: Role) -> NegotiationSpec {
     NegotiationSpec {
         incomes: [defaults::NEGOTIATION_INCOME; 3],
         margins: match role {
@@ -436,7 +436,7 @@ fn strategy_setting(
 /// its canonical form: numbers as numbers (fractions and levels without `%`), words as
 /// words, `off` as the word `off`. This is how the settings of a rule without a
 /// `StrategySpec` variant of its own are checked.
-pub fn of_kind(kind: Kind, value: &Value, name: &str) -> Result<Value, Diagnostic> {
+pub(crate) fn of_kind(kind: Kind, value: &Value, name: &str) -> Result<Value, Diagnostic> {
     let off = matches!(value, Value::Word(w) if w == "off");
     let example = kind.describe();
     let list = |v: Vec<f64>| match v[..] {
@@ -508,7 +508,7 @@ pub fn of_kind(kind: Kind, value: &Value, name: &str) -> Result<Value, Diagnosti
 /// Copies the shared negotiation settings (MODEL M8.6: incomes, waiting limit and queue) of
 /// `from`'s strategy to the other specialist team, if both negotiate. `only` restricts the
 /// copy to one setting.
-pub fn share_negotiation(s: &mut Scenario, from: Role, only: Option<&str>) {
+pub(crate) fn share_negotiation(s: &mut Scenario, from: Role, only: Option<&str>) {
     let other = match from {
         Role::Hunters => Role::Gatherers,
         Role::Gatherers => Role::Hunters,
@@ -545,7 +545,7 @@ pub fn describe(v: &Value) -> String {
 }
 
 /// A wrong kind of value (LANGUAGE L3.2).
-pub fn kind_error(name: &str, expected: &str, found: &Value, help: &str) -> Diagnostic {
+pub(crate) fn kind_error(name: &str, expected: &str, found: &Value, help: &str) -> Diagnostic {
     let (message, label) = match found {
         Value::List(items) if items.is_empty() => (
             format!("`{name}` needs {expected}"),

@@ -199,13 +199,13 @@ pub struct Setting {
 
 impl Setting {
     /// Whether `word` is this setting's name or one of its aliases.
-    pub fn is_called(&self, word: &str) -> bool {
+    pub(crate) fn is_called(&self, word: &str) -> bool {
         self.name == word || self.aliases.contains(&word)
     }
 
     /// The spellings a typo is compared with: the name, each alias, and each Greek alias in
     /// Latin letters (`mu` for `μ`), each with the alias it stands for.
-    pub fn spellings(&self) -> Vec<(&'static str, Option<&'static str>)> {
+    pub(crate) fn spellings(&self) -> Vec<(&'static str, Option<&'static str>)> {
         let mut out = vec![(self.name, None)];
         for &alias in self.aliases {
             out.push((alias, Some(alias)));
@@ -217,7 +217,7 @@ impl Setting {
     }
 
     /// Whether a block of `role` accepts it (always, for settings outside team blocks).
-    pub fn accepted_by(&self, role: Role) -> bool {
+    pub(crate) fn accepted_by(&self, role: Role) -> bool {
         self.block != Block::Team || self.teams.contains(&role)
     }
 
@@ -236,7 +236,7 @@ impl Setting {
     }
 
     /// Its path as text, with `team` as the first segment of team paths.
-    pub fn path_text(&self, team: &str) -> Option<String> {
+    pub(crate) fn path_text(&self, team: &str) -> Option<String> {
         match &self.target {
             Target::Fixed(_) if self.block == Block::Scenario => Some(self.name.to_string()),
             Target::Fixed(_) => Some(format!("{}.{}", self.block.word(), self.name)),
@@ -247,7 +247,7 @@ impl Setting {
     }
 
     /// Its path as documentation writes it: `TEAM.` for any team.
-    pub fn path_pattern(&self) -> Option<String> {
+    pub(crate) fn path_pattern(&self) -> Option<String> {
         self.path_text("TEAM")
     }
 }
@@ -260,7 +260,7 @@ const GATHERING: &[Role] = &[Role::Gatherers, Role::Generalists];
 const SPECIALISTS: &[Role] = &[Role::Hunters, Role::Gatherers];
 
 /// Every setting, in the order `check --explain` and `docs/settings.md` write them.
-pub static SETTINGS: &[Setting] = &[
+pub(crate) static SETTINGS: &[Setting] = &[
     // ---------------------------------------------------------------- scenario
     Setting {
         name: "seed",
@@ -614,7 +614,7 @@ pub fn strategies() -> Vec<&'static StrategyInfo> {
 /// messages, for the rest of the process (`crate::strategy::register` pairs it with its
 /// rule). It has no settings of its own. The name must be a word of lower-case letters, digits
 /// and `-`, starting with a letter, and not already taken.
-pub fn register_strategy(info: StrategyInfo) -> Result<&'static StrategyInfo, String> {
+pub(crate) fn register_strategy(info: StrategyInfo) -> Result<&'static StrategyInfo, String> {
     let name = info.name;
     let word = name.starts_with(|c: char| c.is_ascii_lowercase())
         && name
@@ -650,12 +650,12 @@ pub fn lookup(block: Block, name: &str) -> Option<&'static Setting> {
 
 /// The setting written `name` in a block the parser calls `word` (`team`, `strategy`: any
 /// team or strategy), for the shapes of syntax messages.
-pub fn lookup_word(word: &str, name: &str) -> Option<&'static Setting> {
+pub(crate) fn lookup_word(word: &str, name: &str) -> Option<&'static Setting> {
     all().find(|s| s.block.word() == word && s.in_block && s.is_called(name))
 }
 
 /// The setting a parameter path names.
-pub fn by_path(path: &ParamPath) -> Option<&'static Setting> {
+pub(crate) fn by_path(path: &ParamPath) -> Option<&'static Setting> {
     all().find(|s| match (&s.target, path) {
         (Target::Fixed(p), q) => p == q,
         (Target::Team(t), ParamPath::Team(_, u)) => t == u,
@@ -671,7 +671,7 @@ pub fn in_block(block: Block, role: Option<Role>) -> impl Iterator<Item = &'stat
 
 /// The canonical name of a setting or path segment written with an alias (`μ` →
 /// `coordination`); other words unchanged.
-pub fn unalias(word: &str) -> &str {
+pub(crate) fn unalias(word: &str) -> &str {
     all()
         .find(|s| s.aliases.contains(&word))
         .map_or(word, |s| s.name)
@@ -704,13 +704,13 @@ pub fn nearest<'a>(
 
 /// Whether a typo may be taken for `spelling`: a one-letter Greek alias is one edit from
 /// every one-letter word, so only a non-ASCII typo is compared with it (`x` is not `τ`).
-pub fn comparable(typo: &str, spelling: &str) -> bool {
+pub(crate) fn comparable(typo: &str, spelling: &str) -> bool {
     spelling.chars().count() > 1 || !typo.is_ascii()
 }
 
 /// "did you mean …?" for a setting name `typo` among `candidates`; an alias is offered with
 /// its name ("did you mean `μ` (`coordination`)?").
-pub fn did_you_mean<'a>(
+pub(crate) fn did_you_mean<'a>(
     typo: &str,
     candidates: impl IntoIterator<Item = &'a Setting>,
 ) -> Option<String> {
@@ -722,7 +722,7 @@ pub fn did_you_mean<'a>(
 }
 
 /// The blocks that have a setting called `name`, for "`decay` is a setting of …" help.
-pub fn homes(name: &str) -> Vec<Block> {
+pub(crate) fn homes(name: &str) -> Vec<Block> {
     let mut out: Vec<Block> = Vec::new();
     for s in all().filter(|s| s.in_block && s.is_called(name)) {
         if !out.contains(&s.block) {

@@ -20,7 +20,7 @@ use super::validate::{self, locate, GridFacts};
 use super::{Experiment, MapOp, ParamPath, Role, Scenario, StrategySpec, Subject, Value};
 
 /// One setting to apply, with where it was written (if anywhere) for diagnostics.
-pub type SetAt = (ParamPath, Value, Option<Location>);
+pub(crate) type SetAt = (ParamPath, Value, Option<Location>);
 
 /// The outcome of applying settings: which of them applied, and every problem.
 struct Applied {
@@ -51,7 +51,10 @@ impl Scenario {
     /// points of an experiment, and `hgsim run --set`. The grid is rebuilt when the map
     /// depends on a changed setting. Errors carry no location unless the base scenario's
     /// origins give one; use [`Scenario::with_sets_at`] to point them at the settings' text.
-    pub fn with_sets(&self, sets: &[(ParamPath, Value)]) -> Result<Scenario, Vec<Diagnostic>> {
+    pub(crate) fn with_sets(
+        &self,
+        sets: &[(ParamPath, Value)],
+    ) -> Result<Scenario, Vec<Diagnostic>> {
         let sets: Vec<SetAt> = sets
             .iter()
             .map(|(p, v)| (p.clone(), v.clone(), None))
@@ -61,7 +64,7 @@ impl Scenario {
 
     /// [`Scenario::with_sets`] with a location per setting: problems with a setting point at
     /// it, and later checks that concern it (e.g. `R_c > R_u`) point there too.
-    pub fn with_sets_at(&self, sets: &[SetAt]) -> Result<Scenario, Vec<Diagnostic>> {
+    pub(crate) fn with_sets_at(&self, sets: &[SetAt]) -> Result<Scenario, Vec<Diagnostic>> {
         let applied = apply_sets(self, sets, &mut FactsCache::default());
         if applied.diagnostics.iter().any(Diagnostic::is_error) {
             Err(applied.diagnostics)
@@ -222,7 +225,7 @@ impl Experiment {
 /// The estimated work of rebuilding `s`'s map for one sweep point, in cell writes: 0 when
 /// no point rebuilds it (the map depends on the seed and the fixed starts only through
 /// `scatter`), else the grid's cells plus every scatter block at its largest.
-pub fn rebuild_work(s: &Scenario, exp: &Experiment) -> u64 {
+pub(crate) fn rebuild_work(s: &Scenario, exp: &Experiment) -> u64 {
     let scatter: u64 = s
         .map
         .ops
@@ -261,7 +264,7 @@ pub fn skipped_points(s: &Scenario) -> u64 {
 /// The sweep points of `s`'s experiment that break a rule, each described (`a = 1, b = 2`)
 /// with the reason (empty without a sweep, or beyond [`MAX_SWEEP_POINTS`] or `check`'s work
 /// budget).
-pub fn skipped_point_list(s: &Scenario) -> Vec<(String, String)> {
+pub(crate) fn skipped_point_list(s: &Scenario) -> Vec<(String, String)> {
     let Some(exp) = &s.experiment else {
         return Vec::new();
     };
@@ -308,7 +311,7 @@ fn slug(label: &str) -> String {
 /// The file-name stems of variants' plots, one per name, all different: a name's slug, or
 /// for a name whose slug an earlier variant already has (`"a b"` after `"a-b"`), the slug
 /// and `_N` with N its 1-based place (slugs never hold `_`, so this cannot clash).
-pub fn variant_file_stems(names: &[&str]) -> Vec<String> {
+pub(crate) fn variant_file_stems(names: &[&str]) -> Vec<String> {
     let slugs: Vec<String> = names.iter().map(|n| slug(n)).collect();
     slugs
         .iter()
@@ -324,7 +327,7 @@ pub fn variant_file_stems(names: &[&str]) -> Vec<String> {
 }
 
 /// Describes a point for messages: `a = 1, b = 2`.
-pub fn describe_point(sets: &[(ParamPath, Value)]) -> String {
+pub(crate) fn describe_point(sets: &[(ParamPath, Value)]) -> String {
     sets.iter()
         .map(|(p, v)| format!("{p} = {v}"))
         .collect::<Vec<_>>()
@@ -341,7 +344,7 @@ pub fn check_experiment(s: &Scenario) -> Vec<Diagnostic> {
 
 /// The experiment's shape: it varies parameters or names variants (not both, not neither),
 /// its variants have distinct names, and its tests name two different defined variants.
-pub fn check_experiment_structure(s: &Scenario) -> Vec<Diagnostic> {
+pub(crate) fn check_experiment_structure(s: &Scenario) -> Vec<Diagnostic> {
     let Some(exp) = &s.experiment else {
         return Vec::new();
     };
@@ -495,7 +498,7 @@ pub fn check_experiment_structure(s: &Scenario) -> Vec<Diagnostic> {
 /// Each variant checked as a whole (an error if it breaks a rule), each `vary` value valid in
 /// some point (an error if not), and a warning for each sweep point that breaks a rule (the
 /// point is skipped when the experiment runs). Meant for a base scenario that checks.
-pub fn check_experiment_points(s: &Scenario) -> Vec<Diagnostic> {
+pub(crate) fn check_experiment_points(s: &Scenario) -> Vec<Diagnostic> {
     let Some(exp) = &s.experiment else {
         return Vec::new();
     };

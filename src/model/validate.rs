@@ -22,7 +22,7 @@ use super::{
 
 /// A scenario with every default and no team, on a placeholder 1 × 1 grid: the starting point
 /// of lowering, before the file's settings are applied.
-pub fn blank_scenario(name: &str) -> Scenario {
+pub(crate) fn blank_scenario(name: &str) -> Scenario {
     Scenario {
         name: name.to_string(),
         seed: defaults::SEED,
@@ -79,7 +79,7 @@ impl GridFacts {
 }
 
 /// Every cell of every team's `start (x, y) …`, in team order.
-pub fn fixed_starts(s: &Scenario) -> Vec<Point> {
+pub(crate) fn fixed_starts(s: &Scenario) -> Vec<Point> {
     s.teams()
         .filter_map(|t| match &t.start {
             Start::Cells(cells) => Some(cells.iter().copied()),
@@ -90,7 +90,7 @@ pub fn fixed_starts(s: &Scenario) -> Vec<Point> {
 }
 
 /// Where a subject was written; falls back on the scenario header.
-pub fn locate(origins: &Origins, subjects: &[Subject]) -> Option<Location> {
+pub(crate) fn locate(origins: &Origins, subjects: &[Subject]) -> Option<Location> {
     origins
         .first(subjects)
         .or_else(|| origins.get(&Subject::Scenario))
@@ -108,7 +108,7 @@ fn place(origins: &Origins, p: MapProblem) -> Diagnostic {
 
 /// Rebuilds the grid from the map description. Returns the errors (the grid is then left as
 /// it was) and the warnings of building.
-pub fn rebuild_grid(s: &mut Scenario) -> Vec<Diagnostic> {
+pub(crate) fn rebuild_grid(s: &mut Scenario) -> Vec<Diagnostic> {
     let starts = fixed_starts(s);
     match build::build_grid(&s.map, s.seed, &starts) {
         Ok(built) => {

@@ -16,12 +16,12 @@ use super::svg::time_units;
 /// machine, leaving room for the page or picture made from them (about as large again)
 /// and for the mission itself. Steps vary in size (a wide sensor on a large map changes
 /// many cells at once), so the number of events alone would not bound the memory.
-pub const MAX_RECORDING_BYTES: u64 = 256 << 20;
+pub(crate) const MAX_RECORDING_BYTES: u64 = 256 << 20;
 
 /// The memory a recorded step takes on the heap, approximately: the step and each of its
 /// lists (capacity, not length, plus an allocator's header per list), with the slack of
 /// the list of steps it joins.
-pub fn step_bytes(step: &Step) -> u64 {
+pub(crate) fn step_bytes(step: &Step) -> u64 {
     use std::mem::size_of;
     fn list<T>(v: &Vec<T>) -> usize {
         if v.capacity() == 0 {
@@ -52,7 +52,7 @@ pub const DEFAULT_MAX_EVENTS: u64 = 2_000_000;
 
 /// How many steps a recording may still take.
 #[derive(Debug, Clone)]
-pub struct RecordBudget {
+pub(crate) struct RecordBudget {
     max_events: u64,
     recorded: u64,
     bytes: u64,
@@ -75,13 +75,9 @@ impl RecordBudget {
         RecordBudget::new(u64::MAX)
     }
 
-    pub fn max_events(&self) -> u64 {
-        self.max_events
-    }
-
     /// Counts one step (time 0's placements are step 0 and count too); `false` once the
     /// budget of events or of [`MAX_RECORDING_BYTES`] is spent, and from then on.
-    pub fn admit(&mut self, step: &Step) -> bool {
+    pub(crate) fn admit(&mut self, step: &Step) -> bool {
         if self.spent_at.is_some() {
             return false;
         }
@@ -95,13 +91,13 @@ impl RecordBudget {
     }
 
     /// Whether a step was refused.
-    pub fn is_spent(&self) -> bool {
+    pub(crate) fn is_spent(&self) -> bool {
         self.spent_at.is_some()
     }
 
     /// Why the recording was refused, for `what` ("a replay", "a picture"): the run, the
     /// budget, the horizon, and the horizon the budget reached.
-    pub fn refusal(&self, scenario: &str, run: u32, horizon: Tick, what: &str) -> String {
+    pub(crate) fn refusal(&self, scenario: &str, run: u32, horizon: Tick, what: &str) -> String {
         let at = self.spent_at.unwrap_or(horizon);
         let budget = if self.bytes > MAX_RECORDING_BYTES {
             format!(

@@ -27,7 +27,7 @@ use super::svg::short;
 use super::Report;
 
 /// Columns of the measures in `runs.csv`, after the point's columns, `run` and `seed`.
-pub const MEASURE_COLUMNS: [&str; 9] = [
+pub(crate) const MEASURE_COLUMNS: [&str; 9] = [
     "eta_total",
     "cost_total",
     "tasks_gathered",
@@ -240,7 +240,7 @@ impl Results {
     }
 
     /// `summary.json`, pretty-printed.
-    pub fn summary_json(&self) -> String {
+    pub(crate) fn summary_json(&self) -> String {
         let mut s = serde_json::to_string_pretty(&self.summary).expect("summaries serialise");
         s.push('\n');
         s
@@ -268,7 +268,7 @@ impl Results {
 impl Results {
     /// The lines printed for the fitted optima: one per fit, saying where the optimum is,
     /// whether it lies inside the points run, and its 95% region (or why there is none).
-    pub fn fit_lines(&self) -> Vec<String> {
+    pub(crate) fn fit_lines(&self) -> Vec<String> {
         self.summary.fits.iter().map(fit_line).collect()
     }
 }
@@ -469,7 +469,7 @@ fn outcomes_by_point(
 }
 
 /// The value of a measure in one run.
-pub fn measure_of(o: &RunOutcome, m: Measure) -> Option<f64> {
+pub(crate) fn measure_of(o: &RunOutcome, m: Measure) -> Option<f64> {
     o.measure(m)
 }
 
@@ -477,7 +477,7 @@ pub fn measure_of(o: &RunOutcome, m: Measure) -> Option<f64> {
 /// tab or a carriage return would be taken for a formula, so it gets a leading `'` (the
 /// OWASP advice; issue 12). Only names written by the user are text cells: numbers,
 /// negative ones included, are written as they are.
-pub fn spreadsheet_safe(text: &str) -> String {
+pub(crate) fn spreadsheet_safe(text: &str) -> String {
     if text.starts_with(['=', '+', '-', '@', '\t', '\r']) {
         format!("'{text}")
     } else {
@@ -582,7 +582,7 @@ fn test_summary(plan: &Plan, outcomes: &[Vec<RunOutcome>], t: &TestSpec) -> Test
 }
 
 /// A measure's axis label, with its unit.
-pub fn measure_label(m: Measure) -> &'static str {
+pub(crate) fn measure_label(m: Measure) -> &'static str {
     match m {
         Measure::EtaTotal => "η_t (tasks per unit of weighted distance)",
         Measure::CostTotal => "C_t (weighted distance, cells)",
@@ -596,7 +596,7 @@ pub fn measure_label(m: Measure) -> &'static str {
 }
 
 /// A measure in words for titles: its symbol where the paper has one.
-pub fn measure_words(m: Measure) -> &'static str {
+pub(crate) fn measure_words(m: Measure) -> &'static str {
     match m {
         Measure::EtaTotal => "effectiveness η_t",
         Measure::CostTotal => "weighted distance C_t",
@@ -612,7 +612,7 @@ pub fn measure_words(m: Measure) -> &'static str {
 /// A parameter's axis label in words, with its symbol and unit where it has them:
 /// `gatherers.coordination` is "gatherers' coordination factor μ". Read from the path's
 /// written form, so that every path has a label (an unknown one is shown as written).
-pub fn param_label(p: &ParamPath) -> String {
+pub(crate) fn param_label(p: &ParamPath) -> String {
     let text = p.to_string();
     let (team, setting) = match text.split_once('.') {
         Some((t, rest)) if ["hunters", "gatherers", "generalists"].contains(&t) => (Some(t), rest),

@@ -21,7 +21,7 @@ use super::svg::{colours, escape, short, team_colour, TRAIL_TICKS};
 const TEMPLATE: &str = include_str!("replay.html");
 
 /// The format name the page checks.
-pub const FORMAT: &str = "hgsim-replay/1";
+pub(crate) const FORMAT: &str = "hgsim-replay/1";
 
 /// The page replaying `rec`.
 pub fn page(rec: &Recording) -> String {
@@ -520,7 +520,7 @@ pub fn describe(rec: &Recording, e: &Event) -> String {
 }
 
 /// A short description of a page for the command's message: its size in kB or MB.
-pub fn size_words(bytes: usize) -> String {
+pub(crate) fn size_words(bytes: usize) -> String {
     if bytes >= 1 << 20 {
         format!("{:.1} MB", bytes as f64 / (1 << 20) as f64)
     } else {

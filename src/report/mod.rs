@@ -45,9 +45,9 @@ impl std::str::FromStr for Format {
 }
 
 /// The `format` field of a JSON or RON report.
-pub const REPORT_FORMAT: &str = "hgsim-report";
+pub(crate) const REPORT_FORMAT: &str = "hgsim-report";
 /// The `format_version` field of a JSON or RON report.
-pub const REPORT_FORMAT_VERSION: u32 = 1;
+pub(crate) const REPORT_FORMAT_VERSION: u32 = 1;
 
 /// What a team's per-agent `tasks` counts (MODEL M6.1): tasks hunted (detected) for
 /// hunters, tasks gathered for gatherers and generalists.

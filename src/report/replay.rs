@@ -25,7 +25,7 @@ use crate::world::{RunOutcome, World};
 
 /// How many of a decision's candidates a recording keeps, the best first: enough to see why a
 /// job won, without the hundreds of frontiers a wide uncertainty margin can hold.
-pub const KEPT_CANDIDATES: usize = 8;
+pub(crate) const KEPT_CANDIDATES: usize = 8;
 
 /// A team as a replay shows it.
 #[derive(Debug, Clone, PartialEq)]
@@ -418,7 +418,7 @@ impl Recording {
 
     /// [`Recording::record`] within a budget: the mission stops when it is spent, and the
     /// error says so (`what` names the output in the message, e.g. "a replay").
-    pub fn record_within(
+    pub(crate) fn record_within(
         scenario: &Scenario,
         run: u32,
         budget: &mut RecordBudget,
@@ -514,7 +514,7 @@ impl Recording {
     }
 
     /// The last step at or before tick `t` (step 0, time 0, for any `t`).
-    pub fn step_at(&self, t: Tick) -> usize {
+    pub(crate) fn step_at(&self, t: Tick) -> usize {
         self.steps.partition_point(|s| s.at <= t).max(1) - 1
     }
 
@@ -558,7 +558,7 @@ impl Recording {
     }
 
     /// The state at tick `t`: after every event at or before `t`.
-    pub fn snapshot_at(&self, t: Tick) -> Snapshot {
+    pub(crate) fn snapshot_at(&self, t: Tick) -> Snapshot {
         let mut snap = self.snapshot(self.step_at(t));
         snap.at = snap.at.max(t);
         snap

@@ -21,29 +21,29 @@ pub mod colours {
     /// A true obstacle the board does not know.
     pub const HIDDEN_OBSTACLE: &str = "#8a9099";
     /// A cell known free, just seen.
-    pub const FREE: &str = "#ffffff";
+    pub(crate) const FREE: &str = "#ffffff";
     /// A known obstacle, just seen.
     pub const OBSTACLE: &str = "#2b2f36";
     pub const FRONTIER: &str = "#f2a93b";
     pub const HUNTERS: &str = "#1f6fd1";
     pub const GATHERERS: &str = "#d6402b";
-    pub const GENERALISTS: &str = "#8a45c4";
-    pub const TASK: &str = "#15a34a";
-    pub const GATHERED: &str = "#5b6470";
-    pub const INK: &str = "#1d232b";
+    pub(crate) const GENERALISTS: &str = "#8a45c4";
+    pub(crate) const TASK: &str = "#15a34a";
+    pub(crate) const GATHERED: &str = "#5b6470";
+    pub(crate) const INK: &str = "#1d232b";
     /// How far towards "unknown" a known cell has faded when its decay is due: cells fade as
     /// they age, and turn unknown when they decay (MODEL M3.5).
-    pub const FADE: f64 = 0.75;
+    pub(crate) const FADE: f64 = 0.75;
 }
 
 /// The trail drawn behind each agent: its cells over the last this many ticks.
-pub const TRAIL_TICKS: Tick = 50 * TICKS_PER_UNIT;
+pub(crate) const TRAIL_TICKS: Tick = 50 * TICKS_PER_UNIT;
 
 /// Steps of fading a picture distinguishes (a replay fades continuously).
 const FADE_LEVELS: usize = 4;
 
 /// The colour of a team's agents.
-pub fn team_colour(role: Role) -> &'static str {
+pub(crate) fn team_colour(role: Role) -> &'static str {
     match role {
         Role::Hunters => colours::HUNTERS,
         Role::Gatherers => colours::GATHERERS,
@@ -52,7 +52,7 @@ pub fn team_colour(role: Role) -> &'static str {
 }
 
 /// `a` mixed with `b` by `f` (0: `a`, 1: `b`), both `#rrggbb`.
-pub fn mix(a: &str, b: &str, f: f64) -> String {
+pub(crate) fn mix(a: &str, b: &str, f: f64) -> String {
     let channel = |s: &str, i: usize| u8::from_str_radix(&s[1 + 2 * i..3 + 2 * i], 16).unwrap_or(0);
     let mut out = String::from("#");
     for i in 0..3 {
@@ -64,7 +64,7 @@ pub fn mix(a: &str, b: &str, f: f64) -> String {
 }
 
 /// A time in ticks as time units, without trailing zeros (`300`, `12.5`).
-pub fn time_units(t: Tick) -> String {
+pub(crate) fn time_units(t: Tick) -> String {
     let whole = t / TICKS_PER_UNIT;
     let frac = t % TICKS_PER_UNIT;
     if frac == 0 {

@@ -40,7 +40,7 @@ impl Sink<Event> for TraceRecorder {
 /// fingerprint, a writer and a golden comparison, whichever are asked for — so that a trace
 /// of any length takes constant memory (issue 12). A failed write stops the mission.
 #[derive(Default)]
-pub struct TraceStream<'a> {
+pub(crate) struct TraceStream<'a> {
     /// Events seen.
     pub events: u64,
     pub fingerprint: Option<Fingerprint>,
@@ -52,13 +52,13 @@ pub struct TraceStream<'a> {
 }
 
 impl<'a> TraceStream<'a> {
-    pub fn with_fingerprint(mut self) -> Self {
+    pub(crate) fn with_fingerprint(mut self) -> Self {
         self.fingerprint = Some(Fingerprint::default());
         self
     }
 
     /// Writes `header` (as comments) now, then each line as it comes.
-    pub fn with_output(mut self, header: &str, out: &'a mut dyn std::io::Write) -> Self {
+    pub(crate) fn with_output(mut self, header: &str, out: &'a mut dyn std::io::Write) -> Self {
         let mut text = String::new();
         for h in header.lines() {
             text.push_str("// ");
@@ -70,24 +70,24 @@ impl<'a> TraceStream<'a> {
         self
     }
 
-    pub fn with_comparison(mut self, golden: Box<dyn std::io::BufRead + 'a>) -> Self {
+    pub(crate) fn with_comparison(mut self, golden: Box<dyn std::io::BufRead + 'a>) -> Self {
         self.comparison = Some(GoldenComparison::new(golden));
         self
     }
 
     /// Ends the mission early once the golden comparison has found its answer.
-    pub fn stopping_when_decided(mut self) -> Self {
+    pub(crate) fn stopping_when_decided(mut self) -> Self {
         self.stop_when_decided = true;
         self
     }
 
     /// The first write error, if any.
-    pub fn take_write_error(&mut self) -> Option<std::io::Error> {
+    pub(crate) fn take_write_error(&mut self) -> Option<std::io::Error> {
         self.write_error.take()
     }
 
     /// The golden comparison's outcome (see [`GoldenComparison::finish`]), if one was asked.
-    pub fn finish_comparison(&mut self) -> Option<Result<Option<Divergence>, String>> {
+    pub(crate) fn finish_comparison(&mut self) -> Option<Result<Option<Divergence>, String>> {
         self.comparison.take().map(GoldenComparison::finish)
     }
 }
@@ -151,7 +151,7 @@ pub fn event_lines(text: &str) -> Vec<(usize, &str)> {
 }
 
 /// The tick of a trace line, if it has the `(t: N, …` form.
-pub fn tick_of(line: &str) -> Option<Tick> {
+pub(crate) fn tick_of(line: &str) -> Option<Tick> {
     line.strip_prefix("(t: ")?
         .split(',')
         .next()?
@@ -173,7 +173,7 @@ pub fn fingerprint<'a>(lines: impl IntoIterator<Item = &'a str>) -> String {
 /// [`fingerprint`] computed a line at a time, in constant memory (`trace --fingerprint` of a
 /// run of any length).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Fingerprint(u64);
+pub(crate) struct Fingerprint(u64);
 
 impl Default for Fingerprint {
     fn default() -> Fingerprint {
@@ -198,10 +198,10 @@ impl Fingerprint {
 /// The longest line a golden trace may have, in bytes. Event lines are far shorter (a
 /// trace asks for no decision detail); a longer line is not a trace, and reading it whole
 /// would let a file of zeros, or `/dev/zero`, take all memory (issue 12).
-pub const MAX_GOLDEN_LINE: usize = 64 * 1024;
+pub(crate) const MAX_GOLDEN_LINE: usize = 64 * 1024;
 
 /// How many characters of a line a divergence shows before cutting it.
-pub const SHOWN_LINE: usize = 240;
+pub(crate) const SHOWN_LINE: usize = 240;
 
 /// A line as a message shows it: control bytes escaped (a golden file's bytes must not
 /// drive the terminal) and cut after [`SHOWN_LINE`] characters.
@@ -227,7 +227,7 @@ pub fn shown(line: &str) -> String {
 }
 
 /// A golden trace read one event line at a time, each line bounded by [`MAX_GOLDEN_LINE`].
-pub struct GoldenReader<R> {
+pub(crate) struct GoldenReader<R> {
     input: R,
     /// Lines read so far (the 1-based number of the last one).
     line: usize,
@@ -245,7 +245,7 @@ impl<R: std::io::BufRead> GoldenReader<R> {
 
     /// The next event line with its line number, skipping comments and blank lines; `None`
     /// at the end. Errs on a read error or a line longer than [`MAX_GOLDEN_LINE`].
-    pub fn next_event(&mut self) -> Result<Option<(usize, String)>, String> {
+    pub(crate) fn next_event(&mut self) -> Result<Option<(usize, String)>, String> {
         use std::io::{BufRead, Read};
         loop {
             self.buffer.clear();
@@ -274,14 +274,14 @@ impl<R: std::io::BufRead> GoldenReader<R> {
     }
 
     /// How many lines have been read.
-    pub fn lines_read(&self) -> usize {
+    pub(crate) fn lines_read(&self) -> usize {
         self.line
     }
 }
 
 /// Compares a run's trace lines, as they come, with a golden trace read as far as needed:
 /// memory stays constant whatever the length of either.
-pub struct GoldenComparison<R> {
+pub(crate) struct GoldenComparison<R> {
     golden: GoldenReader<R>,
     index: usize,
     /// The last (up to three) lines equal in both.
@@ -349,11 +349,6 @@ impl<R: std::io::BufRead> GoldenComparison<R> {
                 context: self.context.into_iter().collect(),
             })),
         }
-    }
-
-    /// How many lines matched so far.
-    pub fn matched(&self) -> usize {
-        self.index
     }
 }
 

@@ -30,7 +30,7 @@ impl Strategy for ExpectedGain {
 
 impl ExpectedGain {
     /// The job this rule chooses for the agent of `ctx`, or `None` to stay idle.
-    pub fn choose(&mut self, ctx: &mut DecisionCtx<'_>) -> Option<Choice> {
+    pub(crate) fn choose(&mut self, ctx: &mut DecisionCtx<'_>) -> Option<Choice> {
         let team = ctx.team();
         match (team.hunts(), team.gathers()) {
             (true, false) => choose_frontier(ctx),

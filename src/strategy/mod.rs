@@ -48,13 +48,13 @@ pub fn build(spec: &StrategySpec) -> Result<Box<dyn Strategy>, String> {
 
 /// The rule for one agent on a map whose larger side is `larger_side` cells (the random
 /// walk's default L_max is a quarter of it, MODEL M8.2).
-pub fn build_on(spec: &StrategySpec, larger_side: f64) -> Result<Box<dyn Strategy>, String> {
+pub(crate) fn build_on(spec: &StrategySpec, larger_side: f64) -> Result<Box<dyn Strategy>, String> {
     build_for(spec, Role::Hunters, larger_side)
 }
 
 /// The rule for one agent of a team with role `role` (negotiating hunters explore by nearest
 /// frontier, negotiating gatherers walk their queues, MODEL M8.4).
-pub fn build_for(
+pub(crate) fn build_for(
     spec: &StrategySpec,
     role: Role,
     larger_side: f64,

@@ -27,7 +27,7 @@ impl Strategy for Nearest {
 
 impl Nearest {
     /// The job this rule chooses for the agent of `ctx`, or `None` to stay idle.
-    pub fn choose(&mut self, ctx: &mut DecisionCtx<'_>) -> Option<Choice> {
+    pub(crate) fn choose(&mut self, ctx: &mut DecisionCtx<'_>) -> Option<Choice> {
         let team = ctx.team();
         let (hunts, gathers) = (team.hunts(), team.gathers());
         let (rc, ru) = ctx.margins();

@@ -24,7 +24,7 @@ impl Strategy for Partition {
 
 impl Partition {
     /// The job this rule chooses for the agent of `ctx`, or `None` to stay idle.
-    pub fn choose(&mut self, ctx: &mut DecisionCtx<'_>) -> Option<Choice> {
+    pub(crate) fn choose(&mut self, ctx: &mut DecisionCtx<'_>) -> Option<Choice> {
         let (rc, _) = ctx.margins();
         let own = ctx.nearest_own_frontiers();
         // M9.5: equally near frontiers by the team's tie-break.

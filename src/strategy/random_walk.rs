@@ -42,7 +42,7 @@ pub struct RandomWalk {
 impl RandomWalk {
     /// The walk `strategy random-walk { flight L }` asks for; without `flight`, L_max is a
     /// quarter of the map's larger side (MODEL M8.2), and never below one cell.
-    pub fn for_spec(spec: &StrategySpec, ctx: &super::registry::BuildCtx) -> RandomWalk {
+    pub(crate) fn for_spec(spec: &StrategySpec, ctx: &super::registry::BuildCtx) -> RandomWalk {
         let flight = match spec {
             StrategySpec::RandomWalk { flight } => *flight,
             _ => None,

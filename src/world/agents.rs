@@ -63,7 +63,7 @@ pub struct Agent {
 
 impl Agent {
     /// No job, no step in flight, not paused.
-    pub fn is_idle(&self) -> bool {
+    pub(crate) fn is_idle(&self) -> bool {
         self.job.is_none() && self.in_flight.is_none() && !self.paused
     }
 }
@@ -88,12 +88,12 @@ impl Team {
         self.spec.plan
     }
 
-    pub fn members(&self) -> std::ops::Range<AgentId> {
+    pub(crate) fn members(&self) -> std::ops::Range<AgentId> {
         self.first..self.first + self.count
     }
 
     /// Whether this team's agents take frontiers as jobs.
-    pub fn hunts(&self) -> bool {
+    pub(crate) fn hunts(&self) -> bool {
         self.spec.role.senses()
     }
 
@@ -103,7 +103,7 @@ impl Team {
     }
 
     /// The ticks of one step.
-    pub fn ticks(&self, step: Step) -> Tick {
+    pub(crate) fn ticks(&self, step: Step) -> Tick {
         if step.diagonal {
             self.step_ticks.1
         } else {
@@ -114,7 +114,7 @@ impl Team {
 
 /// Ticks of a step of length `length` at `speed` cells per time unit: `ℓ·1000/v` rounded half
 /// up, at least one (MODEL M9.11).
-pub fn step_ticks(length: f64, speed: f64) -> Tick {
+pub(crate) fn step_ticks(length: f64, speed: f64) -> Tick {
     let t = (length * crate::model::TICKS_PER_UNIT as f64 / speed + 0.5).floor();
     if t.is_finite() && t >= 1.0 {
         t.min(u64::MAX as f64 / 4.0) as Tick

@@ -66,12 +66,12 @@ impl World {
         }
     }
 
-    pub fn team_of(&self, agent: AgentId) -> &Team {
+    pub(crate) fn team_of(&self, agent: AgentId) -> &Team {
         &self.teams[self.agents[agent as usize].team]
     }
 
     /// The map an agent's team plans its paths on (MODEL M2.6).
-    pub fn plan_map(&self, agent: AgentId) -> MapKind {
+    pub(crate) fn plan_map(&self, agent: AgentId) -> MapKind {
         match self.team_of(agent).plan() {
             PlanOn::Board => MapKind::Board,
             PlanOn::True => MapKind::True,
@@ -80,7 +80,7 @@ impl World {
 
     /// The map an agent walks to a job of this kind on: its team's planning map, except that
     /// generalists walk to frontiers on the board and to tasks on the true map (MODEL M8.6).
-    pub fn path_map(&self, agent: AgentId, target: JobTarget) -> MapKind {
+    pub(crate) fn path_map(&self, agent: AgentId, target: JobTarget) -> MapKind {
         match (self.team_of(agent).role(), target) {
             (Role::Generalists, JobTarget::Frontier(_)) => MapKind::Board,
             (Role::Generalists, JobTarget::Task(_)) => MapKind::True,
@@ -89,22 +89,12 @@ impl World {
     }
 
     /// The map distances to and between tasks are taken on for an agent (MODEL M4.1).
-    pub fn task_map(&self, agent: AgentId) -> MapKind {
+    pub(crate) fn task_map(&self, agent: AgentId) -> MapKind {
         self.path_map(agent, JobTarget::Task(0))
     }
 
     /// The map an agent walks to frontiers on.
-    pub fn frontier_path_map(&self, agent: AgentId) -> MapKind {
+    pub(crate) fn frontier_path_map(&self, agent: AgentId) -> MapKind {
         self.path_map(agent, JobTarget::Frontier(0))
-    }
-
-    /// The team whose jobs are frontiers, if any.
-    pub fn hunting_team(&self) -> Option<usize> {
-        self.teams.iter().position(|t| t.hunts())
-    }
-
-    /// The team whose jobs are tasks, if any.
-    pub fn gathering_team(&self) -> Option<usize> {
-        self.teams.iter().position(|t| t.gathers())
     }
 }

@@ -36,7 +36,7 @@ pub struct Sensor {
 
 /// The cells strictly between `(0, 0)` and `(x1, y1)` on the all-octant integer Bresenham
 /// line of MODEL M9.4.
-pub fn bresenham_between(x1: i32, y1: i32) -> Vec<(i32, i32)> {
+pub(crate) fn bresenham_between(x1: i32, y1: i32) -> Vec<(i32, i32)> {
     line(0, 0, x1, y1)
         .into_iter()
         .filter(|&p| p != (0, 0) && p != (x1, y1))
@@ -78,7 +78,7 @@ impl Sensor {
 
     /// The footprint `footprint` of radius `radius` (cells, ≥ 0), its cells in cell-index
     /// order. Footprints without line of sight keep no lines, so nothing blocks them.
-    pub fn with_footprint(radius: f64, footprint: Footprint) -> Sensor {
+    pub(crate) fn with_footprint(radius: f64, footprint: Footprint) -> Sensor {
         let r = radius.max(0.0);
         let reach = r.floor() as i32;
         let mut rays = Vec::new();

@@ -29,11 +29,11 @@ pub struct Task {
 
 impl Task {
     /// On the board and not yet gathered: a job for gatherers.
-    pub fn is_detected(&self) -> bool {
+    pub(crate) fn is_detected(&self) -> bool {
         self.detected_at.is_some() && self.gathered_at.is_none()
     }
 
-    pub fn is_live(&self) -> bool {
+    pub(crate) fn is_live(&self) -> bool {
         self.gathered_at.is_none()
     }
 }
@@ -93,7 +93,7 @@ impl Tasks {
     }
 
     #[inline]
-    pub fn get_mut(&mut self, id: TaskId) -> &mut Task {
+    pub(crate) fn get_mut(&mut self, id: TaskId) -> &mut Task {
         &mut self.all[id as usize]
     }
 
@@ -137,7 +137,7 @@ impl Tasks {
     }
 
     /// The cells of the detected tasks, as bits.
-    pub fn detected_bits(&self) -> &BitRows {
+    pub(crate) fn detected_bits(&self) -> &BitRows {
         &self.detected_bits
     }
 

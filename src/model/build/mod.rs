@@ -24,7 +24,7 @@ pub use geometry::{bresenham, map_size, on_room_border, wall_cells};
 
 /// A problem with the map, and what it concerns.
 #[derive(Debug, Clone)]
-pub struct MapProblem {
+pub(crate) struct MapProblem {
     pub subject: Subject,
     pub diagnostic: Diagnostic,
 }
@@ -40,7 +40,7 @@ impl MapProblem {
 
 /// A built grid with the warnings building it gave (e.g. scatter blocks skipped).
 #[derive(Debug, Clone)]
-pub struct BuiltMap {
+pub(crate) struct BuiltMap {
     pub grid: Grid,
     pub warnings: Vec<MapProblem>,
 }
@@ -125,7 +125,7 @@ fn blank(map: &MapSpec) -> Result<Grid, MapProblem> {
 }
 
 /// Builds the grid. `fixed_starts` are the cells of every team's `start (x, y) …`.
-pub fn build_grid(
+pub(crate) fn build_grid(
     map: &MapSpec,
     seed: u64,
     fixed_starts: &[Point],
@@ -175,7 +175,7 @@ pub fn build_grid(
 }
 
 /// The diagnostic of a size beyond the limits (LANGUAGE L3.2 "a map beyond the size limit").
-pub fn size_diagnostic(e: &SizeError) -> Diagnostic {
+pub(crate) fn size_diagnostic(e: &SizeError) -> Diagnostic {
     match e {
         SizeError::Empty => Diagnostic::error("hgs::map-size", e.to_string())
             .with_label("empty map")

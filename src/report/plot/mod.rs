@@ -43,14 +43,14 @@ pub use stats_charts::{bar_svg, box_svg};
 use crate::experiment::stats::Summary;
 
 /// Canvas width in pixels.
-pub const WIDTH: u32 = 800;
+pub(crate) const WIDTH: u32 = 800;
 /// Canvas height in pixels.
-pub const HEIGHT: u32 = 560;
+pub(crate) const HEIGHT: u32 = 560;
 /// The largest heat map drawn, in cells (256 × 256); each cell is one SVG element of about
 /// 90 bytes.
-pub const MAX_HEAT_CELLS: usize = 65_536;
+pub(crate) const MAX_HEAT_CELLS: usize = 65_536;
 /// How many levels [`HeatMap::new`] asks [`nice_levels`] for.
-pub const HEAT_LEVELS: usize = 7;
+pub(crate) const HEAT_LEVELS: usize = 7;
 
 /// Why a chart could not be drawn.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -87,7 +87,7 @@ impl Band {
     }
 
     /// The mean and 95% interval of a [`Summary`] at `x`.
-    pub fn from_summary(x: f64, summary: &Summary) -> Band {
+    pub(crate) fn from_summary(x: f64, summary: &Summary) -> Band {
         Band {
             x,
             mean: summary.mean,
@@ -153,7 +153,7 @@ pub struct Bar {
 
 impl Bar {
     /// The mean and 95% interval of a [`Summary`].
-    pub fn from_summary(label: impl Into<String>, summary: &Summary) -> Bar {
+    pub(crate) fn from_summary(label: impl Into<String>, summary: &Summary) -> Bar {
         Bar {
             label: label.into(),
             mean: summary.mean,

@@ -10,7 +10,7 @@ use crate::model::NegotiationSpec;
 
 /// The settings the protocol uses (incomes, waiting limit and queue capacity are shared, M8.6).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Economics {
+pub(crate) struct Economics {
     /// I_h, I_g, I_ex.
     pub incomes: [f64; 3],
     /// α_h, β_h.
@@ -24,7 +24,7 @@ pub struct Economics {
 }
 
 impl Economics {
-    pub fn new(hunters: &NegotiationSpec, gatherers: &NegotiationSpec) -> Economics {
+    pub(crate) fn new(hunters: &NegotiationSpec, gatherers: &NegotiationSpec) -> Economics {
         Economics {
             incomes: hunters.incomes,
             hunter_margins: hunters.margins,
@@ -46,14 +46,14 @@ impl Economics {
 
     /// The hunter's profit test for keeping the share `p` of I_ex after travelling `c_h`:
     /// `β_h p I_ex + α_h I_h − c_h > 0`.
-    pub fn hunter_profits(&self, p: f64, c_h: f64) -> bool {
+    pub(crate) fn hunter_profits(&self, p: f64, c_h: f64) -> bool {
         let (alpha, beta) = self.hunter_margins;
         beta * p * self.i_ex() + alpha * self.i_h() - c_h > 0.0
     }
 
     /// The hunter's prices `[p1, p2, p3]` (M8.4): p1 the smallest p ∈ {0, 0.01, …, 1} it
     /// profits from, p3 = 0.99, p2 halfway; `None` if no p qualifies (the task is abandoned).
-    pub fn prices(&self, c_h: f64) -> Option<[f64; 3]> {
+    pub(crate) fn prices(&self, c_h: f64) -> Option<[f64; 3]> {
         let p1 = (0..=100)
             .map(|i| i as f64 / 100.0)
             .find(|&p| self.hunter_profits(p, c_h))?;
@@ -62,39 +62,43 @@ impl Economics {
     }
 
     /// The share of I_ex offered to the gatherer by offer `k` (0, 1, 2): `(1 − p_k) I_ex`.
-    pub fn offer(&self, prices: &[f64; 3], k: usize) -> f64 {
+    pub(crate) fn offer(&self, prices: &[f64; 3], k: usize) -> f64 {
         (1.0 - prices[k]) * self.i_ex()
     }
 
     /// The gatherer's test for a share `s` with a tour of length `d`: `β_g s + α_g I_g − d > 0`.
-    pub fn gatherer_profits(&self, s: f64, d: f64) -> bool {
+    pub(crate) fn gatherer_profits(&self, s: f64, d: f64) -> bool {
         let (alpha, beta) = self.gatherer_margins;
         beta * s + alpha * self.i_g() - d > 0.0
     }
 
     /// Whether a gatherer with a tour of length `d` is ready for a task: its test with the
     /// whole income, `s = I_ex`.
-    pub fn ready(&self, d: f64) -> bool {
+    pub(crate) fn ready(&self, d: f64) -> bool {
         self.gatherer_profits(self.i_ex(), d)
     }
 
     /// A gatherer's bid in an auction: the largest share it can leave the hunter,
     /// `(1 − i/100) I_ex` for the smallest i whose share `(i/100) I_ex` passes its test.
-    pub fn bid(&self, d: f64) -> Option<f64> {
+    pub(crate) fn bid(&self, d: f64) -> Option<f64> {
         (0..=100)
             .find(|&i| self.gatherer_profits(i as f64 / 100.0 * self.i_ex(), d))
             .map(|i| (1.0 - i as f64 / 100.0) * self.i_ex())
     }
 
     /// Whether the hunter takes a bid (the share it keeps, in income).
-    pub fn hunter_takes(&self, bid: f64, c_h: f64) -> bool {
+    pub(crate) fn hunter_takes(&self, bid: f64, c_h: f64) -> bool {
         self.hunter_profits(bid / self.i_ex(), c_h)
     }
 }
 
 /// The length of a tour from `start` over `stops`, always to the nearest next (ties to the
 /// first listed), with the distance function `d`.
-pub fn nearest_first_tour(start: u32, stops: &[u32], mut d: impl FnMut(u32, u32) -> f64) -> f64 {
+pub(crate) fn nearest_first_tour(
+    start: u32,
+    stops: &[u32],
+    mut d: impl FnMut(u32, u32) -> f64,
+) -> f64 {
     let mut left: Vec<u32> = stops.to_vec();
     let (mut here, mut total) = (start, 0.0);
     while !left.is_empty() {

@@ -18,9 +18,9 @@ use crate::world::decision::{Choice, DecisionCtx, Plan, Strategy};
 use crate::world::trace::Margin;
 use crate::world::Protocol;
 
-pub use economics::{nearest_first_tour, Economics};
+pub(crate) use economics::Economics;
 use trading::Market;
-pub use trading::Trading;
+pub(crate) use trading::Trading;
 
 /// A negotiating gatherer: the nearest task of its queue, locked (it is its own by agreement).
 #[derive(Debug, Default, Clone, Copy)]
@@ -55,7 +55,7 @@ impl Strategy for QueueNearest {
 /// The trading protocol of a run of `scenario`, when both its teams negotiate (the
 /// settings of M8.6 are the hunters' incomes, waiting limit and queue, and each team's
 /// margins); `None` otherwise, and the agents' rules alone then run.
-pub fn protocol(scenario: &Scenario) -> Option<Protocol> {
+pub(crate) fn protocol(scenario: &Scenario) -> Option<Protocol> {
     let (Some(StrategySpec::Negotiation(h)), Some(StrategySpec::Negotiation(g))) = (
         scenario.hunters.as_ref().map(|t| &t.strategy),
         scenario.gatherers.as_ref().map(|t| &t.strategy),

@@ -26,7 +26,7 @@ use super::economics::{nearest_first_tour, Economics};
 
 /// The trading protocol (its state is a [`Market`]).
 #[derive(Debug, Default, Clone, Copy)]
-pub struct Trading;
+pub(crate) struct Trading;
 
 impl TeamProtocol for Trading {
     fn name(&self) -> &str {
@@ -387,7 +387,7 @@ fn tour(ops: &mut Ops<'_>, g: AgentId, extra: Option<TaskId>) -> f64 {
 
 /// Where a hunter's trade of one task stands.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Phase {
+pub(crate) enum Phase {
     /// Posted, waiting for a ready gatherer.
     Waiting,
     /// A trade for it failed: hidden from gatherers, waiting out the limit (M8.4).
@@ -398,7 +398,7 @@ pub enum Phase {
 
 /// A hunter's trade of one posted task.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Trade {
+pub(crate) struct Trade {
     pub task: TaskId,
     pub prices: [f64; 3],
     /// Distance travelled since the previous detection (shared by tasks seen together).
@@ -411,7 +411,7 @@ pub struct Trade {
 
 /// The protocol's state for every agent, for one run.
 #[derive(Debug, Clone)]
-pub struct Market {
+pub(crate) struct Market {
     pub economics: Economics,
     /// Per agent (hunters): the trade in progress.
     pub trades: Vec<Option<Trade>>,
@@ -430,7 +430,7 @@ pub struct Market {
 }
 
 impl Market {
-    pub fn new(economics: Economics, agents: usize) -> Market {
+    pub(crate) fn new(economics: Economics, agents: usize) -> Market {
         Market {
             economics,
             trades: vec![None; agents],
@@ -444,12 +444,12 @@ impl Market {
     }
 
     /// Whether hunter `h` ignores task `t` (it abandoned it, M8.6).
-    pub fn ignores(&self, h: AgentId, t: TaskId) -> bool {
+    pub(crate) fn ignores(&self, h: AgentId, t: TaskId) -> bool {
         self.ignored[h as usize].contains(&t)
     }
 
     /// Whether task `t` is posted and waiting (open to readiness).
-    pub fn waiting(&self, t: TaskId) -> bool {
+    pub(crate) fn waiting(&self, t: TaskId) -> bool {
         self.posted.iter().any(|&(task, h)| {
             task == t
                 && self.trades[h as usize]

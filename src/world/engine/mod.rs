@@ -221,7 +221,7 @@ impl Mission {
     /// belongs to an agent that has that job with that status, and no agent believes it
     /// holds a locked job that another holds (M4.4); in the perpetual mode there are m tasks
     /// (M3.4) unless the map has no room for them; steps in flight have arrivals scheduled.
-    pub fn check_invariants(&self) -> Result<(), String> {
+    pub(crate) fn check_invariants(&self) -> Result<(), String> {
         let w = &self.world;
         for a in &w.agents {
             if !w.grid.is_free(a.pos) {
@@ -341,7 +341,7 @@ impl Mission {
     /// it caused already in `sink`). Replays and pictures use it to see the board as it was;
     /// the observer cannot change the mission. A sink that [`Sink::wants_stop`] ends it early
     /// (an incomplete outcome, for the caller to discard).
-    pub fn run_observed(
+    pub(crate) fn run_observed(
         &mut self,
         sink: &mut dyn Sink<Event>,
         mut observe: impl FnMut(&World),

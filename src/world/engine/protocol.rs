@@ -135,7 +135,7 @@ impl Ops<'_> {
 
     /// Fires [`TeamProtocol::on_timer`] for `a` at tick `at` (later than now), replacing a
     /// timer it already has.
-    pub fn schedule_timer(&mut self, a: AgentId, at: Tick) {
+    pub(crate) fn schedule_timer(&mut self, a: AgentId, at: Tick) {
         self.mission
             .sched
             .schedule(Key::Timer(a), at)
@@ -143,12 +143,12 @@ impl Ops<'_> {
     }
 
     /// Cancels `a`'s timer, if it has one.
-    pub fn cancel_timer(&mut self, a: AgentId) {
+    pub(crate) fn cancel_timer(&mut self, a: AgentId) {
         self.mission.sched.cancel(&Key::Timer(a));
     }
 
     /// The distance between two cells on agent `a`'s task map (MODEL M4.1).
-    pub fn task_distance(&mut self, a: AgentId, from: CellIndex, to: CellIndex) -> f64 {
+    pub(crate) fn task_distance(&mut self, a: AgentId, from: CellIndex, to: CellIndex) -> f64 {
         let m = &mut *self.mission;
         let kind = m.world.task_map(a);
         m.cache.distance(&m.world.maps(), kind, from, to)
@@ -156,7 +156,7 @@ impl Ops<'_> {
 
     /// Assigns task `t` to agent `a`: it joins `a`'s assigned tasks, held locked by `a` until
     /// gathered; an idle `a` decides and steps at once.
-    pub fn assign(&mut self, a: AgentId, t: TaskId) {
+    pub(crate) fn assign(&mut self, a: AgentId, t: TaskId) {
         let m = &mut *self.mission;
         m.world.assigned[a as usize].push(t);
         m.world.tasks.get_mut(t).hold = Some(Hold {
@@ -179,7 +179,7 @@ impl Ops<'_> {
 
     /// Credits `hunter` with detecting task `t` now (its tallies and the mission's), without
     /// showing it to the gatherers: the protocol assigns it.
-    pub fn credit_detection(&mut self, hunter: AgentId, t: TaskId) {
+    pub(crate) fn credit_detection(&mut self, hunter: AgentId, t: TaskId) {
         let m = &mut *self.mission;
         let agent = &mut m.world.agents[hunter as usize];
         agent.tasks += 1;
@@ -189,7 +189,7 @@ impl Ops<'_> {
     }
 
     /// Takes back [`Ops::credit_detection`]: `t` is undetected and unseen again.
-    pub fn withdraw_detection(&mut self, hunter: AgentId, t: TaskId) {
+    pub(crate) fn withdraw_detection(&mut self, hunter: AgentId, t: TaskId) {
         let m = &mut *self.mission;
         let task = m.world.tasks.get_mut(t);
         task.seen_by = None;
@@ -201,7 +201,7 @@ impl Ops<'_> {
     }
 
     /// Task `t` is unseen again: the next sensing to see it may report it (MODEL M3.2).
-    pub fn forget_sighting(&mut self, t: TaskId) {
+    pub(crate) fn forget_sighting(&mut self, t: TaskId) {
         self.mission.world.tasks.get_mut(t).seen_by = None;
     }
 }
