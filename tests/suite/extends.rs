@@ -6,7 +6,7 @@
 use std::path::{Path, PathBuf};
 
 use hgsim::diagnostic::SourceFile;
-use hgsim::lang::{check_file, check_source, explain, fmt::format_file};
+use hgsim::lang::{check_file, check_source, explain, fmt::format_source};
 use hgsim::model::{MapOp, Moves, Point, Role, Scenario, Start, StrategySpec};
 
 fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
@@ -305,7 +305,8 @@ fn fmt_keeps_extends() {
         "child.hgs",
         "scenario   \"c\"   extends  \"base.hgs\" {  runs 9 }\n",
     );
-    let (_, formatted) = format_file(&child).unwrap();
+    let text = std::fs::read_to_string(&child).unwrap();
+    let formatted = format_source(&SourceFile::new("child.hgs", text), dir.path()).unwrap();
     assert_eq!(
         formatted,
         "scenario \"c\" extends \"base.hgs\" {\n  runs 9\n}\n"
