@@ -470,6 +470,25 @@ impl BitRows {
         self.bits.resize(self.words * height as usize, 0);
     }
 
+    /// Words of memory the set holds.
+    pub fn len_words(&self) -> usize {
+        self.bits.len()
+    }
+
+    /// Calls `f(cell)` for every cell of self ∩ `other` (a set of the same grid), in
+    /// increasing cell index.
+    pub fn for_each_common(&self, other: &BitRows, mut f: impl FnMut(CellIndex)) {
+        let words = self.words;
+        for (i, (a, b)) in self.bits.iter().zip(&other.bits).enumerate() {
+            let mut bits = a & b;
+            while bits != 0 {
+                let x = (i % words) * 64 + bits.trailing_zeros() as usize;
+                f(((i / words) * self.width as usize + x) as CellIndex);
+                bits &= bits - 1;
+            }
+        }
+    }
+
     /// |self ∩ other ∩ window| is computed by [`Window::count_with`]; this is |self ∩ other|.
     pub fn count_and(&self, other: &BitRows) -> u32 {
         self.bits
@@ -585,10 +604,25 @@ pub fn reach4_rows_set(
     out: &mut BitRows,
     scratch: &mut RowScratch,
 ) {
-    let (w, h) = (passable.width as usize, passable.height as usize);
     if passable.words != 2 {
         return reach4_rows(passable, centre, r, out, scratch, |_, _, _, _| {});
     }
+    grow_rows_halves(passable, centre, r, out, scratch, |_, _, _, _, _, _| {});
+}
+
+/// The search of [`reach4_rows_set`] on grids of two words a row, calling
+/// `layer(k, lo, low, high, old_low, old_high)` after layer `k`: the rows from `lo` of the set
+/// within `k` steps and of the set within `k − 1` steps (their difference is layer `k`).
+#[inline(always)]
+fn grow_rows_halves(
+    passable: &BitRows,
+    centre: CellIndex,
+    r: u32,
+    out: &mut BitRows,
+    scratch: &mut RowScratch,
+    mut layer: impl FnMut(u32, usize, &[u64], &[u64], &[u64], &[u64]),
+) {
+    let (w, h) = (passable.width as usize, passable.height as usize);
     out.reset(passable.width, passable.height);
     let [pl, ph, sl, sh, tl, th, _, _] = &mut scratch.halves;
     let (lmask, hmask) = match w {
@@ -631,16 +665,338 @@ pub fn reach4_rows_set(
             xh[i] = gh;
             grew |= (gl ^ l) | (gh ^ hw);
         }
-        std::mem::swap(sl, tl);
-        std::mem::swap(sh, th);
         if grew == 0 {
             break; // Nothing new: the set is saturated.
         }
+        layer(k as u32, lo, xl, xh, &fl[1..n + 1], &fh[1..n + 1]);
+        std::mem::swap(sl, tl);
+        std::mem::swap(sh, th);
     }
     for y in 0..h {
         out.bits[2 * y] = sl[y + 1];
         out.bits[2 * y + 1] = sh[y + 1];
     }
+}
+
+/// The distance [`reach4_rows_dist`] gives a cell that its set does not hold.
+pub const UNREACHED: u16 = u16::MAX;
+
+/// Largest radius whose distances [`reach4_rows_dist`] can keep.
+pub const MAX_DIST_RADIUS: u32 = u16::MAX as u32 - 2;
+
+/// [`reach4_rows_set`] that also writes every cell's path distance from `centre` into `dist`
+/// ([`UNREACHED`] past `r` or out of reach), so that [`repair_rows`] can bring the set up to
+/// date after passability changes. `r` is at most [`MAX_DIST_RADIUS`].
+pub fn reach4_rows_dist(
+    passable: &BitRows,
+    centre: CellIndex,
+    r: u32,
+    out: &mut BitRows,
+    dist: &mut Vec<u16>,
+    scratch: &mut RowScratch,
+) {
+    debug_assert!(r <= MAX_DIST_RADIUS);
+    let w = passable.width as usize;
+    dist.clear();
+    dist.resize(w * passable.height as usize, UNREACHED);
+    dist[centre as usize] = 0;
+    if passable.words != 2 {
+        return reach4_rows(passable, centre, r, out, scratch, |k, y, x0, bits| {
+            let row = y as usize * w + x0 as usize;
+            let mut b = bits;
+            while b != 0 {
+                dist[row + b.trailing_zeros() as usize] = k as u16;
+                b &= b - 1;
+            }
+        });
+    }
+    grow_rows_halves(
+        passable,
+        centre,
+        r,
+        out,
+        scratch,
+        |k, lo, low, high, old_low, old_high| {
+            for i in 0..low.len() {
+                let row = (lo + i) * w;
+                let (mut nl, mut nh) = (low[i] ^ old_low[i], high[i] ^ old_high[i]);
+                while nl != 0 {
+                    dist[row + nl.trailing_zeros() as usize] = k as u16;
+                    nl &= nl - 1;
+                }
+                while nh != 0 {
+                    dist[row + 64 + nh.trailing_zeros() as usize] = k as u16;
+                    nh &= nh - 1;
+                }
+            }
+        },
+    );
+}
+
+/// Scratch memory of [`repair_rows`].
+#[derive(Debug, Clone, Default)]
+pub struct RepairScratch {
+    queued: Vec<u32>,
+    affected: Vec<u32>,
+    epoch: u32,
+    queue: std::collections::VecDeque<CellIndex>,
+    cells: Vec<CellIndex>,
+    seeds: Vec<(u16, CellIndex)>,
+    spread: std::collections::VecDeque<(u16, CellIndex)>,
+    last_change: Vec<Option<usize>>,
+}
+
+impl RepairScratch {
+    /// A new mark for the cells of a `cells`-cell grid.
+    fn next_epoch(&mut self, cells: usize) -> u32 {
+        if self.queued.len() < cells {
+            self.queued.resize(cells, 0);
+            self.affected.resize(cells, 0);
+        }
+        self.epoch = self.epoch.wrapping_add(1);
+        if self.epoch == 0 {
+            self.queued.fill(0);
+            self.affected.fill(0);
+            self.epoch = 1;
+        }
+        self.epoch
+    }
+}
+
+/// Brings a reach set of [`reach4_rows_dist`] (its cells `set` and distances `dist`, within
+/// `r` steps of `centre`) up to date after the passability changes `changes`, in order, each
+/// a cell with whether it became an obstacle; `passable` is the map after all of them.
+///
+/// Only cells whose distance changes are visited, one change at a time (exact, as a
+/// dynamic breadth-first search):
+/// - a new obstacle `c` at distance k: a cell at distance k + 1 with another neighbour at k
+///   keeps its distance, and so does everything that such cells support; the cells left
+///   without support (found layer by layer) take the shortest way round from the cells that
+///   kept theirs (a Dijkstra over them alone), or drop out past `r`;
+/// - a new passable cell next to the set: it takes its nearest neighbour's distance + 1 if
+///   that is within `r`, and the decrease spreads breadth-first through cells it shortens.
+///
+/// The centre belongs to the set whatever its passability (as in [`reach4_rows_set`]), so a
+/// change of it changes nothing. Returns false, leaving `set` and `dist` unusable, when
+/// more than `budget` cells would change: then a new search is cheaper.
+#[allow(clippy::too_many_arguments)]
+pub fn repair_rows(
+    set: &mut BitRows,
+    dist: &mut [u16],
+    centre: CellIndex,
+    r: u32,
+    passable: &BitRows,
+    changes: &[(CellIndex, bool)],
+    scratch: &mut RepairScratch,
+    budget: usize,
+) -> bool {
+    let cells = (passable.width * passable.height) as usize;
+    let r16 = r.min(MAX_DIST_RADIUS) as u16;
+    let mut work = 0usize;
+    // The last change of each changed cell, for its passability between changes.
+    let mut scratch_last = std::mem::take(&mut scratch.last_change);
+    if scratch_last.len() < cells {
+        scratch_last.resize(cells, None);
+    }
+    for (i, &(c, _)) in changes.iter().enumerate() {
+        scratch_last[c as usize] = Some(i);
+    }
+    let done = repair_each(
+        set,
+        dist,
+        centre,
+        r16,
+        passable,
+        changes,
+        scratch,
+        budget,
+        &scratch_last,
+        &mut work,
+    );
+    for &(c, _) in changes {
+        scratch_last[c as usize] = None;
+    }
+    scratch.last_change = scratch_last;
+    done
+}
+
+/// The loop of [`repair_rows`] over its changes.
+#[allow(clippy::too_many_arguments)]
+fn repair_each(
+    set: &mut BitRows,
+    dist: &mut [u16],
+    centre: CellIndex,
+    r16: u16,
+    passable: &BitRows,
+    changes: &[(CellIndex, bool)],
+    scratch: &mut RepairScratch,
+    budget: usize,
+    scratch_last: &[Option<usize>],
+    work: &mut usize,
+) -> bool {
+    let (w, h) = (passable.width, passable.height);
+    let cells = (w * h) as usize;
+    let neighbours = |c: CellIndex| -> [CellIndex; 4] {
+        let (x, y) = (c % w, c / w);
+        [
+            if y > 0 { c - w } else { CellIndex::MAX },
+            if x > 0 { c - 1 } else { CellIndex::MAX },
+            if x + 1 < w { c + 1 } else { CellIndex::MAX },
+            if y + 1 < h { c + w } else { CellIndex::MAX },
+        ]
+    };
+    for (i, &(c, blocked)) in changes.iter().enumerate() {
+        if c == centre {
+            continue;
+        }
+        let epoch = scratch.next_epoch(cells);
+        let RepairScratch {
+            queued,
+            affected,
+            queue,
+            cells: lost,
+            seeds,
+            spread,
+            ..
+        } = scratch;
+        if blocked {
+            let k = dist[c as usize];
+            if k == UNREACHED {
+                continue;
+            }
+            dist[c as usize] = UNREACHED;
+            set.set(c, false);
+            // The cells that lose every shortest path, layer by layer from c's successors.
+            queue.clear();
+            lost.clear();
+            for n in neighbours(c) {
+                if n != CellIndex::MAX && dist[n as usize] == k + 1 {
+                    queued[n as usize] = epoch;
+                    queue.push_back(n);
+                }
+            }
+            while let Some(y) = queue.pop_front() {
+                let dy = dist[y as usize];
+                let supported = neighbours(y).into_iter().any(|p| {
+                    p != CellIndex::MAX
+                        && dist[p as usize] == dy - 1
+                        && affected[p as usize] != epoch
+                });
+                if supported {
+                    continue;
+                }
+                affected[y as usize] = epoch;
+                lost.push(y);
+                *work += 1;
+                if *work > budget {
+                    return false;
+                }
+                for s in neighbours(y) {
+                    if s != CellIndex::MAX
+                        && dist[s as usize] == dy + 1
+                        && queued[s as usize] != epoch
+                    {
+                        queued[s as usize] = epoch;
+                        queue.push_back(s);
+                    }
+                }
+            }
+            // Their new distances: from the cells that kept theirs, then among themselves.
+            for &a in lost.iter() {
+                dist[a as usize] = UNREACHED;
+            }
+            // Unit steps: the seeds in order of distance merged with a first-in first-out
+            // queue of the cells they reach is a Dijkstra without a heap.
+            seeds.clear();
+            for &a in lost.iter() {
+                let best = neighbours(a)
+                    .into_iter()
+                    .filter(|&p| p != CellIndex::MAX && affected[p as usize] != epoch)
+                    .map(|p| dist[p as usize])
+                    .min()
+                    .unwrap_or(UNREACHED);
+                if best < r16 {
+                    dist[a as usize] = best + 1;
+                    seeds.push((best + 1, a));
+                }
+            }
+            seeds.sort_unstable();
+            spread.clear();
+            let mut next_seed = 0;
+            loop {
+                let from_seed = match (seeds.get(next_seed), spread.front()) {
+                    (Some(s), Some(q)) => s.0 <= q.0,
+                    (Some(_), None) => true,
+                    (None, Some(_)) => false,
+                    (None, None) => break,
+                };
+                let (d, a) = if from_seed {
+                    next_seed += 1;
+                    seeds[next_seed - 1]
+                } else {
+                    spread.pop_front().expect("not empty")
+                };
+                if d != dist[a as usize] || d >= r16 {
+                    continue;
+                }
+                for b in neighbours(a) {
+                    if b != CellIndex::MAX
+                        && affected[b as usize] == epoch
+                        && d + 1 < dist[b as usize]
+                    {
+                        dist[b as usize] = d + 1;
+                        spread.push_back((d + 1, b));
+                    }
+                }
+            }
+            for &a in lost.iter() {
+                set.set(a, dist[a as usize] != UNREACHED);
+            }
+        } else {
+            // Passable after change i: as the map is now unless a later change toggles it.
+            let later = &changes[i + 1..];
+            let last_change = &scratch_last;
+            let passable_now = |y: CellIndex| {
+                if last_change[y as usize].is_some_and(|j| j > i) {
+                    let first = later.iter().find(|e| e.0 == y).expect("a later change");
+                    first.1
+                } else {
+                    passable.get(y)
+                }
+            };
+            let m = neighbours(c)
+                .into_iter()
+                .filter(|&n| n != CellIndex::MAX)
+                .map(|n| dist[n as usize])
+                .min()
+                .unwrap_or(UNREACHED);
+            if m >= r16 || m + 1 >= dist[c as usize] {
+                continue;
+            }
+            dist[c as usize] = m + 1;
+            set.set(c, true);
+            queue.clear();
+            queue.push_back(c);
+            while let Some(x) = queue.pop_front() {
+                let d = dist[x as usize] + 1;
+                if d > r16 {
+                    continue;
+                }
+                for y in neighbours(x) {
+                    if y != CellIndex::MAX && d < dist[y as usize] && passable_now(y) {
+                        dist[y as usize] = d;
+                        set.set(y, true);
+                        queue.push_back(y);
+                        *work += 1;
+                        if *work > budget {
+                            return false;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    true
 }
 
 /// [`reach4_rows`] for grids of at most 128 columns: every row is one `u128`, and only the
@@ -1239,6 +1595,71 @@ mod tests {
                 let mut layered = BitRows::new(1, 1, false);
                 reach4_rows(&pass, centre, r, &mut layered, &mut scratch, |_, _, _, _| {});
                 prop_assert_eq!(&out, &layered);
+            }
+        }
+    }
+
+    proptest! {
+        /// A whole-row reach set repaired after passability changes equals a new search on
+        /// the changed map, cells and distances: obstacles appearing inside the set (walls
+        /// closing a gap, cells cut off, detours past the radius), obstacles removed (decay),
+        /// changes of the centre, one cell toggled twice in one batch, neighbours changed in
+        /// one batch, on grids of one, two and three words a row; a repair that runs out of
+        /// budget says so. The new search's distances are a plain BFS's.
+        #[test]
+        fn repaired_row_sets_equal_new_searches(
+            (w, h) in prop_oneof![(1u32..64, 1u32..30), (64u32..=128, 1u32..40), (129u32..150, 1u32..8)],
+            obstacles in proptest::collection::vec((0u32..150, 0u32..40), 0..300),
+            at in (0u32..150, 0u32..40),
+            r in prop_oneof![0u32..8, 60u32..70, 100u32..300],
+            batches in proptest::collection::vec(
+                proptest::collection::vec((0u32..150, 0u32..40, 0u32..4), 1..12), 1..6),
+            budget in prop_oneof![Just(usize::MAX), 0usize..40],
+        ) {
+            let mut g = crate::model::Grid::new(w as u64, h as u64).unwrap();
+            for (x, y) in obstacles {
+                g.set_free_at(Point::new((x % w) as i64, (y % h) as i64), false);
+            }
+            let centre = g.index(Point::new((at.0 % w) as i64, (at.1 % h) as i64)).unwrap();
+            g.set_free(centre, true);
+            let mut pass = BitRows::from_fn(w, h, |c| g.is_free(c));
+            let mut scratch = RowScratch::default();
+            let (mut set, mut dist) = (BitRows::new(1, 1, false), Vec::new());
+            reach4_rows_dist(&pass, centre, r, &mut set, &mut dist, &mut scratch);
+            let mut repair = RepairScratch::default();
+            for batch in batches {
+                // Each entry toggles a cell, or a short run of neighbours (walls seen at once).
+                let mut changes = Vec::new();
+                for (x, y, run) in batch {
+                    for j in 0..=run {
+                        let c = (y % h) * w + (x + j) % w;
+                        let blocked = pass.get(c);
+                        pass.set(c, !blocked);
+                        changes.push((c, blocked));
+                    }
+                }
+                let ok = repair_rows(&mut set, &mut dist, centre, r, &pass, &changes, &mut repair, budget);
+                let (mut fresh, mut fresh_dist) = (BitRows::new(1, 1, false), Vec::new());
+                reach4_rows_dist(&pass, centre, r, &mut fresh, &mut fresh_dist, &mut scratch);
+                if !ok {
+                    prop_assert!(budget < usize::MAX, "only a bounded repair gives up");
+                    set = fresh;
+                    dist = fresh_dist;
+                    continue;
+                }
+                prop_assert_eq!(&set, &fresh, "cells of {}x{} r {} after {:?}", w, h, r, changes);
+                prop_assert_eq!(&dist, &fresh_dist, "distances after {:?}", changes);
+                if pass.get(centre) {
+                    let mut now = crate::model::Grid::new(w as u64, h as u64).unwrap();
+                    (0..w * h).for_each(|c| now.set_free(c, pass.get(c)));
+                    let topo = Arc::new(Topology::of(&now, Moves::Four));
+                    let mut s = Search::new(&topo);
+                    s.run(&now, centre, r as f64, None);
+                    for c in 0..w * h {
+                        let d = (dist[c as usize] != UNREACHED).then(|| dist[c as usize] as f64);
+                        prop_assert_eq!(d, s.distance(c), "cell {}", c);
+                    }
+                }
             }
         }
     }

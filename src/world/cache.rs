@@ -262,9 +262,36 @@ type ReachKey = (MapKind, CellIndex, u32);
 /// that the agents added stand in.
 type CoverageKey = (MapKind, u32, CellIndex, u32);
 
-/// An agent's whole-row reach set: the key it was computed for, the set and the board version
-/// it was last known valid at.
-type AgentRows = (ReachKey, Rc<Reach>, u64);
+/// A whole-row reach set (a radius past a window) with every cell's distance from its centre
+/// ([`bits::reach4_rows_dist`]), so that passability changes are repaired in it
+/// ([`bits::repair_rows`]) instead of searched again: at such radii nearly every change lies
+/// inside nearly every set, but it changes few of their distances.
+#[derive(Debug, Clone)]
+struct RowEntry {
+    set: Rc<Reach>,
+    dist: Vec<u16>,
+    /// The map version the set is valid at.
+    version: u64,
+    /// When it was last used (for eviction).
+    used: u64,
+}
+
+impl RowEntry {
+    fn bytes(&self) -> usize {
+        let set = match &*self.set {
+            Reach::Rows(rows) => rows.len_words() * 8,
+            Reach::Window(_) => 0,
+        };
+        set + self.dist.capacity() * 2 + 64
+    }
+}
+
+/// Most bytes the whole-row reach sets of one mission may hold (a 100 × 100 map's are 21 KB
+/// each); past it the least recently used half is dropped.
+const ROW_CACHE_BYTES: usize = 24 << 20;
+
+/// Longest change log a whole-row set is repaired through; past it a new search is cheaper.
+const MAX_REPAIR_CHANGES: usize = 256;
 
 /// Connected regions of a map, for the Euclidean metric's "is there a path" question.
 #[derive(Debug, Clone, Default)]
@@ -298,8 +325,11 @@ pub struct PathCache {
     scratch_bits: bits::Scratch,
     scratch_rows: bits::RowScratch,
     spare: Reach,
-    /// Per agent: its latest whole-row reach sets (radii past a window), at most two.
-    agent_rows: Vec<Vec<AgentRows>>,
+    /// Whole-row reach sets by map, centre and radius, with their distances (bounded).
+    rows: HashMap<ReachKey, RowEntry, FxBuildHasher>,
+    rows_bytes: usize,
+    rows_clock: u64,
+    repair: bits::RepairScratch,
     /// The coverages of the current decision (by the memo's epoch), at most two.
     coverages: Vec<(u32, CoverageKey, bits::Coverage)>,
     /// Per agent: the reach sets fetched in the current decision (by the memo's epoch).
@@ -367,7 +397,10 @@ impl PathCache {
             agent_board: vec![CachedSearch::empty(); agents],
             agent_true: vec![CachedSearch::empty(); agents],
             plan: vec![CachedSearch::empty(); agents],
-            agent_rows: vec![Vec::new(); agents],
+            rows: HashMap::default(),
+            rows_bytes: 0,
+            rows_clock: 0,
+            repair: bits::RepairScratch::default(),
             decision_sets: vec![Vec::new(); agents],
             coverages: Vec::new(),
             balls: HashMap::new(),
@@ -581,6 +614,9 @@ impl PathCache {
     /// The cells within `r` steps of `centre` on `kind` (cached until a passability change
     /// within its reach).
     pub fn reach(&mut self, maps: &Maps, kind: MapKind, centre: CellIndex, r: u32) -> Rc<Reach> {
+        if r > bits::MAX_WINDOW_RADIUS {
+            return self.row_reach(maps, kind, centre, r);
+        }
         const SLOTS: usize = 6;
         let slot = match self
             .reach_slots
@@ -626,9 +662,7 @@ impl PathCache {
     }
 
     /// The cells within `r` steps of agent `agent` standing on `from`, on `kind`:
-    /// [`PathCache::reach`] for window radii. Wider sets are whole rows (a kilobyte or more
-    /// each): they are kept per agent, the two latest, instead of per cell, since an agent
-    /// that moved on rarely stands there again before the board has changed.
+    /// [`PathCache::reach`], remembered for the rest of the decision.
     pub fn agent_set(
         &mut self,
         maps: &Maps,
@@ -644,7 +678,7 @@ impl PathCache {
         if let Some((_, _, set)) = seen.iter().find(|e| e.0 == epoch && e.1 == key) {
             return Rc::clone(set);
         }
-        let set = self.agent_set_checked(maps, kind, agent, from, r);
+        let set = self.reach(maps, kind, from, r);
         let seen = &mut self.decision_sets[agent as usize];
         seen.retain(|e| e.0 == epoch);
         if seen.len() >= 2 {
@@ -698,41 +732,138 @@ impl PathCache {
         n
     }
 
-    /// [`PathCache::agent_set`] without the decision's memory.
-    fn agent_set_checked(
+    /// [`PathCache::reach`] past a window's radius: kept with distances, repaired after
+    /// passability changes, and shared by every use of one (map, centre, radius), candidate
+    /// neighbourhoods and agents' sets alike.
+    fn row_reach(&mut self, maps: &Maps, kind: MapKind, centre: CellIndex, r: u32) -> Rc<Reach> {
+        match self.row_entry(maps, kind, centre, r, false) {
+            Some(e) => Rc::clone(&e.set),
+            None => {
+                let pass = pass_bits(maps, &self.true_pass, kind);
+                Rc::new(Reach::compute_set(
+                    pass,
+                    centre,
+                    r,
+                    &mut self.scratch_bits,
+                    &mut self.scratch_rows,
+                ))
+            }
+        }
+    }
+
+    /// The kept whole-row reach set of `centre` and radius `r` on `kind`, up to date (repaired,
+    /// or searched anew when a repair would cost more); `None` for radii too large to keep
+    /// distances of. Its distances are kept once the set is asked for again after a change
+    /// (or with `with_distances`): most sets of agents that move on never are, and a search
+    /// that writes distances costs twice one that does not.
+    fn row_entry(
         &mut self,
         maps: &Maps,
         kind: MapKind,
-        agent: u32,
-        from: CellIndex,
+        centre: CellIndex,
         r: u32,
-    ) -> Rc<Reach> {
-        if r <= bits::MAX_WINDOW_RADIUS {
-            return self.reach(maps, kind, from, r);
+        with_distances: bool,
+    ) -> Option<&RowEntry> {
+        if r > bits::MAX_DIST_RADIUS {
+            return None;
         }
-        let key = (kind, from, r);
-        let kept = &mut self.agent_rows[agent as usize];
-        if let Some(i) = kept.iter().position(|e| e.0 == key) {
-            let (_, set, version) = &mut kept[i];
-            if still_valid(maps, kind, from, r, set, version) {
-                return Rc::clone(set);
-            }
-            kept.remove(i);
-        }
+        let key = (kind, centre, r);
+        let current = maps.version(kind);
+        self.rows_clock += 1;
+        let clock = self.rows_clock;
         let pass = pass_bits(maps, &self.true_pass, kind);
-        let set = Rc::new(Reach::compute_set(
-            pass,
-            from,
-            r,
-            &mut self.scratch_bits,
-            &mut self.scratch_rows,
-        ));
-        let kept = &mut self.agent_rows[agent as usize];
-        if kept.len() >= 2 {
-            kept.remove(0);
+        let mut distances = with_distances;
+        let up_to_date = match self.rows.get_mut(&key) {
+            Some(e) if with_distances && e.dist.is_empty() => {
+                e.used = clock;
+                false
+            }
+            Some(e) if e.version != current && e.dist.is_empty() => {
+                e.used = clock;
+                distances = true;
+                false
+            }
+            Some(e) => {
+                e.used = clock;
+                e.version == current || {
+                    // Only the board changes (the true map's version stays 0).
+                    let changes = maps.board.changes_since(e.version);
+                    // A new search visits every row once per layer: past a quarter of the
+                    // cells, repairing costs more.
+                    let budget = e.dist.len() / 4;
+                    let repaired = changes.len() <= MAX_REPAIR_CHANGES
+                        && match Rc::make_mut(&mut e.set) {
+                            Reach::Rows(set) => bits::repair_rows(
+                                set,
+                                &mut e.dist,
+                                centre,
+                                r,
+                                pass,
+                                changes,
+                                &mut self.repair,
+                                budget,
+                            ),
+                            Reach::Window(_) => false,
+                        };
+                    if repaired {
+                        e.version = current;
+                    }
+                    distances = true;
+                    repaired
+                }
+            }
+            None => false,
+        };
+        if !up_to_date {
+            let (mut set, mut dist) = match self.rows.remove(&key) {
+                Some(old) => {
+                    self.rows_bytes -= old.bytes();
+                    let set = match Rc::try_unwrap(old.set) {
+                        Ok(Reach::Rows(rows)) => rows,
+                        _ => BitRows::new(1, 1, false),
+                    };
+                    (set, old.dist)
+                }
+                None => (BitRows::new(1, 1, false), Vec::new()),
+            };
+            if distances {
+                bits::reach4_rows_dist(
+                    pass,
+                    centre,
+                    r,
+                    &mut set,
+                    &mut dist,
+                    &mut self.scratch_rows,
+                );
+            } else {
+                bits::reach4_rows_set(pass, centre, r, &mut set, &mut self.scratch_rows);
+                dist = Vec::new();
+            }
+            let entry = RowEntry {
+                set: Rc::new(Reach::Rows(set)),
+                dist,
+                version: current,
+                used: clock,
+            };
+            if self.rows_bytes + entry.bytes() > ROW_CACHE_BYTES {
+                self.evict_rows();
+            }
+            self.rows_bytes += entry.bytes();
+            self.rows.insert(key, entry);
         }
-        kept.push((key, Rc::clone(&set), maps.version(kind)));
-        set
+        self.rows.get(&key)
+    }
+
+    /// Drops the least recently used half of the whole-row reach sets.
+    fn evict_rows(&mut self) {
+        let mut used: Vec<u64> = self.rows.values().map(|e| e.used).collect();
+        if used.is_empty() {
+            return;
+        }
+        let mid = used.len() / 2;
+        let (_, &mut threshold, _) = used.select_nth_unstable(mid);
+        self.rows.retain(|_, e| e.used > threshold);
+        self.rows_bytes = self.rows.values().map(RowEntry::bytes).sum();
     }
 
     /// [`PathCache::reach`] ∩ `set`, in a set whose memory is reused (give it back with
@@ -777,6 +908,15 @@ impl PathCache {
     ) -> Vec<(CellIndex, f64)> {
         let w = self.width as i64;
         let mut out = Vec::new();
+        // Past a window's radius the kept whole-row set has every distance.
+        if r > bits::MAX_WINDOW_RADIUS {
+            if let Some(entry) = self.row_entry(maps, kind, centre, r, true) {
+                if let Reach::Rows(rows) = &*entry.set {
+                    rows.for_each_common(set, |c| out.push((c, entry.dist[c as usize] as f64)));
+                    return out;
+                }
+            }
+        }
         // The members are usually few: find them with the (cached) reach set first, then
         // label only them with the layers of a search.
         let found = self.masked_reach(maps, kind, centre, r, set);
@@ -897,6 +1037,72 @@ mod tests {
         assert!(!Rc::ptr_eq(&a, &c));
         // (0,0); (0,1); (0,2), (1,1); (0,3), (1,2), (2,1): the obstacle at (1,0) cuts the rest.
         assert_eq!(c.len(), 7, "{c:?}");
+    }
+
+    #[test]
+    fn a_whole_row_set_is_repaired_after_an_obstacle_inside_it_and_the_cache_stays_bounded() {
+        // Radius 100 on a 100 × 100 board: whole rows. A wall seen inside the kept set (and a
+        // gap in it decaying to unknown) must give what a new search gives, distances too.
+        let grid = Grid::new(100, 100).unwrap();
+        let mut board = Board::new(100, 100);
+        let mut cache = PathCache::new(&grid, Moves::Four, DistanceKind::Path, 1);
+        let centre = 50 * 100 + 20;
+        let fresh = |board: &Board| {
+            let mut out = BitRows::new(1, 1, false);
+            let mut dist = Vec::new();
+            bits::reach4_rows_dist(
+                board.pass_bits(),
+                centre,
+                100,
+                &mut out,
+                &mut dist,
+                &mut bits::RowScratch::default(),
+            );
+            let members: Vec<(CellIndex, f64)> = (0..10_000)
+                .filter(|&c| out.get(c) && board.frontier_bits().get(c))
+                .map(|c| (c, dist[c as usize] as f64))
+                .collect();
+            (Reach::Rows(out), members)
+        };
+        for step in 0..4 {
+            match step {
+                1 => (10..90).for_each(|y| {
+                    board.set_known(y * 100 + 40, Known::Obstacle);
+                }),
+                2 => {
+                    board.set_known(50 * 100 + 40, Known::Unknown);
+                }
+                3 => (0..100).for_each(|y| {
+                    board.set_known(y * 100 + 41, Known::Obstacle);
+                }),
+                _ => {}
+            }
+            (0..100).for_each(|x| {
+                board.set_known(95 * 100 + x, Known::Free);
+            });
+            let maps = Maps {
+                board: &board,
+                grid: &grid,
+            };
+            let (set, members) = fresh(&board);
+            let got = cache.members(&maps, MapKind::Board, centre, 100, board.frontier_bits());
+            assert_eq!(got, members, "members after step {step}");
+            assert_eq!(*cache.reach(&maps, MapKind::Board, centre, 100), set);
+        }
+        // Many kept sets with distances: the oldest go, the memory stays under its bound.
+        let maps = Maps {
+            board: &board,
+            grid: &grid,
+        };
+        for c in (0..10_000).step_by(7) {
+            cache.members(&maps, MapKind::Board, c, 100, board.frontier_bits());
+            assert!(cache.rows_bytes <= ROW_CACHE_BYTES, "{}", cache.rows_bytes);
+        }
+        assert!(
+            cache.rows.len() < 10_000 / 7,
+            "evicted: {}",
+            cache.rows.len()
+        );
     }
 
     #[test]

@@ -240,13 +240,9 @@ impl<'a> DecisionCtx<'a> {
         let me = self.agent();
         let (id, pos) = (me.id, me.pos);
         let board = &self.world.board;
-        // Window radii: one cached bit-parallel reach set and the layers of its members. Wider
-        // radii take one plain search (its distances are what a UPM decision needs).
-        if let Some(r) = self
-            .cache
-            .fast_radius(radius)
-            .filter(|&r| r <= super::bits::MAX_WINDOW_RADIUS)
-        {
+        // One cached bit-parallel reach set and its members' distances (the layers of a window
+        // search, or the distances a whole-row set keeps, shared with the agent's own set).
+        if let Some(r) = self.cache.fast_radius(radius) {
             return self
                 .cache
                 .members(&maps, MapKind::Board, pos, r, board.frontier_bits());
