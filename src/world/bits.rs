@@ -739,11 +739,11 @@ pub struct RepairScratch {
     queued: Vec<u32>,
     affected: Vec<u32>,
     epoch: u32,
-    queue: std::collections::VecDeque<CellIndex>,
+    spread: std::collections::VecDeque<(u16, CellIndex)>,
     cells: Vec<CellIndex>,
     seeds: Vec<(u16, CellIndex)>,
-    spread: std::collections::VecDeque<(u16, CellIndex)>,
-    last_change: Vec<Option<usize>>,
+    blocked: Vec<CellIndex>,
+    opened: Vec<CellIndex>,
 }
 
 impl RepairScratch {
@@ -763,18 +763,41 @@ impl RepairScratch {
     }
 }
 
+/// Takes the entries of `seeds` (sorted) and of `spread` (pushed in nondecreasing order) in
+/// nondecreasing order of distance: with unit steps, a Dijkstra without a heap.
+#[inline]
+fn next_in_order(
+    seeds: &[(u16, CellIndex)],
+    next_seed: &mut usize,
+    spread: &mut std::collections::VecDeque<(u16, CellIndex)>,
+) -> Option<(u16, CellIndex)> {
+    let from_seed = match (seeds.get(*next_seed), spread.front()) {
+        (Some(s), Some(q)) => s.0 <= q.0,
+        (Some(_), None) => true,
+        (None, Some(_)) => false,
+        (None, None) => return None,
+    };
+    if from_seed {
+        *next_seed += 1;
+        Some(seeds[*next_seed - 1])
+    } else {
+        spread.pop_front()
+    }
+}
+
 /// Brings a reach set of [`reach4_rows_dist`] (its cells `set` and distances `dist`, within
-/// `r` steps of `centre`) up to date after the passability changes `changes`, in order, each
-/// a cell with whether it became an obstacle; `passable` is the map after all of them.
+/// `r` steps of `centre`) up to date after the passability changes `changes` (in order, each a
+/// cell with whether it became an obstacle); `passable` is the map after all of them.
 ///
-/// Only cells whose distance changes are visited, one change at a time (exact, as a
-/// dynamic breadth-first search):
-/// - a new obstacle `c` at distance k: a cell at distance k + 1 with another neighbour at k
-///   keeps its distance, and so does everything that such cells support; the cells left
-///   without support (found layer by layer) take the shortest way round from the cells that
-///   kept theirs (a Dijkstra over them alone), or drop out past `r`;
-/// - a new passable cell next to the set: it takes its nearest neighbour's distance + 1 if
-///   that is within `r`, and the decrease spreads breadth-first through cells it shortens.
+/// Only what changed counts (a cell toggled back and forth changed nothing), and only cells
+/// whose distance changes are visited (exact, as a dynamic breadth-first search):
+/// - new obstacles, all at once: a reached cell with a neighbour one step nearer that is
+///   neither new obstacle nor itself lost keeps its distance; the cells left without one
+///   (found in order of distance) take the shortest way round from the cells that kept
+///   theirs (a Dijkstra over them alone), or drop out past `r`;
+/// - then each new passable cell: it takes its nearest neighbour's distance + 1 if that is
+///   within `r`, and the decrease spreads breadth-first through the cells it shortens (the
+///   cells still to be opened count as obstacles until their turn).
 ///
 /// The centre belongs to the set whatever its passability (as in [`reach4_rows_set`]), so a
 /// change of it changes nothing. Returns false, leaving `set` and `dist` unusable, when
@@ -790,50 +813,6 @@ pub fn repair_rows(
     scratch: &mut RepairScratch,
     budget: usize,
 ) -> bool {
-    let cells = (passable.width * passable.height) as usize;
-    let r16 = r.min(MAX_DIST_RADIUS) as u16;
-    let mut work = 0usize;
-    // The last change of each changed cell, for its passability between changes.
-    let mut scratch_last = std::mem::take(&mut scratch.last_change);
-    if scratch_last.len() < cells {
-        scratch_last.resize(cells, None);
-    }
-    for (i, &(c, _)) in changes.iter().enumerate() {
-        scratch_last[c as usize] = Some(i);
-    }
-    let done = repair_each(
-        set,
-        dist,
-        centre,
-        r16,
-        passable,
-        changes,
-        scratch,
-        budget,
-        &scratch_last,
-        &mut work,
-    );
-    for &(c, _) in changes {
-        scratch_last[c as usize] = None;
-    }
-    scratch.last_change = scratch_last;
-    done
-}
-
-/// The loop of [`repair_rows`] over its changes.
-#[allow(clippy::too_many_arguments)]
-fn repair_each(
-    set: &mut BitRows,
-    dist: &mut [u16],
-    centre: CellIndex,
-    r16: u16,
-    passable: &BitRows,
-    changes: &[(CellIndex, bool)],
-    scratch: &mut RepairScratch,
-    budget: usize,
-    scratch_last: &[Option<usize>],
-    work: &mut usize,
-) -> bool {
     let (w, h) = (passable.width, passable.height);
     let cells = (w * h) as usize;
     let neighbours = |c: CellIndex| -> [CellIndex; 4] {
@@ -845,150 +824,165 @@ fn repair_each(
             if y + 1 < h { c + w } else { CellIndex::MAX },
         ]
     };
-    for (i, &(c, blocked)) in changes.iter().enumerate() {
-        if c == centre {
+    let r16 = r.min(MAX_DIST_RADIUS) as u16;
+    let mut work = 0usize;
+    // What changed: a cell's state before its first change (passable if that change blocked
+    // it) against its state now.
+    let epoch = scratch.next_epoch(cells);
+    let RepairScratch {
+        queued,
+        blocked,
+        opened,
+        ..
+    } = &mut *scratch;
+    blocked.clear();
+    opened.clear();
+    for &(c, became_blocked) in changes {
+        if c == centre || queued[c as usize] == epoch {
             continue;
         }
+        queued[c as usize] = epoch;
+        let (before, now) = (became_blocked, passable.get(c));
+        if before && !now {
+            blocked.push(c);
+        } else if !before && now {
+            opened.push(c);
+        }
+    }
+    if !blocked.is_empty() {
         let epoch = scratch.next_epoch(cells);
         let RepairScratch {
             queued,
             affected,
-            queue,
+            spread,
             cells: lost,
             seeds,
-            spread,
+            blocked,
             ..
-        } = scratch;
-        if blocked {
-            let k = dist[c as usize];
+        } = &mut *scratch;
+        // The cells that lose every shortest path, in order of distance from the successors
+        // of the new obstacles.
+        seeds.clear();
+        for &b in blocked.iter() {
+            let k = dist[b as usize];
             if k == UNREACHED {
                 continue;
             }
-            dist[c as usize] = UNREACHED;
-            set.set(c, false);
-            // The cells that lose every shortest path, layer by layer from c's successors.
-            queue.clear();
-            lost.clear();
-            for n in neighbours(c) {
-                if n != CellIndex::MAX && dist[n as usize] == k + 1 {
+            dist[b as usize] = UNREACHED;
+            set.set(b, false);
+            for n in neighbours(b) {
+                if n != CellIndex::MAX && dist[n as usize] == k + 1 && queued[n as usize] != epoch {
                     queued[n as usize] = epoch;
-                    queue.push_back(n);
+                    seeds.push((k + 1, n));
                 }
             }
-            while let Some(y) = queue.pop_front() {
-                let dy = dist[y as usize];
-                let supported = neighbours(y).into_iter().any(|p| {
-                    p != CellIndex::MAX
-                        && dist[p as usize] == dy - 1
-                        && affected[p as usize] != epoch
-                });
-                if supported {
-                    continue;
-                }
-                affected[y as usize] = epoch;
-                lost.push(y);
-                *work += 1;
-                if *work > budget {
-                    return false;
-                }
-                for s in neighbours(y) {
-                    if s != CellIndex::MAX
-                        && dist[s as usize] == dy + 1
-                        && queued[s as usize] != epoch
-                    {
-                        queued[s as usize] = epoch;
-                        queue.push_back(s);
-                    }
+        }
+        seeds.sort_unstable();
+        spread.clear();
+        lost.clear();
+        let mut next_seed = 0;
+        while let Some((dy, y)) = next_in_order(seeds, &mut next_seed, spread) {
+            if dist[y as usize] != dy {
+                continue; // itself a new obstacle
+            }
+            let supported = neighbours(y).into_iter().any(|p| {
+                p != CellIndex::MAX && dist[p as usize] == dy - 1 && affected[p as usize] != epoch
+            });
+            if supported {
+                continue;
+            }
+            affected[y as usize] = epoch;
+            lost.push(y);
+            work += 1;
+            if work > budget {
+                return false;
+            }
+            for s in neighbours(y) {
+                if s != CellIndex::MAX && dist[s as usize] == dy + 1 && queued[s as usize] != epoch
+                {
+                    queued[s as usize] = epoch;
+                    spread.push_back((dy + 1, s));
                 }
             }
-            // Their new distances: from the cells that kept theirs, then among themselves.
-            for &a in lost.iter() {
-                dist[a as usize] = UNREACHED;
+        }
+        // Their new distances: from the cells that kept theirs, then among themselves.
+        for &a in lost.iter() {
+            dist[a as usize] = UNREACHED;
+        }
+        seeds.clear();
+        for &a in lost.iter() {
+            let best = neighbours(a)
+                .into_iter()
+                .filter(|&p| p != CellIndex::MAX && affected[p as usize] != epoch)
+                .map(|p| dist[p as usize])
+                .min()
+                .unwrap_or(UNREACHED);
+            if best < r16 {
+                dist[a as usize] = best + 1;
+                seeds.push((best + 1, a));
             }
-            // Unit steps: the seeds in order of distance merged with a first-in first-out
-            // queue of the cells they reach is a Dijkstra without a heap.
-            seeds.clear();
-            for &a in lost.iter() {
-                let best = neighbours(a)
-                    .into_iter()
-                    .filter(|&p| p != CellIndex::MAX && affected[p as usize] != epoch)
-                    .map(|p| dist[p as usize])
-                    .min()
-                    .unwrap_or(UNREACHED);
-                if best < r16 {
-                    dist[a as usize] = best + 1;
-                    seeds.push((best + 1, a));
+        }
+        seeds.sort_unstable();
+        spread.clear();
+        let mut next_seed = 0;
+        while let Some((d, a)) = next_in_order(seeds, &mut next_seed, spread) {
+            if d != dist[a as usize] || d >= r16 {
+                continue;
+            }
+            for b in neighbours(a) {
+                if b != CellIndex::MAX && affected[b as usize] == epoch && d + 1 < dist[b as usize]
+                {
+                    dist[b as usize] = d + 1;
+                    spread.push_back((d + 1, b));
                 }
             }
-            seeds.sort_unstable();
-            spread.clear();
-            let mut next_seed = 0;
-            loop {
-                let from_seed = match (seeds.get(next_seed), spread.front()) {
-                    (Some(s), Some(q)) => s.0 <= q.0,
-                    (Some(_), None) => true,
-                    (None, Some(_)) => false,
-                    (None, None) => break,
-                };
-                let (d, a) = if from_seed {
-                    next_seed += 1;
-                    seeds[next_seed - 1]
-                } else {
-                    spread.pop_front().expect("not empty")
-                };
-                if d != dist[a as usize] || d >= r16 {
-                    continue;
-                }
-                for b in neighbours(a) {
-                    if b != CellIndex::MAX
-                        && affected[b as usize] == epoch
-                        && d + 1 < dist[b as usize]
-                    {
-                        dist[b as usize] = d + 1;
-                        spread.push_back((d + 1, b));
-                    }
-                }
-            }
-            for &a in lost.iter() {
-                set.set(a, dist[a as usize] != UNREACHED);
-            }
-        } else {
-            // Passable after change i: as the map is now unless a later change toggles it.
-            let later = &changes[i + 1..];
-            let last_change = &scratch_last;
-            let passable_now = |y: CellIndex| {
-                if last_change[y as usize].is_some_and(|j| j > i) {
-                    let first = later.iter().find(|e| e.0 == y).expect("a later change");
-                    first.1
-                } else {
-                    passable.get(y)
-                }
-            };
-            let m = neighbours(c)
+        }
+        for &a in lost.iter() {
+            set.set(a, dist[a as usize] != UNREACHED);
+        }
+    }
+    if !scratch.opened.is_empty() {
+        // Cells still to be opened are marked: obstacles until their turn.
+        let pending = scratch.next_epoch(cells);
+        let RepairScratch {
+            queued,
+            spread,
+            opened,
+            ..
+        } = &mut *scratch;
+        for &u in opened.iter() {
+            queued[u as usize] = pending;
+        }
+        for &u in opened.iter() {
+            queued[u as usize] = 0;
+            let m = neighbours(u)
                 .into_iter()
                 .filter(|&n| n != CellIndex::MAX)
                 .map(|n| dist[n as usize])
                 .min()
                 .unwrap_or(UNREACHED);
-            if m >= r16 || m + 1 >= dist[c as usize] {
+            if m >= r16 || m + 1 >= dist[u as usize] {
                 continue;
             }
-            dist[c as usize] = m + 1;
-            set.set(c, true);
-            queue.clear();
-            queue.push_back(c);
-            while let Some(x) = queue.pop_front() {
-                let d = dist[x as usize] + 1;
-                if d > r16 {
+            dist[u as usize] = m + 1;
+            set.set(u, true);
+            spread.clear();
+            spread.push_back((m + 1, u));
+            while let Some((d, x)) = spread.pop_front() {
+                if d >= r16 {
                     continue;
                 }
                 for y in neighbours(x) {
-                    if y != CellIndex::MAX && d < dist[y as usize] && passable_now(y) {
-                        dist[y as usize] = d;
+                    if y != CellIndex::MAX
+                        && d + 1 < dist[y as usize]
+                        && passable.get(y)
+                        && queued[y as usize] != pending
+                    {
+                        dist[y as usize] = d + 1;
                         set.set(y, true);
-                        queue.push_back(y);
-                        *work += 1;
-                        if *work > budget {
+                        spread.push_back((d + 1, y));
+                        work += 1;
+                        if work > budget {
                             return false;
                         }
                     }

@@ -788,9 +788,10 @@ impl PathCache {
                 e.version == current || {
                     // Only the board changes (the true map's version stays 0).
                     let changes = maps.board.changes_since(e.version);
-                    // A new search visits every row once per layer: past a quarter of the
-                    // cells, repairing costs more.
-                    let budget = e.dist.len() / 4;
+                    // A repair costs a few hundred instructions a changed cell, a new search
+                    // with distances ~50 a cell: past a sixteenth of them, searching is cheaper
+                    // (measured at R = 136).
+                    let budget = e.dist.len() / 16;
                     let repaired = changes.len() <= MAX_REPAIR_CHANGES
                         && match Rc::make_mut(&mut e.set) {
                             Reach::Rows(set) => bits::repair_rows(
