@@ -36,7 +36,7 @@ pub struct Hold {
 }
 
 /// Side of the square blocks of cells over which passability changes are tracked.
-pub const BLOCK: u32 = 4;
+pub(crate) const BLOCK: u32 = 4;
 
 /// What a change of one cell did to the frontier set and to passability.
 #[derive(Debug, Default, Clone, Copy, PartialEq, Eq)]
@@ -126,12 +126,12 @@ impl Board {
     }
 
     /// Every cell's known state, in cell-index order (for replays, which compare whole boards).
-    pub fn known_cells(&self) -> &[Known] {
+    pub(crate) fn known_cells(&self) -> &[Known] {
         &self.known
     }
 
     /// Every cell's last-seen time, in cell-index order (0 for cells never seen).
-    pub fn last_seen_cells(&self) -> &[Tick] {
+    pub(crate) fn last_seen_cells(&self) -> &[Tick] {
         &self.last_seen
     }
 
@@ -147,7 +147,7 @@ impl Board {
     }
 
     /// Number of cells known to be free.
-    pub fn known_free(&self) -> usize {
+    pub(crate) fn known_free(&self) -> usize {
         self.known_free
     }
 
@@ -157,7 +157,7 @@ impl Board {
         self.holds[c as usize]
     }
 
-    pub fn set_hold(&mut self, c: CellIndex, hold: Option<Hold>) {
+    pub(crate) fn set_hold(&mut self, c: CellIndex, hold: Option<Hold>) {
         self.holds[c as usize] = hold;
     }
 
@@ -239,17 +239,17 @@ impl Board {
     }
 
     /// The passability changes after `version`: each cell with whether it became an obstacle.
-    pub fn changes_since(&self, version: u64) -> &[(CellIndex, bool)] {
+    pub(crate) fn changes_since(&self, version: u64) -> &[(CellIndex, bool)] {
         &self.pass_log[version as usize..]
     }
 
     /// The board's planning map as bits: set where not known to be an obstacle.
-    pub fn pass_bits(&self) -> &BitRows {
+    pub(crate) fn pass_bits(&self) -> &BitRows {
         &self.pass_bits
     }
 
     /// The frontier set as bits.
-    pub fn frontier_bits(&self) -> &BitRows {
+    pub(crate) fn frontier_bits(&self) -> &BitRows {
         &self.frontier_bits
     }
 
@@ -266,13 +266,13 @@ impl Board {
 
     /// The number of passability changes so far: a version of the board's planning map.
     #[inline]
-    pub fn pass_version(&self) -> u64 {
+    pub(crate) fn pass_version(&self) -> u64 {
         self.pass_changes
     }
 
     /// Whether any passability change after `version` happened within Chebyshev distance
     /// `radius` of `centre` (a superset of the cells a search of that radius can reach).
-    pub fn changed_near(&self, centre: CellIndex, radius: f64, version: u64) -> bool {
+    pub(crate) fn changed_near(&self, centre: CellIndex, radius: f64, version: u64) -> bool {
         if self.pass_changes == version {
             return false;
         }

@@ -71,7 +71,7 @@ impl Maps<'_> {
         }
     }
 
-    pub fn passable(&self, kind: MapKind, cell: CellIndex) -> bool {
+    pub(crate) fn passable(&self, kind: MapKind, cell: CellIndex) -> bool {
         match kind {
             MapKind::Board => self.board.passable(cell),
             MapKind::True => self.grid.is_free(cell),
@@ -81,7 +81,7 @@ impl Maps<'_> {
 
 /// A dense search remembered with what it was computed for.
 #[derive(Debug, Clone)]
-pub struct CachedSearch {
+pub(crate) struct CachedSearch {
     search: Option<Search>,
     kind: MapKind,
     source: CellIndex,
@@ -196,7 +196,7 @@ fn pass_bits<'m>(maps: &'m Maps, true_pass: &'m BitRows, kind: MapKind) -> &'m B
 }
 
 /// The cells within a radius of a cell, with their distances.
-pub type Ball = Rc<Vec<(CellIndex, f64)>>;
+pub(crate) type Ball = Rc<Vec<(CellIndex, f64)>>;
 
 #[derive(Debug, Clone)]
 struct CachedBall {
@@ -389,7 +389,7 @@ impl PathCache {
         self.moves
     }
 
-    pub fn metric(&self) -> DistanceKind {
+    pub(crate) fn metric(&self) -> DistanceKind {
         self.metric
     }
 
@@ -434,7 +434,7 @@ impl PathCache {
 
     /// The distance from agent `agent` standing on `from` to `to` on map `kind`, where the
     /// caller needs exact answers up to `limit` (beyond it, infinity may be returned).
-    pub fn agent_distance(
+    pub(crate) fn agent_distance(
         &mut self,
         maps: &Maps,
         kind: MapKind,
@@ -465,7 +465,7 @@ impl PathCache {
 
     /// The cells within `radius` of agent `agent` standing on `from`, with distances, on `kind`.
     /// Only cells a path reaches are listed (MODEL M9.10).
-    pub fn agent_reach(
+    pub(crate) fn agent_reach(
         &mut self,
         maps: &Maps,
         kind: MapKind,
@@ -491,7 +491,13 @@ impl PathCache {
     }
 
     /// The cells within `radius` of `centre` on `kind`, with distances (cached).
-    pub fn ball(&mut self, maps: &Maps, kind: MapKind, centre: CellIndex, radius: f64) -> Ball {
+    pub(crate) fn ball(
+        &mut self,
+        maps: &Maps,
+        kind: MapKind,
+        centre: CellIndex,
+        radius: f64,
+    ) -> Ball {
         let key = BallKey {
             kind,
             centre,
@@ -548,7 +554,7 @@ impl PathCache {
 
     /// The path field from `goal` that has settled `from`, for agent `agent`'s stepping. Its
     /// distances are path lengths whatever the metric: agents move along paths.
-    pub fn plan_field(
+    pub(crate) fn plan_field(
         &mut self,
         maps: &Maps,
         kind: MapKind,
@@ -560,14 +566,14 @@ impl PathCache {
     }
 
     /// Forgets an agent's plan field (its job changed); keeps its memory for the next one.
-    pub fn drop_plan(&mut self, agent: u32) {
+    pub(crate) fn drop_plan(&mut self, agent: u32) {
         self.plan[agent as usize].valid = false;
     }
 
     /// The whole-cell radius of the bit-parallel fast path for a distance limit, if it applies:
     /// 4-connected path lengths are whole numbers, so `d ≤ radius` is "within ⌊radius⌋ steps"
     /// (and no path is longer than the number of cells).
-    pub fn fast_radius(&self, radius: f64) -> Option<u32> {
+    pub(crate) fn fast_radius(&self, radius: f64) -> Option<u32> {
         let r = (radius * (1.0 + paths::LENGTH_TOLERANCE))
             .floor()
             .min(self.topology.cells() as f64);
@@ -629,7 +635,7 @@ impl PathCache {
     /// [`PathCache::reach`] for window radii. Wider sets are whole rows (a kilobyte or more
     /// each): they are kept per agent, the two latest, instead of per cell, since an agent
     /// that moved on rarely stands there again before the board has changed.
-    pub fn agent_set(
+    pub(crate) fn agent_set(
         &mut self,
         maps: &Maps,
         kind: MapKind,
@@ -661,7 +667,7 @@ impl PathCache {
     /// so that each neighbourhood then costs a few popcounts per row, not one intersection per
     /// agent (large teams).
     #[allow(clippy::too_many_arguments)]
-    pub fn coverage_sum(
+    pub(crate) fn coverage_sum(
         &mut self,
         maps: &Maps,
         kind: MapKind,
@@ -737,7 +743,7 @@ impl PathCache {
 
     /// [`PathCache::reach`] ∩ `set`, in a set whose memory is reused (give it back with
     /// [`PathCache::recycle`]).
-    pub fn masked_reach(
+    pub(crate) fn masked_reach(
         &mut self,
         maps: &Maps,
         kind: MapKind,
@@ -759,7 +765,7 @@ impl PathCache {
     }
 
     /// Returns a set from [`PathCache::masked_reach`] for reuse.
-    pub fn recycle(&mut self, set: Reach) {
+    pub(crate) fn recycle(&mut self, set: Reach) {
         if matches!(set, Reach::Window(_)) {
             self.spare = set;
         }
@@ -767,7 +773,7 @@ impl PathCache {
 
     /// The cells of `set` within `r` steps of `centre` on `kind`, with their distances, in
     /// increasing cell index (one layered bit-parallel search; not cached).
-    pub fn members(
+    pub(crate) fn members(
         &mut self,
         maps: &Maps,
         kind: MapKind,
@@ -826,7 +832,7 @@ impl PathCache {
 
     /// A search from `sources` on `kind` that stops after the first length at which `visit`
     /// finds something (see [`Search::run_sources`]); not cached.
-    pub fn search_sources(
+    pub(crate) fn search_sources(
         &mut self,
         maps: &Maps,
         kind: MapKind,

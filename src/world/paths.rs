@@ -14,10 +14,10 @@ use std::sync::Arc;
 use crate::model::{CellIndex, Grid, Moves};
 
 /// √2, the length of a diagonal step.
-pub const SQRT2: f64 = std::f64::consts::SQRT_2;
+pub(crate) const SQRT2: f64 = std::f64::consts::SQRT_2;
 
 /// Path lengths within this relative difference are equal (MODEL M9.9).
-pub const LENGTH_TOLERANCE: f64 = 1e-9;
+pub(crate) const LENGTH_TOLERANCE: f64 = 1e-9;
 
 /// `a ≤ b`, with lengths within [`LENGTH_TOLERANCE`] counted as equal.
 #[inline]
@@ -28,7 +28,7 @@ pub fn length_le(a: f64, b: f64) -> bool {
 
 /// Whether two lengths are equal within [`LENGTH_TOLERANCE`].
 #[inline]
-pub fn length_eq(a: f64, b: f64) -> bool {
+pub(crate) fn length_eq(a: f64, b: f64) -> bool {
     length_le(a, b) && length_le(b, a)
 }
 
@@ -135,7 +135,7 @@ impl Topology {
 
     /// The on-grid neighbours of a cell (`NONE` off the grid), ignoring passability.
     #[inline]
-    pub fn neighbours_of(&self, cell: CellIndex) -> &[CellIndex] {
+    pub(crate) fn neighbours_of(&self, cell: CellIndex) -> &[CellIndex] {
         &self.neighbours[cell as usize * self.k..(cell as usize + 1) * self.k]
     }
 
@@ -394,7 +394,7 @@ impl Search {
     /// of its nearest source (ties to the smaller index: a Voronoi partition). When `visit`
     /// returns `true` the search finishes the cells of that length and stops, so that every
     /// cell found at the smallest length is seen. Returns the cells found, in settling order.
-    pub fn run_sources<M: PassMap + ?Sized>(
+    pub(crate) fn run_sources<M: PassMap + ?Sized>(
         &mut self,
         map: &M,
         sources: &[CellIndex],
@@ -533,7 +533,7 @@ impl Search {
 
     /// The length to `cell`, or infinity.
     #[inline]
-    pub fn distance_or_inf(&self, cell: CellIndex) -> f64 {
+    pub(crate) fn distance_or_inf(&self, cell: CellIndex) -> f64 {
         self.distance(cell).unwrap_or(f64::INFINITY)
     }
 
@@ -566,7 +566,7 @@ pub fn next_step<M: PassMap + ?Sized>(map: &M, field: &Search, from: CellIndex) 
 /// Every allowed step from `from` on a shortest path to the source of `field`, in increasing
 /// cell index, written to `out`; returns how many (0 if `from` was not reached or is the
 /// goal). [`next_step`] is the first of them; a random tie-break draws among them (M9.5).
-pub fn shortest_steps<M: PassMap + ?Sized>(
+pub(crate) fn shortest_steps<M: PassMap + ?Sized>(
     map: &M,
     field: &Search,
     from: CellIndex,
