@@ -19,7 +19,10 @@
 //! measures (MODEL M6). Every setting and its path is listed in
 //! [`model::settings::SETTINGS`]; the rules are in `docs/model.md`. A rule of your own is a
 //! `Strategy` registered by name with [`strategy::registry::register`], after which scenario
-//! files may name it (`examples/custom_strategy.rs`).
+//! files may name it (`examples/custom_strategy.rs`). What is `pub` is this API and what it
+//! reaches (scenario data, the syntax tree for editor tooling, the decision context and the
+//! protocol operations a rule of your own uses, reports); the engine's mechanics are
+//! `pub(crate)`.
 //!
 //! ```
 //! use hgsim::diagnostic::SourceFile;
