@@ -10,7 +10,7 @@
 use crate::model::CellIndex;
 
 /// Largest radius a [`Window`] can hold.
-pub(crate) const MAX_WINDOW_RADIUS: u32 = 63;
+pub const MAX_WINDOW_RADIUS: u32 = 63;
 
 /// Words per row: two for every grid up to 128 cells wide, so that such a row always reads
 /// as one `u128`.
@@ -46,7 +46,7 @@ impl BitRows {
     }
 
     /// The set of cells for which `f` holds.
-    pub(crate) fn from_fn(width: u32, height: u32, f: impl Fn(CellIndex) -> bool) -> BitRows {
+    pub fn from_fn(width: u32, height: u32, f: impl Fn(CellIndex) -> bool) -> BitRows {
         let mut b = BitRows::new(width, height, false);
         for c in 0..width * height {
             if f(c) {
@@ -76,13 +76,13 @@ impl BitRows {
 
     /// Bits `x0 .. x0 + len` of row `y` (len ≤ 127), bit 0 for `x0`; cells off the grid read 0.
     #[inline]
-    pub(crate) fn window_row(&self, y: i64, x0: i64, len: u32) -> u128 {
+    pub fn window_row(&self, y: i64, x0: i64, len: u32) -> u128 {
         self.row_window(y, x0, len)
     }
 
     /// [`BitRows::window_row`] for the `n` rows from `y0`, appended to `out`: the shift and
     /// the mask are worked out once for all of them.
-    pub(crate) fn window_rows(&self, y0: i64, x0: i64, len: u32, n: usize, out: &mut Vec<u128>) {
+    pub fn window_rows(&self, y0: i64, x0: i64, len: u32, n: usize, out: &mut Vec<u128>) {
         out.reserve(n);
         if self.words != 2 || len == 0 || x0 >= 128 || x0 <= -128 {
             out.extend((0..n as i64).map(|j| self.row_window(y0 + j, x0, len)));
@@ -178,7 +178,7 @@ impl Window {
 
     /// Whether the set is an obstacle-free diamond, so that path distances from the centre
     /// are Manhattan distances.
-    pub(crate) fn is_diamond(&self) -> bool {
+    pub fn is_diamond(&self) -> bool {
         self.diamond
     }
 
@@ -198,7 +198,7 @@ impl Window {
 
     /// Whether the window holds `(x, y)`.
     #[inline]
-    pub(crate) fn contains_xy(&self, x: i64, y: i64) -> bool {
+    pub fn contains_xy(&self, x: i64, y: i64) -> bool {
         let (i, j) = (x - self.cx + self.r as i64, y - self.cy + self.r as i64);
         let side = 2 * self.r as i64 + 1;
         i >= 0 && j >= 0 && i < side && j < side && self.rows[j as usize] >> i & 1 == 1
@@ -214,7 +214,7 @@ impl Window {
     }
 
     /// |self ∩ set|.
-    pub(crate) fn count_with(&self, set: &BitRows) -> u32 {
+    pub fn count_with(&self, set: &BitRows) -> u32 {
         let side = 2 * self.r + 1;
         let (x0, y0) = (self.cx - self.r as i64, self.cy - self.r as i64);
         // Row by row, skipping empty rows (a neighbourhood's jobs are usually few).
@@ -262,7 +262,7 @@ impl Window {
 
 /// Scratch rows for [`reach4`], kept between calls so that searches do not allocate.
 #[derive(Debug, Clone, Default)]
-pub(crate) struct Scratch {
+pub struct Scratch {
     pass: Vec<u128>,
     /// The diamond |dx| + |dy| ≤ r of the last radius, as window rows.
     diamond: Vec<u128>,
@@ -284,7 +284,7 @@ pub fn reach4(passable: &BitRows, centre: CellIndex, r: u32, out: &mut Window) {
 /// [`reach4`] with a shortcut: when no obstacle lies inside the diamond |dx| + |dy| ≤ r,
 /// the reach is that diamond clipped to the grid (a monotone path to any of its cells stays
 /// inside it), and no search is needed.
-pub(crate) fn reach4_shortcut(
+pub fn reach4_shortcut(
     passable: &BitRows,
     centre: CellIndex,
     r: u32,
@@ -339,7 +339,7 @@ pub(crate) fn reach4_shortcut(
 
 /// [`reach4`] that also reports each layer: `layer(k, y, x0, bits)` gets, for every row of the
 /// window, the cells first reached at distance `k` (bit `i` is column `x0 + i`).
-pub(crate) fn reach4_layers(
+pub fn reach4_layers(
     passable: &BitRows,
     centre: CellIndex,
     r: u32,
@@ -451,7 +451,7 @@ grow_window!(grow_window_u128, u128, 130);
 
 /// Scratch rows for [`reach4_rows`] and [`reach4_rows_set`].
 #[derive(Debug, Clone, Default)]
-pub(crate) struct RowScratch {
+pub struct RowScratch {
     frontier: Vec<u64>,
     next: Vec<u64>,
     wide: [Vec<u128>; 3],
@@ -462,7 +462,7 @@ pub(crate) struct RowScratch {
 
 impl BitRows {
     /// Makes this the empty set of a `width` × `height` grid, reusing its memory.
-    pub(crate) fn reset(&mut self, width: u32, height: u32) {
+    pub fn reset(&mut self, width: u32, height: u32) {
         self.width = width;
         self.height = height;
         self.words = words_per_row(width);
@@ -471,7 +471,7 @@ impl BitRows {
     }
 
     /// |self ∩ other ∩ window| is computed by [`Window::count_with`]; this is |self ∩ other|.
-    pub(crate) fn count_and(&self, other: &BitRows) -> u32 {
+    pub fn count_and(&self, other: &BitRows) -> u32 {
         self.bits
             .iter()
             .zip(&other.bits)
@@ -483,7 +483,7 @@ impl BitRows {
 /// [`reach4_layers`] for any radius, over whole rows of the grid: fills `out` with the cells
 /// within 4-connected path distance `r` of `centre` through `passable`, and reports each new
 /// layer `k` word by word as `layer(k, y, x0, bits)` (bit `i` is column `x0 + i`).
-pub(crate) fn reach4_rows(
+pub fn reach4_rows(
     passable: &BitRows,
     centre: CellIndex,
     r: u32,
@@ -578,7 +578,7 @@ pub(crate) fn reach4_rows(
 /// the rows are kept in separate arrays and no layer is reported, so that one layer is a
 /// loop without branches over rows that the compiler vectorises; the search stops as soon
 /// as a layer adds nothing (the component is exhausted).
-pub(crate) fn reach4_rows_set(
+pub fn reach4_rows_set(
     passable: &BitRows,
     centre: CellIndex,
     r: u32,
@@ -747,7 +747,7 @@ pub enum Reach {
 
 impl Reach {
     /// The cells within 4-connected path distance `r` of `centre` through `passable`.
-    pub(crate) fn compute(
+    pub fn compute(
         passable: &BitRows,
         centre: CellIndex,
         r: u32,
@@ -764,7 +764,7 @@ impl Reach {
 
     /// [`Reach::compute`], reporting each layer as `layer(k, y, x0, bits)` (bit `i` of `bits`
     /// is column `x0 + i`; up to 128 bits).
-    pub(crate) fn compute_layers(
+    pub fn compute_layers(
         passable: &BitRows,
         centre: CellIndex,
         r: u32,
@@ -786,7 +786,7 @@ impl Reach {
     }
 
     /// [`Reach::compute`] without layers, taking [`reach4_shortcut`] when it can.
-    pub(crate) fn compute_set(
+    pub fn compute_set(
         passable: &BitRows,
         centre: CellIndex,
         r: u32,
@@ -803,7 +803,7 @@ impl Reach {
     }
 
     /// self ∩ set.
-    pub(crate) fn masked(&self, set: &BitRows) -> Reach {
+    pub fn masked(&self, set: &BitRows) -> Reach {
         match self {
             Reach::Window(w) => Reach::Window(w.intersect(set)),
             Reach::Rows(r) => {
@@ -839,7 +839,7 @@ impl Reach {
     /// Whether a passability change of cell `c` (to an obstacle if `blocked`) can change this
     /// reach set of a 4-connected search: a new obstacle matters only on a reached cell, a
     /// new passable cell only next to one.
-    pub(crate) fn affected_by(&self, c: CellIndex, blocked: bool, width: u32, height: u32) -> bool {
+    pub fn affected_by(&self, c: CellIndex, blocked: bool, width: u32, height: u32) -> bool {
         if blocked {
             return self.contains(c, width);
         }
@@ -851,7 +851,7 @@ impl Reach {
     }
 
     /// |self ∩ other|.
-    pub(crate) fn count_and(&self, other: &Reach) -> u32 {
+    pub fn count_and(&self, other: &Reach) -> u32 {
         match (self, other) {
             (Reach::Window(a), Reach::Window(b)) => a.count_and(b),
             (Reach::Window(a), Reach::Rows(b)) | (Reach::Rows(b), Reach::Window(a)) => {
@@ -862,7 +862,7 @@ impl Reach {
     }
 
     /// Calls `f(cell)` for every cell, `width` being the grid's.
-    pub(crate) fn for_each_cell(&self, width: u32, mut f: impl FnMut(CellIndex)) {
+    pub fn for_each_cell(&self, width: u32, mut f: impl FnMut(CellIndex)) {
         match self {
             Reach::Window(w) => w.for_each(|x, y| f((y * width as i64 + x) as CellIndex)),
             Reach::Rows(r) => {
@@ -886,7 +886,7 @@ impl Reach {
 /// a few popcounts per row however many sets were added (the counters CF, CF + UF of MODEL
 /// M4.3 summed over a neighbourhood, M4.5, for large teams).
 #[derive(Debug, Clone, Default)]
-pub(crate) struct Coverage {
+pub struct Coverage {
     width: u32,
     height: u32,
     planes: Vec<BitRows>,
@@ -894,7 +894,7 @@ pub(crate) struct Coverage {
 
 impl Coverage {
     /// Makes this the coverage of no set on a `width` × `height` grid, reusing its memory.
-    pub(crate) fn reset(&mut self, width: u32, height: u32) {
+    pub fn reset(&mut self, width: u32, height: u32) {
         self.width = width;
         self.height = height;
         for p in &mut self.planes {
@@ -959,7 +959,7 @@ impl Coverage {
     }
 
     /// Σ over the cells of `set` of their counts.
-    pub(crate) fn sum_over(&self, set: &Reach) -> u32 {
+    pub fn sum_over(&self, set: &Reach) -> u32 {
         let mut n = 0;
         for (b, plane) in self.planes.iter().enumerate() {
             let k = match set {
@@ -974,7 +974,7 @@ impl Coverage {
 
 /// Calls `f(x)` for each set bit of `bits`, bit `i` meaning column `x0 + i`.
 #[inline]
-pub(crate) fn for_each_bit(mut bits: u128, x0: i64, mut f: impl FnMut(i64)) {
+pub fn for_each_bit(mut bits: u128, x0: i64, mut f: impl FnMut(i64)) {
     while bits != 0 {
         let i = bits.trailing_zeros();
         f(x0 + i as i64);
@@ -984,14 +984,14 @@ pub(crate) fn for_each_bit(mut bits: u128, x0: i64, mut f: impl FnMut(i64)) {
 
 impl Window {
     /// The cells of the window that are also in `set`, as a window of the same centre.
-    pub(crate) fn intersect(&self, set: &BitRows) -> Window {
+    pub fn intersect(&self, set: &BitRows) -> Window {
         let mut out = Window::empty();
         self.intersect_into(set, &mut out);
         out
     }
 
     /// [`Window::intersect`] into an existing window (no allocation once it has grown).
-    pub(crate) fn intersect_into(&self, set: &BitRows, out: &mut Window) {
+    pub fn intersect_into(&self, set: &BitRows, out: &mut Window) {
         let side = 2 * self.r + 1;
         let x0 = self.cx - self.r as i64;
         let y0 = self.cy - self.r as i64;
@@ -1007,7 +1007,7 @@ impl Window {
     }
 
     /// |self ∩ other|, `other` being a window around another centre.
-    pub(crate) fn count_and(&self, other: &Window) -> u32 {
+    pub fn count_and(&self, other: &Window) -> u32 {
         let x0 = self.cx - self.r as i64;
         let y0 = self.cy - self.r as i64;
         let shift = x0 - (other.cx - other.r as i64);
@@ -1035,7 +1035,7 @@ impl Window {
     }
 
     /// Calls `f(x, y)` for every cell of the window.
-    pub(crate) fn for_each(&self, mut f: impl FnMut(i64, i64)) {
+    pub fn for_each(&self, mut f: impl FnMut(i64, i64)) {
         let x0 = self.cx - self.r as i64;
         let y0 = self.cy - self.r as i64;
         for (j, &row) in self.rows.iter().enumerate() {
