@@ -22,6 +22,7 @@ pub fn explain(s: &Scenario) -> String {
     let mut w = Writer {
         out: String::new(),
         s,
+        tag: None,
     };
     w.scenario();
     w.out
@@ -30,6 +31,8 @@ pub fn explain(s: &Scenario) -> String {
 struct Writer<'a> {
     out: String,
     s: &'a Scenario,
+    /// The base that gave what the next line writes, said at its end (`# from BASE`).
+    tag: Option<String>,
 }
 
 fn string(text: &str) -> String {
@@ -57,13 +60,31 @@ enum Shown {
 
 impl Writer<'_> {
     fn line(&mut self, indent: usize, text: &str) {
-        let _ = writeln!(self.out, "{:indent$}{text}", "", indent = indent * 2);
+        let line = format!("{:indent$}{text}", "", indent = indent * 2);
+        match self.tag.take() {
+            Some(base) => writeln!(self.out, "{line:<36} # from {base}"),
+            None => writeln!(self.out, "{line}"),
+        }
+        .ok();
     }
 
-    /// A setting line, marked `# default` (in one column) when the file did not give it.
+    /// A setting line, marked `# default` (in one column) when the file did not give it, or
+    /// `# from BASE` when a base of the file gave it (docs/language.md, "Sharing a base").
     fn setting(&mut self, indent: usize, path: &ParamPath, text: String) {
-        let given = self.s.origins.get(&Subject::Param(path.clone())).is_some();
-        self.maybe_default(indent, text, !given);
+        let subject = Subject::Param(path.clone());
+        let given = self.s.origins.get(&subject).is_some();
+        self.tag = self.base_of(&subject);
+        match self.tag {
+            Some(_) => self.line(indent, &text),
+            None => self.maybe_default(indent, text, !given),
+        }
+    }
+
+    /// The base file that wrote `subject`, when that is not the file itself.
+    fn base_of(&self, subject: &Subject) -> Option<String> {
+        let own = self.s.origins.get(&Subject::Scenario)?;
+        let at = self.s.origins.get(subject)?;
+        (at.source.name != own.source.name).then(|| at.source.name.clone())
     }
 
     fn maybe_default(&mut self, indent: usize, text: String, default: bool) {
@@ -268,6 +289,7 @@ impl Writer<'_> {
         self.line(0, "}");
         if let Some(e) = &s.experiment {
             self.out.push('\n');
+            self.tag = self.base_of(&Subject::Experiment);
             self.experiment(e);
         }
     }
@@ -287,7 +309,8 @@ impl Writer<'_> {
             ),
         }
         self.block_settings(2, Block::Map, None);
-        for op in &s.map.ops {
+        for (i, op) in s.map.ops.iter().enumerate() {
+            self.tag = self.base_of(&Subject::MapOp(i));
             match op {
                 MapOp::Wall { from, to, width } if *width == 1 => {
                     self.line(2, &format!("wall {from} to {to}"))
@@ -438,6 +461,7 @@ mod tests {
         let w = Writer {
             out: String::new(),
             s: &s,
+            tag: None,
         };
         let e = Experiment {
             runs: None,
