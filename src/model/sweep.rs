@@ -61,7 +61,7 @@ impl Scenario {
 
     /// [`Scenario::with_sets`] with a location per setting: problems with a setting point at
     /// it, and later checks that concern it (e.g. `R_c > R_u`) point there too.
-    pub(crate) fn with_sets_at(&self, sets: &[SetAt]) -> Result<Scenario, Vec<Diagnostic>> {
+    pub fn with_sets_at(&self, sets: &[SetAt]) -> Result<Scenario, Vec<Diagnostic>> {
         let applied = apply_sets(self, sets, &mut FactsCache::default());
         if applied.diagnostics.iter().any(Diagnostic::is_error) {
             Err(applied.diagnostics)
