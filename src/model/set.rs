@@ -446,21 +446,10 @@ pub(crate) fn of_kind(kind: Kind, value: &Value, name: &str) -> Result<Value, Di
     };
     Ok(match kind {
         Kind::Whole { min, max } => Value::Number(whole(value, name, min, max, &example)? as f64),
-        Kind::Number { min, max, unit } => Value::Number(within(
-            number(value, name, &example)?,
-            name,
-            min,
-            max,
-            unit,
-        )?),
         Kind::NumberOrOff { .. } | Kind::TimeOrOff if off => Value::Word("off".into()),
-        Kind::NumberOrOff { min, max, unit } => Value::Number(within(
-            number(value, name, &example)?,
-            name,
-            min,
-            max,
-            unit,
-        )?),
+        Kind::Number { min, max, unit } | Kind::NumberOrOff { min, max, unit } => Value::Number(
+            within(number(value, name, &example)?, name, min, max, unit)?,
+        ),
         Kind::TimeOrOff => {
             let t = number(value, name, &example)?;
             Value::Number(time_span(t, name, "time", MAX_HORIZON)?)
