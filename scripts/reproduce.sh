@@ -60,6 +60,9 @@ experiment authors-map1 scenarios/paper/authors-map1.hgs
 experiment lanes-simple scenarios/paper/readings/lanes-simple.hgs
 experiment authors-platform scenarios/paper/authors-platform.hgs
 experiment sparse-density scenarios/paper/sparse-density.hgs
+for density in 5% 15% 25%; do # Figure 8b's and Figure 9's tests on the sparse family
+  experiment "density-tests-$density" scenarios/paper/readings/density-tests.hgs --set "map.density=$density"
+done
 for map in simple sparse confined; do # the benchmark beyond the platform's margins
   experiment "benchmark-margins-$map" "scenarios/paper/readings/benchmark-margins-$map.hgs"
 done
