@@ -7,7 +7,8 @@
 //! on the offset, so they are computed once per team; a sensing then costs one obstacle lookup
 //! per line cell.
 
-use crate::model::{CellIndex, Footprint, Grid};
+use crate::model::build::bresenham;
+use crate::model::{CellIndex, Footprint, Grid, Point};
 
 /// One cell of the sensor disc, relative to the sensing cell, with the cells strictly between.
 #[derive(Debug, Clone)]
@@ -44,29 +45,15 @@ pub(crate) fn bresenham_between(x1: i32, y1: i32) -> Vec<(i32, i32)> {
 }
 
 /// Every cell of the all-octant integer Bresenham line from `(x0, y0)` to `(x1, y1)`,
-/// endpoints included (MODEL M9.4: `err = dx − dy; e2 = 2·err; step x if e2 ≥ −dy;
-/// step y if e2 ≤ dx`).
+/// endpoints included: the map builder's line of MODEL M9.4, so that walls and lines of
+/// sight are drawn alike.
 pub fn line(x0: i32, y0: i32, x1: i32, y1: i32) -> Vec<(i32, i32)> {
-    let dx = (x1 - x0).abs();
-    let dy = (y1 - y0).abs();
-    let sx = if x0 < x1 { 1 } else { -1 };
-    let sy = if y0 < y1 { 1 } else { -1 };
-    let mut err = dx - dy;
-    let (mut x, mut y) = (x0, y0);
-    let mut out = vec![(x, y)];
-    while (x, y) != (x1, y1) {
-        let e2 = 2 * err;
-        if e2 >= -dy {
-            err -= dy;
-            x += sx;
-        }
-        if e2 <= dx {
-            err += dx;
-            y += sy;
-        }
-        out.push((x, y));
-    }
-    out
+    bresenham(
+        Point::new(x0.into(), y0.into()),
+        Point::new(x1.into(), y1.into()),
+    )
+    .map(|p| (p.x as i32, p.y as i32))
+    .collect()
 }
 
 impl Sensor {
