@@ -458,6 +458,8 @@ pub struct RowScratch {
     frontier_wide: Vec<u128>,
     /// Low and high words of passability, frontier, next frontier and seen rows.
     halves: [Vec<u64>; 8],
+    /// Distances of [`reach4_rows_dist`] in rows of 128.
+    dist_rows: Vec<u16>,
 }
 
 impl BitRows {
@@ -654,18 +656,7 @@ fn grow_rows_halves(
         let (fl, fh) = (&sl[lo..lo + n + 2], &sh[lo..lo + n + 2]);
         let (xl, xh) = (&mut tl[lo + 1..lo + n + 1], &mut th[lo + 1..lo + n + 1]);
         let (pl, ph) = (&pl[lo..lo + n], &ph[lo..lo + n]);
-        let mut grew = 0u64;
-        for i in 0..n {
-            let (l, hw) = (fl[i + 1], fh[i + 1]);
-            let gl = (l | l << 1 | l >> 1 | hw << 63 | fl[i] | fl[i + 2]) & pl[i];
-            let gh = (hw | hw << 1 | hw >> 1 | l >> 63 | fh[i] | fh[i + 2]) & ph[i];
-            // The centre is in the set even when it is an obstacle.
-            let (gl, gh) = (gl | l, gh | hw);
-            xl[i] = gl;
-            xh[i] = gh;
-            grew |= (gl ^ l) | (gh ^ hw);
-        }
-        if grew == 0 {
+        if grow_band(fl, fh, xl, xh, pl, ph) == 0 {
             break; // Nothing new: the set is saturated.
         }
         layer(k as u32, lo, xl, xh, &fl[1..n + 1], &fh[1..n + 1]);
@@ -676,6 +667,69 @@ fn grow_rows_halves(
         out.bits[2 * y] = sl[y + 1];
         out.bits[2 * y + 1] = sh[y + 1];
     }
+}
+
+/// One layer of [`grow_rows_halves`] over a band of `n` rows: `xl`, `xh` (low and high words)
+/// become the rows within one step of `fl`, `fh` (the band with a row above and below it)
+/// through `pl`, `ph`; returns the bits that grew (zero when the set is saturated).
+///
+/// The hot loop at large margins: it runs on 256-bit vectors where the processor has them
+/// (detected once at run time; integer operations, so the result is the same either way).
+#[inline]
+fn grow_band(
+    fl: &[u64],
+    fh: &[u64],
+    xl: &mut [u64],
+    xh: &mut [u64],
+    pl: &[u64],
+    ph: &[u64],
+) -> u64 {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the processor supports AVX2, checked just above.
+        return unsafe { grow_band_avx2(fl, fh, xl, xh, pl, ph) };
+    }
+    grow_band_portable(fl, fh, xl, xh, pl, ph)
+}
+
+/// [`grow_band`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn grow_band_avx2(
+    fl: &[u64],
+    fh: &[u64],
+    xl: &mut [u64],
+    xh: &mut [u64],
+    pl: &[u64],
+    ph: &[u64],
+) -> u64 {
+    grow_band_portable(fl, fh, xl, xh, pl, ph)
+}
+
+/// [`grow_band`] for any processor (and the body of its AVX2 version).
+#[inline(always)]
+fn grow_band_portable(
+    fl: &[u64],
+    fh: &[u64],
+    xl: &mut [u64],
+    xh: &mut [u64],
+    pl: &[u64],
+    ph: &[u64],
+) -> u64 {
+    let n = xl.len();
+    let (fl, fh, xh, pl, ph) = (&fl[..n + 2], &fh[..n + 2], &mut xh[..n], &pl[..n], &ph[..n]);
+    let mut grew = 0u64;
+    for i in 0..n {
+        let (l, hw) = (fl[i + 1], fh[i + 1]);
+        let gl = (l | l << 1 | l >> 1 | hw << 63 | fl[i] | fl[i + 2]) & pl[i];
+        let gh = (hw | hw << 1 | hw >> 1 | l >> 63 | fh[i] | fh[i + 2]) & ph[i];
+        // The centre is in the set even when it is an obstacle.
+        let (gl, gh) = (gl | l, gh | hw);
+        xl[i] = gl;
+        xh[i] = gh;
+        grew |= (gl ^ l) | (gh ^ hw);
+    }
+    grew
 }
 
 /// The distance [`reach4_rows_dist`] gives a cell that its set does not hold.
@@ -697,10 +751,10 @@ pub fn reach4_rows_dist(
 ) {
     debug_assert!(r <= MAX_DIST_RADIUS);
     let w = passable.width as usize;
-    dist.clear();
-    dist.resize(w * passable.height as usize, UNREACHED);
-    dist[centre as usize] = 0;
     if passable.words != 2 {
+        dist.clear();
+        dist.resize(w * passable.height as usize, UNREACHED);
+        dist[centre as usize] = 0;
         return reach4_rows(passable, centre, r, out, scratch, |k, y, x0, bits| {
             let row = y as usize * w + x0 as usize;
             let mut b = bits;
@@ -710,6 +764,13 @@ pub fn reach4_rows_dist(
             }
         });
     }
+    // Distances go into rows of 128 entries first, so that a bit's column indexes a row
+    // without a bounds test (the hot part of a search with distances); then into rows of w.
+    let h = passable.height as usize;
+    let mut wide = std::mem::take(&mut scratch.dist_rows);
+    wide.clear();
+    wide.resize(h * 128, UNREACHED);
+    wide[centre as usize / w * 128 + centre as usize % w] = 0;
     grow_rows_halves(
         passable,
         centre,
@@ -717,20 +778,27 @@ pub fn reach4_rows_dist(
         out,
         scratch,
         |k, lo, low, high, old_low, old_high| {
-            for i in 0..low.len() {
-                let row = (lo + i) * w;
-                let (mut nl, mut nh) = (low[i] ^ old_low[i], high[i] ^ old_high[i]);
+            let k = k as u16;
+            let rows = wide[lo * 128..(lo + low.len()) * 128].chunks_exact_mut(128);
+            let news = low.iter().zip(old_low).zip(high.iter().zip(old_high));
+            for (row, ((&l, &ol), (&hw, &oh))) in rows.zip(news) {
+                let (mut nl, mut nh) = (l ^ ol, hw ^ oh);
                 while nl != 0 {
-                    dist[row + nl.trailing_zeros() as usize] = k as u16;
+                    row[(nl.trailing_zeros() & 63) as usize] = k;
                     nl &= nl - 1;
                 }
                 while nh != 0 {
-                    dist[row + 64 + nh.trailing_zeros() as usize] = k as u16;
+                    row[64 + (nh.trailing_zeros() & 63) as usize] = k;
                     nh &= nh - 1;
                 }
             }
         },
     );
+    dist.clear();
+    for row in wide.chunks_exact(128) {
+        dist.extend_from_slice(&row[..w]);
+    }
+    scratch.dist_rows = wide;
 }
 
 /// Scratch memory of [`repair_rows`].
@@ -1589,7 +1657,40 @@ mod tests {
                 let mut layered = BitRows::new(1, 1, false);
                 reach4_rows(&pass, centre, r, &mut layered, &mut scratch, |_, _, _, _| {});
                 prop_assert_eq!(&out, &layered);
+                // The search that keeps distances: the same cells, each at its BFS distance
+                // (the centre at 0 even when it is an obstacle, as the set holds it).
+                if r <= MAX_DIST_RADIUS {
+                    let (mut with_dist, mut dist) = (BitRows::new(1, 1, false), Vec::new());
+                    reach4_rows_dist(&pass, centre, r, &mut with_dist, &mut dist, &mut scratch);
+                    prop_assert_eq!(&with_dist, &out);
+                    prop_assert_eq!(dist.len(), g.len());
+                    for c in 0..g.len() as u32 {
+                        let want = if c == centre { Some(0.0) } else { s.distance(c) };
+                        let got = (dist[c as usize] != UNREACHED).then(|| dist[c as usize] as f64);
+                        prop_assert_eq!(got, want, "distance of cell {} of {}x{} r {}", c, w, h, r);
+                    }
+                }
             }
+        }
+
+        #[test]
+        fn a_band_grows_alike_on_every_instruction_set(
+            rows in proptest::collection::vec((any::<u64>(), any::<u64>(), any::<u64>(), any::<u64>()), 1..40),
+        ) {
+            // Random sets and passability, band edges included: the AVX2 build of one layer
+            // (taken at run time where the processor has it) against the portable loop.
+            let n = rows.len();
+            let mut f = vec![(0u64, 0u64); n + 2];
+            for (i, &(a, b, _, _)) in rows.iter().enumerate() {
+                f[i + 1] = (a & b.rotate_left(7), b & a.rotate_left(13));
+            }
+            let (fl, fh): (Vec<u64>, Vec<u64>) = f.into_iter().unzip();
+            let (pl, ph): (Vec<u64>, Vec<u64>) = rows.iter().map(|&(_, _, c, d)| (c | d, c ^ d)).unzip();
+            let (mut xl, mut xh) = (vec![0; n], vec![0; n]);
+            let (mut yl, mut yh) = (vec![0; n], vec![0; n]);
+            let grew = grow_band(&fl, &fh, &mut xl, &mut xh, &pl, &ph);
+            let grew_portable = grow_band_portable(&fl, &fh, &mut yl, &mut yh, &pl, &ph);
+            prop_assert_eq!((grew, &xl, &xh), (grew_portable, &yl, &yh));
         }
     }
 
