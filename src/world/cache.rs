@@ -795,9 +795,10 @@ impl PathCache {
                     // Only the board changes (the true map's version stays 0).
                     let changes = maps.board.changes_since(e.version);
                     // A repair costs a few hundred instructions a changed cell, a new search
-                    // with distances ~50 a cell: past a sixteenth of them, searching is cheaper
-                    // (measured at R = 136).
-                    let budget = e.dist.len() / 16;
+                    // with distances ~40 a cell, and a repair that gives up has cost its work
+                    // for nothing: only small repairs pay (simple.hgs at R = 136, horizon 150:
+                    // a sixteenth of the cells 6.28 G instructions, 1/64 5.55 G, 1/1024 5.27 G).
+                    let budget = e.dist.len() / 1024;
                     let repaired = changes.len() <= MAX_REPAIR_CHANGES
                         && match Rc::make_mut(&mut e.set) {
                             Reach::Rows(set) => bits::repair_rows(
