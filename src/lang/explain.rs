@@ -3,18 +3,18 @@
 //! also the canonical form of a scenario. Settings that were not in the file are marked
 //! `# default`; defaults that depend on the map, and absent settings, are comments.
 //!
-//! Which settings each block writes, in which order and under which name, is the settings
-//! table's ([`settings::in_block`]); this file only says how each value is spelled. The map's
+//! Which settings each block writes, in which order, under which name and with which value
+//! is the settings table's: [`settings::in_block`] gives the rows, each row's field its value
+//! and its `absent` what stands for a missing one; this file only lays the lines out. The map's
 //! size and primitives and the experiment's statements are structure, not settings, and are
 //! written here.
 
 use std::fmt::Write;
 
 use crate::model::param::{format_number, TeamParam};
-use crate::model::settings::{self, Block};
+use crate::model::settings::{self, Absent, Block, Field, Kind, Setting};
 use crate::model::{
-    defaults, DistanceKind, Experiment, Footprint, MapOp, Moves, ParamPath, PlanOn, Point, Role,
-    Scenario, Start, StrategySpec, Subject, TestMargin, Value,
+    defaults, Experiment, MapOp, ParamPath, Role, Scenario, Subject, TestMargin, Value,
 };
 
 /// The scenario (and its experiment) in `.hgs` syntax, every setting written out.
@@ -37,15 +37,6 @@ struct Writer<'a> {
 
 fn string(text: &str) -> String {
     Value::Str(text.to_string()).to_string()
-}
-
-fn switch(on: bool) -> String {
-    if on { "on" } else { "off" }.to_string()
-}
-
-fn cells(points: &[Point]) -> String {
-    let cells: Vec<String> = points.iter().map(|c| c.to_string()).collect();
-    cells.join(" ")
 }
 
 /// What `--explain` writes for one setting.
@@ -103,14 +94,14 @@ impl Writer<'_> {
             let Some(path) = setting.path(role.unwrap_or(Role::Hunters)) else {
                 continue;
             };
-            if path == ParamPath::Team(role.unwrap_or(Role::Hunters), TeamParam::Strategy) {
+            if setting.kind == Kind::Strategy {
                 self.strategy(role.expect("a team block"));
                 continue;
             }
-            match self.value(&path) {
+            match self.value(setting, role) {
                 Shown::Value(v) => {
                     let text = format!("{} {v}", setting.name);
-                    if self.given_in_parts(&path) {
+                    if self.given_in_parts(setting, role) {
                         self.line(indent, &text);
                     } else {
                         self.setting(indent, &path, text);
@@ -122,138 +113,49 @@ impl Writer<'_> {
         }
     }
 
-    /// Whether a setting written in parts (`margins.certain`, `margins.uncertain`) was given
-    /// that way: then the whole is not a default, though the file did not write it whole.
-    fn given_in_parts(&self, path: &ParamPath) -> bool {
-        let ParamPath::Team(role, TeamParam::Margins) = path else {
-            return false;
-        };
-        [TeamParam::MarginsCertain, TeamParam::MarginsUncertain]
-            .into_iter()
-            .any(|m| {
-                self.s
-                    .origins
-                    .get(&Subject::Param(ParamPath::Team(*role, m)))
-                    .is_some()
+    /// Whether a setting written in parts (`margins.certain`, `margins.uncertain`: the rows
+    /// reached by path only whose names extend its name) was given that way: then the whole
+    /// is not a default, though the file did not write it whole.
+    fn given_in_parts(&self, whole: &Setting, role: Option<Role>) -> bool {
+        let prefix = format!("{}.", whole.name);
+        settings::all()
+            .filter(|part| {
+                part.block == whole.block && !part.in_block && part.name.starts_with(&prefix)
             })
+            .filter_map(|part| part.path(role.unwrap_or(Role::Hunters)))
+            .any(|path| self.s.origins.get(&Subject::Param(path)).is_some())
     }
 
-    /// The scenario's value of `path` as a file writes it after the setting's name.
-    fn value(&self, path: &ParamPath) -> Shown {
+    /// The scenario's value of `setting` as a file writes it after the setting's name, read
+    /// through the setting's field; the row says what stands for a missing value.
+    fn value(&self, setting: &Setting, role: Option<Role>) -> Shown {
         let s = self.s;
-        let v = |text: String| Shown::Value(text);
-        match path {
-            ParamPath::Seed => v(s.seed.to_string()),
-            ParamPath::Horizon => v(format_number(s.horizon)),
-            ParamPath::Runs => v(s.runs.to_string()),
-            ParamPath::TasksCount => v(s.tasks.count.to_string()),
-            ParamPath::TasksRespawn => v(switch(s.tasks.respawn)),
-            ParamPath::TasksPlace if s.tasks.place.is_empty() => Shown::Nothing,
-            ParamPath::TasksPlace => v(cells(&s.tasks.place)),
-            ParamPath::KnowledgeDecay => match s.knowledge.decay {
-                Some(d) => v(format_number(d)),
-                None => Shown::Comment(
-                    "no decay: knowledge is permanent (write `decay D` to let it fade)".into(),
-                ),
+        let team = role.and_then(|r| s.team(r));
+        let got = match setting.field {
+            Field::Scenario { get, .. } => get(s),
+            Field::Team { get, .. } => match team {
+                Some(t) => get(t),
+                None => return Shown::Nothing,
             },
-            ParamPath::KnowledgeDistance => v(match s.knowledge.distance {
-                DistanceKind::Path => "path".into(),
-                DistanceKind::Euclidean => "euclidean".into(),
-            }),
-            ParamPath::MapMoves => v(match s.map.moves {
-                Moves::Four => "4".into(),
-                Moves::Eight => "8".into(),
-            }),
-            ParamPath::MapDensity => match s.map.density {
-                Some(d) => v(format!("{}%", crate::model::param::format_percent(d))),
-                None => Shown::Nothing,
+            Field::Strategy { get, .. } => match team {
+                Some(t) => get(&t.strategy),
+                None => return Shown::Nothing,
             },
-            ParamPath::Team(role, param) => {
-                let Some(t) = s.team(*role) else {
-                    return Shown::Nothing;
-                };
-                match param {
-                    TeamParam::Count => v(t.count.to_string()),
-                    TeamParam::Start => v(match &t.start {
-                        Start::Border => "border".into(),
-                        Start::Random => "random".into(),
-                        Start::Cells(c) => cells(c),
-                    }),
-                    TeamParam::Speed => v(format_number(t.speed)),
-                    TeamParam::Sensor => v(t.sensor.map_or("off".to_string(), format_number)),
-                    // Without a sensor a footprint means nothing: written only if the file
-                    // gave one.
-                    TeamParam::Footprint
-                        if t.sensor.is_none() && t.footprint == Footprint::default() =>
-                    {
-                        Shown::Nothing
-                    }
-                    TeamParam::Footprint => v(t.footprint.name().to_string()),
-                    TeamParam::Ties => v(t.ties.name().to_string()),
-                    TeamParam::Margins => v(format!(
-                        "{} .. {}",
-                        format_number(t.margins.certain),
-                        format_number(t.margins.uncertain)
-                    )),
-                    TeamParam::MarginsCertain => v(format_number(t.margins.certain)),
-                    TeamParam::MarginsUncertain => v(format_number(t.margins.uncertain)),
-                    TeamParam::Weight => v(format_number(t.weight)),
-                    TeamParam::Coordination => v(format_number(t.coordination)),
-                    TeamParam::Plan => v(match t.plan {
-                        PlanOn::Board => "board".into(),
-                        PlanOn::True => "true".into(),
-                    }),
-                    TeamParam::Strategy => v(t.strategy.name().to_string()),
-                    TeamParam::StrategySetting(name) => self.strategy_value(&t.strategy, name),
-                    TeamParam::Named(name) => match t.value(name) {
-                        Some(value) => v(value.to_string()),
-                        None => settings::by_path(path).map_or(Shown::Nothing, |s| {
-                            Shown::Comment(format!("{name}: by default {}", s.default))
-                        }),
-                    },
-                }
-            }
-        }
-    }
-
-    /// The value of the strategy setting `name` of `strategy`.
-    fn strategy_value(&self, strategy: &StrategySpec, name: &str) -> Shown {
-        let v = |text: String| Shown::Value(text);
-        match (strategy, name) {
-            (StrategySpec::RandomWalk { flight: Some(l) }, "flight") => v(format_number(*l)),
-            (StrategySpec::RandomWalk { flight: None }, "flight") => {
-                let g = &self.s.grid;
-                let l = g.width().max(g.height()) as f64 / 4.0;
-                Shown::Comment(format!(
-                    "flight {}: by default the map's larger side / 4 (docs/model.md, “Strategies”)",
-                    format_number(l)
-                ))
-            }
-            (StrategySpec::Negotiation(n), "incomes") => {
-                let [ih, ig, iex] = n.incomes;
-                v(format!(
-                    "{} {} {}",
-                    format_number(ih),
-                    format_number(ig),
-                    format_number(iex)
-                ))
-            }
-            (StrategySpec::Negotiation(n), "margins") => v(format!(
-                "{} {}",
-                format_number(n.margins.0),
-                format_number(n.margins.1)
-            )),
-            (StrategySpec::Negotiation(n), "wait") => v(format_number(n.wait)),
-            (StrategySpec::Negotiation(n), "queue") => v(n.queue.to_string()),
-            (StrategySpec::Named { .. }, _) => match strategy.value(name) {
-                Some(value) => v(value.to_string()),
-                None => settings::strategy(strategy.name())
-                    .and_then(|i| i.settings().find(|s| s.name == name))
-                    .map_or(Shown::Nothing, |s| {
-                        Shown::Comment(format!("{name}: by default {}", s.default))
-                    }),
+            Field::Named => match (team, setting.block) {
+                (Some(t), Block::Strategy(_)) => t.strategy.value(setting.name).cloned(),
+                (Some(t), _) => t.value(setting.name).cloned(),
+                (None, _) => return Shown::Nothing,
             },
-            _ => Shown::Nothing,
+            Field::Experiment => return Shown::Nothing,
+        };
+        match (got, setting.absent) {
+            (Some(value), _) => Shown::Value(value.written()),
+            (None, Absent::Omitted) => Shown::Nothing,
+            (None, Absent::Comment(c)) => Shown::Comment(c.to_string()),
+            (None, Absent::Default) => {
+                Shown::Comment(format!("{}: by default {}", setting.name, setting.default))
+            }
+            (None, Absent::Computed(comment)) => Shown::Comment(comment(s)),
         }
     }
 

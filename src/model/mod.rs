@@ -242,6 +242,16 @@ pub enum DistanceKind {
     Euclidean,
 }
 
+impl DistanceKind {
+    /// The word files write.
+    pub fn name(self) -> &'static str {
+        match self {
+            DistanceKind::Path => "path",
+            DistanceKind::Euclidean => "euclidean",
+        }
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct KnowledgeSpec {
     /// D in time units; `None` keeps knowledge for ever (MODEL M3.5).
@@ -267,6 +277,16 @@ pub enum PlanOn {
     Board,
     /// The true map (gatherers' default: they have their own navigation).
     True,
+}
+
+impl PlanOn {
+    /// The word files write.
+    pub fn name(self) -> &'static str {
+        match self {
+            PlanOn::Board => "board",
+            PlanOn::True => "true",
+        }
+    }
 }
 
 /// Certainty and uncertainty radii R_c ≤ R_u (MODEL M4.2).
@@ -379,6 +399,17 @@ impl TeamSpec {
             plan,
             strategy: StrategySpec::Eg,
             named: Vec::new(),
+        }
+    }
+
+    /// Gives the team the strategy `name` (a known one) with its defaults for the team;
+    /// naming the strategy it already has keeps its settings (`--set hunters.strategy=
+    /// negotiation` on a negotiating team changes nothing).
+    pub(crate) fn set_strategy(&mut self, name: &str) {
+        if self.strategy.name() != name {
+            if let Some(strategy) = set::default_strategy(name, self.role) {
+                self.strategy = strategy;
+            }
         }
     }
 

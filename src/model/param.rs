@@ -8,7 +8,7 @@ use std::fmt;
 use std::str::FromStr;
 
 use super::settings::{self, Target, SETTINGS};
-use super::Role;
+use super::{Point, Role};
 
 /// A setting of a team, as the last part of a path.
 #[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -235,6 +235,82 @@ impl Value {
             Value::Range(..) => "a range",
             Value::Word(_) => "a word",
             Value::List(_) => "a list",
+        }
+    }
+}
+
+/// Readers of values in the canonical form a setting's check gives them (`super::set::check`),
+/// for the rows' setters, and writers of typed fields back into values, for their getters.
+impl Value {
+    /// The number of a checked number, fraction or level (a percentage as its fraction).
+    pub(crate) fn number(&self) -> f64 {
+        match self {
+            Value::Number(n) | Value::Percent(n) => *n,
+            _ => f64::NAN,
+        }
+    }
+
+    /// The numbers of a checked list of numbers (one number alone is a list of one).
+    pub(crate) fn numbers(&self) -> Vec<f64> {
+        match self {
+            Value::List(items) => items.iter().map(Value::number).collect(),
+            one => vec![one.number()],
+        }
+    }
+
+    /// A checked number-or-`off`: `None` for `off`.
+    pub(crate) fn number_or_off(&self) -> Option<f64> {
+        match self {
+            Value::Word(_) => None,
+            other => Some(other.number()),
+        }
+    }
+
+    /// The word of a checked choice or switch; empty for anything else.
+    pub(crate) fn word(&self) -> &str {
+        match self {
+            Value::Word(w) => w,
+            _ => "",
+        }
+    }
+
+    /// The cells of a checked list of points (one point alone is a list of one).
+    pub(crate) fn points(&self) -> Vec<Point> {
+        let point = |v: &Value| match v {
+            Value::Point(x, y) => Some(Point::new(*x, *y)),
+            _ => None,
+        };
+        match self {
+            Value::List(items) => items.iter().filter_map(point).collect(),
+            one => point(one).into_iter().collect(),
+        }
+    }
+
+    /// `on` or `off`.
+    pub(crate) fn switch(on: bool) -> Value {
+        Value::Word(if on { "on" } else { "off" }.into())
+    }
+
+    /// Cells as a list of points.
+    pub(crate) fn points_of(cells: &[Point]) -> Value {
+        Value::List(cells.iter().map(|c| Value::Point(c.x, c.y)).collect())
+    }
+
+    /// Numbers as a list.
+    pub(crate) fn numbers_of(numbers: &[f64]) -> Value {
+        Value::List(numbers.iter().copied().map(Value::Number).collect())
+    }
+
+    /// The value as a block writes it after the setting's name: a list's items one after
+    /// another (`140 140 140`, `(1, 2) (3, 4)`), anything else as it reads back.
+    pub(crate) fn written(&self) -> String {
+        match self {
+            Value::List(items) => items
+                .iter()
+                .map(Value::to_string)
+                .collect::<Vec<_>>()
+                .join(" "),
+            other => other.to_string(),
         }
     }
 }

@@ -1,7 +1,9 @@
 //! Applying one value to one setting, with the checks that need nothing but that value
 //! (LANGUAGE L2.4, L3.2): its kind, its range, and whether the setting exists for that team
 //! and strategy. The file's settings, `variant` assignments, sweep points and `--set` flags
-//! all go through [`apply`], so that each is judged by the same rules.
+//! all go through [`apply`], so that each is judged by the same rules: those of the
+//! setting's row in the settings table (its kind, its [`Rule`]s and the words of its help),
+//! and written through the row's [`Field`]. Nothing here names a setting.
 //!
 //! Diagnostics made here have a label but no location: the caller knows where the value was
 //! written and places them with [`Diagnostic::located`]. Checks that relate several settings
@@ -9,21 +11,15 @@
 
 use super::limits::*;
 use super::param::{closest, format_number, TeamParam, Value};
-use super::settings::Kind;
+use super::settings::{Block, Check, Field, Kind, Rule, Setting};
 use super::{
-    defaults, settings, DistanceKind, Footprint, Moves, NegotiationSpec, ParamPath, PlanOn, Point,
-    Role, Scenario, Start, StrategySpec, TeamSpec, TieBreak,
+    defaults, settings, NegotiationSpec, ParamPath, Point, Role, Scenario, Start, StrategySpec,
 };
 use crate::diagnostic::Diagnostic;
 
 /// Whether `role` may use the strategy `name` (MODEL M8.2, M8.3, M8.5), by the registry.
 pub fn strategy_allowed(role: Role, name: &str) -> bool {
     settings::strategy(name).is_some_and(|s| s.teams.contains(&role))
-}
-
-/// The settings of a strategy (LANGUAGE L2.2), by the registry.
-pub(crate) fn strategy_settings(name: &str) -> Vec<&'static str> {
-    settings::strategy(name).map_or(Vec::new(), |s| s.settings().map(|s| s.name).collect())
 }
 
 /// Words in backquotes, joined with commas and `last` ("`a`, `b` or `c`").
@@ -67,397 +63,238 @@ pub(crate) fn default_negotiation(role: Role) -> NegotiationSpec {
 }
 
 /// Applies `value` to the setting `path` of `s`. On error `s` is unchanged.
+///
+/// One loop over the table for every setting: the path's row (for a strategy setting, the
+/// row of the team's strategy) judges the value by its kind and rules ([`check`]), and its
+/// field's setter writes the checked value into the scenario.
 pub fn apply(s: &mut Scenario, path: &ParamPath, value: &Value) -> Result<(), Diagnostic> {
     let name = path.to_string();
-    match path {
-        ParamPath::Seed => {
-            s.seed = whole(value, &name, 0, MAX_SEED, "a whole number ≥ 0, e.g. `2021`")?;
+    let ParamPath::Team(role, param) = path else {
+        let row = settings::by_path(path).expect("every path has a row in SETTINGS");
+        let checked = check(row, value, &name, None)?;
+        if let Field::Scenario { set, .. } = row.field {
+            set(s, &checked);
         }
-        ParamPath::Horizon => {
-            let t = number(value, &name, "a number of time units, e.g. `1000`")?;
-            s.horizon = time_span(t, &name, "horizon", MAX_HORIZON)?;
-        }
-        ParamPath::Runs => s.runs = runs(value, &name)?,
-        ParamPath::TasksCount => {
-            s.tasks.count = whole(
-                value,
-                &name,
-                0,
-                u32::MAX as u64,
-                "a whole number, e.g. `25`",
-            )? as u32;
-        }
-        ParamPath::TasksRespawn => s.tasks.respawn = switch(value, &name)?,
-        ParamPath::TasksPlace => s.tasks.place = task_cells(value, &name)?,
-        ParamPath::KnowledgeDecay => s.knowledge.decay = decay(value, &name)?,
-        ParamPath::KnowledgeDistance => {
-            s.knowledge.distance = match word(value, &name, &["path", "euclidean"])? {
-                "path" => DistanceKind::Path,
-                _ => DistanceKind::Euclidean,
-            }
-        }
-        ParamPath::MapMoves => s.map.moves = moves(value, &name)?,
-        ParamPath::MapDensity => s.map.density = density(value, &name)?,
-        ParamPath::Team(role, param) => {
-            let Some(team) = s.team_mut(*role) else {
-                return Err(Diagnostic::error(
-                    "hgs::team",
-                    format!("`{name}` names the {} team, but this scenario has none", role.name()),
-                )
-                .with_label("no such team")
-                .with_help(format!(
-                    "a team exists only if the scenario has a `{} {{ … }}` block; add one to the file",
-                    role.name()
-                )));
-            };
-            team_setting(team, *role, param, value, &name)?;
-        }
-    }
-    Ok(())
-}
-
-fn team_setting(
-    team: &mut TeamSpec,
-    role: Role,
-    param: &TeamParam,
-    value: &Value,
-    name: &str,
-) -> Result<(), Diagnostic> {
-    match param {
-        TeamParam::Count => {
-            team.count = whole(
-                value,
-                name,
-                0,
-                MAX_TEAM_COUNT as u64,
-                "a whole number of agents, e.g. `4`",
-            )? as u32;
-        }
-        TeamParam::Start => team.start = start(value, name)?,
-        TeamParam::Speed => {
-            let v = number(value, name, "a number of cells per time unit, e.g. `1`")?;
-            if v < 0.0 {
-                return Err(negative(
-                    name,
-                    v,
-                    "a speed is a positive number of cells per time unit",
-                ));
-            }
-            if v == 0.0 {
-                return Err(Diagnostic::error("hgs::speed", format!("`{name}` is zero: these agents would never move"))
-                    .with_label("zero speed")
-                    .with_help("give a positive number of cells per time unit, e.g. `1` (one step per time unit)"));
-            }
-            team.speed = within(v, name, MIN_SPEED, MAX_SPEED, "cells per time unit")?;
-        }
-        TeamParam::Sensor => {
-            if matches!(value, Value::Word(w) if w == "off" || w == "none") {
-                if role != Role::Gatherers {
-                    return Err(Diagnostic::error(
-                        "hgs::sensor",
-                        format!("`{name}` is off, but {} find tasks by sensing", role.name()),
-                    )
-                    .with_label("no sensor")
-                    .with_help(
-                        "only gatherers may go without a sensor (docs/model.md, “Knowledge: the shared board”); give a radius in cells, e.g. `3`",
-                    ));
-                }
-                team.sensor = None;
-                return Ok(());
-            }
-            let r = number(
-                value,
-                name,
-                "a radius in cells, e.g. `3` (or `off`: no sensor, gatherers only)",
-            )?;
-            if r < 0.0 {
-                return Err(negative(
-                    name,
-                    r,
-                    "a sensor radius is a number of cells ≥ 0",
-                ));
-            }
-            team.sensor = Some(within(r, name, 0.0, MAX_RADIUS, "cells")?);
-        }
-        TeamParam::Footprint => {
-            let choices: Vec<&str> = Footprint::ALL.iter().map(|f| f.name()).collect();
-            let w = word(value, name, &choices)?;
-            team.footprint = Footprint::ALL
-                .into_iter()
-                .find(|f| f.name() == w)
-                .expect("a listed footprint");
-        }
-        TeamParam::Ties => {
-            team.ties = match word(value, name, &["index", "random"])? {
-                "index" => TieBreak::Index,
-                _ => TieBreak::Random,
-            };
-        }
-        TeamParam::Margins => {
-            let (c, u) = match value {
-                Value::Range(c, u) => (*c, *u),
-                other => {
-                    return Err(kind_error(
-                        name,
-                        "a range `R_c .. R_u`",
-                        other,
-                        "the certainty and uncertainty radii as a range, e.g. `10 .. 110`",
-                    ))
-                }
-            };
-            team.margins.certain = margin(c, name, "R_c")?;
-            team.margins.uncertain = margin(u, name, "R_u")?;
-        }
-        TeamParam::MarginsCertain => {
-            let v = number(value, name, "a radius in cells, e.g. `10`")?;
-            team.margins.certain = margin(v, name, "R_c")?;
-        }
-        TeamParam::MarginsUncertain => {
-            let v = number(value, name, "a radius in cells, e.g. `110`")?;
-            team.margins.uncertain = margin(v, name, "R_u")?;
-        }
-        TeamParam::Weight => {
-            let v = number(value, name, "a cost weight ρ ≥ 0, e.g. `0.2`")?;
-            if v < 0.0 {
-                return Err(negative(
-                    name,
-                    v,
-                    "a cost weight ρ is a number ≥ 0 (the paper uses ρ_h / ρ_g = 0.2)",
-                ));
-            }
-            team.weight = within(v, name, 0.0, MAX_AMOUNT, "")?;
-        }
-        TeamParam::Coordination => {
-            if role == Role::Hunters {
-                return Err(not_for_team(
-                    name,
-                    "μ is the gatherers' coordination factor, hunters have none (docs/model.md, “Margins, counters and expected gain”)",
-                    "Remove it, or give it to `gatherers` or `generalists`",
-                ));
-            }
-            let v = number(value, name, "a coordination factor μ ≥ 0, e.g. `0.4`")?;
-            if v < 0.0 {
-                return Err(negative(
-                    name,
-                    v,
-                    "the coordination factor μ is a number ≥ 0 (docs/model.md, “Margins, counters and expected gain”); the paper uses 0 to 1",
-                ));
-            }
-            team.coordination = within(v, name, 0.0, MAX_AMOUNT, "")?;
-        }
-        TeamParam::Plan => {
-            if role == Role::Generalists {
-                return Err(not_for_team(name, "generalists walk to frontiers on the board and to tasks on the true map (docs/model.md, “Strategies”)", "Remove it: `plan` is a setting of hunters and gatherers"));
-            }
-            team.plan = match word(value, name, &["board", "true"])? {
-                "board" => PlanOn::Board,
-                _ => PlanOn::True,
-            };
-        }
-        TeamParam::Strategy => {
-            let w = match value {
-                Value::Word(w) => w.as_str(),
-                other => {
-                    return Err(kind_error(
-                        name,
-                        "a strategy name",
-                        other,
-                        &format!(
-                            "one of {}",
-                            join_quoted(settings::strategies().into_iter().map(|s| s.name), "or")
-                        ),
-                    ))
-                }
-            };
-            let names = || settings::strategies().into_iter().map(|s| s.name);
-            let Some(info) = settings::strategy(w) else {
-                let mut d = Diagnostic::error("hgs::strategy", format!("unknown strategy `{w}`"))
-                    .with_label("not a strategy");
-                d = match closest(w, names().map(str::to_string)) {
-                    Some(c) => d.with_help(format!("did you mean `{c}`?")),
-                    None => d.with_help(format!(
-                        "the strategies are {} (docs/model.md, “Strategies”)",
-                        join_quoted(names(), "and")
-                    )),
-                };
-                return Err(d);
-            };
-            if !info.teams.contains(&role) {
-                let why = info.why_not;
-                let allowed = join_quoted(
-                    settings::strategies()
-                        .into_iter()
-                        .filter(|s| s.teams.contains(&role))
-                        .map(|s| s.name),
-                    "or",
-                );
-                return Err(Diagnostic::error(
-                    "hgs::strategy",
-                    format!("{} cannot use the strategy `{w}`", role.name()),
-                )
-                .with_label(format!("not a strategy for {}", role.name()))
-                .with_help(format!("{why}; {} use {allowed}", role.name())));
-            }
-            // Naming the strategy it already has keeps its settings (`--set hunters.strategy=
-            // negotiation` on a negotiating team changes nothing); another starts from defaults.
-            if team.strategy.name() != w {
-                team.strategy = default_strategy(w, role).expect("checked above");
-            }
-        }
-        TeamParam::StrategySetting(setting) => {
-            strategy_setting(&mut team.strategy, setting, value, name)?
-        }
-        TeamParam::Named(setting) => {
-            let row = settings::by_path(&ParamPath::Team(role, param.clone()))
-                .expect("a named team path has its row");
-            if !row.teams.contains(&role) {
-                let teams: Vec<&str> = row.teams.iter().map(|r| r.name()).collect();
-                return Err(not_for_team(
-                    name,
-                    &format!("`{setting}` is a setting of {}", teams.join(", ")),
-                    &format!("Remove it: {} have no `{setting}`", role.name()),
-                ));
-            }
-            let checked = of_kind(row.kind, value, name)?;
-            match team.named.iter_mut().find(|(n, _)| n == setting) {
-                Some(slot) => slot.1 = checked,
-                None => team.named.push((row.name, checked)),
-            }
-        }
-    }
-    Ok(())
-}
-
-fn strategy_setting(
-    strategy: &mut StrategySpec,
-    setting: &str,
-    value: &Value,
-    name: &str,
-) -> Result<(), Diagnostic> {
-    let known = strategy_settings(strategy.name());
-    if !known.contains(&setting) {
-        let what = format!("the strategy `{}`", strategy.name());
-        let d = Diagnostic::error(
-            "hgs::unknown-setting",
-            format!("{what} has no setting `{setting}`"),
+        return Ok(());
+    };
+    let role = *role;
+    let Some(team) = s.team_mut(role) else {
+        return Err(Diagnostic::error(
+            "hgs::team",
+            format!(
+                "`{name}` names the {} team, but this scenario has none",
+                role.name()
+            ),
         )
-        .with_label("unknown setting");
-        return Err(if known.is_empty() {
-            d.with_help(format!(
-                "`{}` has no settings of its own; remove it",
-                strategy.name()
-            ))
-        } else {
-            let list = known
-                .iter()
-                .map(|k| format!("`{k}`"))
-                .collect::<Vec<_>>()
-                .join(", ");
-            match closest(setting, known.iter().map(|k| k.to_string())) {
-                Some(c) => d.with_help(format!("did you mean `{c}`? Its settings are {list}")),
-                None => d.with_help(format!("its settings are {list}")),
-            }
-        });
-    }
-    match (strategy, setting) {
-        (StrategySpec::RandomWalk { flight }, "flight") => {
-            let l = number(value, name, "the longest flight L_max in cells, e.g. `25`")?;
-            if !(1.0..=MAX_RADIUS).contains(&l) {
-                return Err(Diagnostic::error("hgs::range", format!("`{name}` must be at least 1, not {}", format_number(l)))
-                    .with_label("out of range")
-                    .with_help("L_max is the longest flight of the truncated power law, at least 1 cell (docs/model.md, “Strategies”)"));
-            }
-            *flight = Some(l);
-        }
-        (StrategySpec::Negotiation(n), "incomes") => {
-            let v = numbers(
-                value,
-                name,
-                3,
-                "three incomes `I_h I_g I_ex`, e.g. `140 140 140`",
-            )?;
-            for &i in &v {
-                if i < 0.0 {
-                    return Err(negative(
-                        name,
-                        i,
-                        "incomes are amounts ≥ 0 (docs/model.md, “Strategies”)",
-                    ));
-                }
-                within(i, name, 0.0, MAX_AMOUNT, "")?;
-            }
-            n.incomes = [v[0], v[1], v[2]];
-        }
-        (StrategySpec::Negotiation(n), "margins") => {
-            let v = fractions(value, name, 2, "two fractions `α β`, e.g. `0.1 0.1`")?;
-            n.margins = (v[0], v[1]);
-        }
-        (StrategySpec::Negotiation(n), "margins.alpha") => {
-            n.margins.0 = fractions(value, name, 1, "a fraction α, e.g. `0.1`")?[0];
-        }
-        (StrategySpec::Negotiation(n), "margins.beta") => {
-            n.margins.1 = fractions(value, name, 1, "a fraction β, e.g. `0.1`")?[0];
-        }
-        (StrategySpec::Negotiation(n), "wait") => {
-            let t = number(value, name, "a waiting limit in time units, e.g. `50`")?;
-            if t < 0.0 {
-                return Err(negative(
-                    name,
-                    t,
-                    "the waiting limit t_h is a number of time units ≥ 0",
-                ));
-            }
-            n.wait = within(t, name, 0.0, MAX_HORIZON, "time units")?;
-        }
-        (StrategySpec::Negotiation(n), "queue") => {
-            n.queue = whole(
-                value,
-                name,
-                1,
-                MAX_QUEUE as u64,
-                "a queue capacity q_g ≥ 1, e.g. `1`",
-            )? as u32;
-        }
-        (StrategySpec::Named { name: rule, values }, _) => {
-            let row = settings::strategy(rule)
-                .and_then(|i| i.settings().find(|s| s.name == setting))
-                .expect("a known setting of a known strategy");
-            let checked = of_kind(row.kind, value, name)?;
+        .with_label("no such team")
+        .with_help(format!(
+            "a team exists only if the scenario has a `{} {{ … }}` block; add one to the file",
+            role.name()
+        )));
+    };
+    let row = match param {
+        TeamParam::StrategySetting(setting) => strategy_row(&team.strategy, setting)?,
+        _ => settings::by_path(path).expect("every team path has a row in SETTINGS"),
+    };
+    let checked = check(row, value, &name, Some(role))?;
+    match row.field {
+        Field::Team { set, .. } => set(team, &checked),
+        Field::Strategy { set, .. } => set(&mut team.strategy, &checked),
+        Field::Named => {
+            let values = match (&mut team.strategy, row.block) {
+                (StrategySpec::Named { values, .. }, Block::Strategy(_)) => values,
+                _ => &mut team.named,
+            };
             match values.iter_mut().find(|(n, _)| *n == row.name) {
                 Some(slot) => slot.1 = checked,
                 None => values.push((row.name, checked)),
             }
         }
-        _ => unreachable!("every known strategy setting is handled"),
+        Field::Scenario { .. } | Field::Experiment => {}
     }
     Ok(())
 }
 
-/// `value` checked against `kind` alone (its shape and range, from the setting's row), in
-/// its canonical form: numbers as numbers (fractions and levels without `%`), words as
-/// words, `off` as the word `off`. This is how the settings of a rule without a
-/// `StrategySpec` variant of its own are checked.
-pub(crate) fn of_kind(kind: Kind, value: &Value, name: &str) -> Result<Value, Diagnostic> {
-    let off = matches!(value, Value::Word(w) if w == "off");
-    let example = kind.describe();
+/// The row of the setting `setting` of `strategy`, or why it has none.
+fn strategy_row(strategy: &StrategySpec, setting: &str) -> Result<&'static Setting, Diagnostic> {
+    let rows: Vec<&'static Setting> =
+        settings::strategy(strategy.name()).map_or(Vec::new(), |s| s.settings().collect());
+    if let Some(row) = rows.iter().find(|s| s.name == setting) {
+        return Ok(row);
+    }
+    let known: Vec<&str> = rows.iter().map(|s| s.name).collect();
+    let what = format!("the strategy `{}`", strategy.name());
+    let d = Diagnostic::error(
+        "hgs::unknown-setting",
+        format!("{what} has no setting `{setting}`"),
+    )
+    .with_label("unknown setting");
+    Err(if known.is_empty() {
+        d.with_help(format!(
+            "`{}` has no settings of its own; remove it",
+            strategy.name()
+        ))
+    } else {
+        let list = known
+            .iter()
+            .map(|k| format!("`{k}`"))
+            .collect::<Vec<_>>()
+            .join(", ");
+        match closest(setting, known.iter().map(|k| k.to_string())) {
+            Some(c) => d.with_help(format!("did you mean `{c}`? Its settings are {list}")),
+            None => d.with_help(format!("its settings are {list}")),
+        }
+    })
+}
+
+/// `value` judged as a value of the setting `row`, written `name`, for the team `role`:
+/// whether the team has the setting, then the row's kind and rules. The result is the
+/// canonical form the row's setter reads: numbers as numbers (fractions and levels without
+/// `%`; a `FractionOf` as a percentage, the way `--explain` writes it), `off` as the word
+/// `off`, choices and switches as their words (numbers chosen from numbers as numbers),
+/// cells as a list of points, `border` and `random` as words, ranges as ranges.
+pub(crate) fn check(
+    row: &Setting,
+    value: &Value,
+    name: &str,
+    role: Option<Role>,
+) -> Result<Value, Diagnostic> {
+    if let (Some(role), Block::Team) = (role, row.block) {
+        if !row.teams.contains(&role) {
+            let own = row.check.rules.iter().find_map(|r| match r {
+                Rule::NotFor { why, help } => Some((why.to_string(), help.to_string())),
+                _ => None,
+            });
+            let (why, help) = own.unwrap_or_else(|| {
+                let teams: Vec<&str> = row.teams.iter().map(|r| r.name()).collect();
+                (
+                    format!("`{}` is a setting of {}", row.name, teams.join(", ")),
+                    format!("Remove it: {} have no `{}`", role.name(), row.name),
+                )
+            });
+            return Err(not_for_team(name, &why, &help));
+        }
+    }
+    judge(row.kind, &row.check, value, name, role)
+}
+
+/// `value` checked against `kind` alone (its shape and range), in the canonical form of
+/// [`check`], help in the kind's words.
+#[cfg(test)]
+fn of_kind(kind: Kind, value: &Value, name: &str) -> Result<Value, Diagnostic> {
+    judge(kind, &Check::PLAIN, value, name, None)
+}
+
+/// The kind's shape, the rules in order, then the kind's range.
+fn judge(
+    kind: Kind,
+    check: &Check,
+    value: &Value,
+    name: &str,
+    role: Option<Role>,
+) -> Result<Value, Diagnostic> {
+    let rules = check.rules;
+    let example = if check.example.is_empty() {
+        kind.describe()
+    } else {
+        check.example.to_string()
+    };
+    let example = example.as_str();
+    let off = matches!(value, Value::Word(w) if w == "off" || w == "none");
+    let fraction_of = rules.iter().find_map(|r| match r {
+        Rule::FractionOf(of) => Some(*of),
+        _ => None,
+    });
     let list = |v: Vec<f64>| match v[..] {
         [one] => Value::Number(one),
         _ => Value::List(v.into_iter().map(Value::Number).collect()),
     };
     Ok(match kind {
-        Kind::Whole { min, max } => Value::Number(whole(value, name, min, max, &example)? as f64),
-        Kind::NumberOrOff { .. } | Kind::TimeOrOff if off => Value::Word("off".into()),
-        Kind::Number { min, max, unit } | Kind::NumberOrOff { min, max, unit } => Value::Number(
-            within(number(value, name, &example)?, name, min, max, unit)?,
-        ),
+        Kind::Whole { min, max } => {
+            let n = number(value, name, example)?;
+            number_rules(n, rules, name)?;
+            Value::Number(whole_of(n, name, min, max, example)? as f64)
+        }
+        Kind::NumberOrOff { .. } | Kind::TimeOrOff if off => {
+            for rule in rules {
+                if let Rule::OffOnlyFor {
+                    teams,
+                    but,
+                    label,
+                    help,
+                } = rule
+                {
+                    if let Some(role) = role.filter(|r| !teams.contains(r)) {
+                        return Err(Diagnostic::error(
+                            "hgs::sensor",
+                            format!("`{name}` is off, but {} {but}", role.name()),
+                        )
+                        .with_label(*label)
+                        .with_help(*help));
+                    }
+                }
+            }
+            Value::Word("off".into())
+        }
+        Kind::Number { min, max, unit } | Kind::NumberOrOff { min, max, unit } => {
+            let v = match (fraction_of, value) {
+                (Some(_), Value::Percent(p)) => *p,
+                _ => number(value, name, example)?,
+            };
+            number_rules(v, rules, name)?;
+            if let Some(of) = fraction_of {
+                if !(0.0..=1.0).contains(&v) {
+                    return Err(Diagnostic::error(
+                        "hgs::range",
+                        format!(
+                            "`{name}` must be a fraction from 0 to 1{of}, found {}",
+                            format_number(v)
+                        ),
+                    )
+                    .with_label("not a fraction")
+                    .with_help(format!("write {example}")));
+                }
+            }
+            for rule in rules {
+                if let Rule::AtLeast(help) = rule {
+                    if !(min..=max).contains(&v) {
+                        return Err(Diagnostic::error(
+                            "hgs::range",
+                            format!(
+                                "`{name}` must be at least {}, not {}",
+                                format_number(min),
+                                format_number(v)
+                            ),
+                        )
+                        .with_label("out of range")
+                        .with_help(*help));
+                    }
+                }
+            }
+            let v = within(v, name, min, max, unit)?;
+            if fraction_of.is_some() {
+                Value::Percent(v)
+            } else {
+                Value::Number(v)
+            }
+        }
         Kind::TimeOrOff => {
-            let t = number(value, name, &example)?;
-            Value::Number(time_span(t, name, "time", MAX_HORIZON)?)
+            let t = number(value, name, example)?;
+            if !rules.iter().any(|r| matches!(r, Rule::TimeSpan { .. })) {
+                time_span(
+                    t,
+                    name,
+                    "hgs::range",
+                    "the time is a positive number of time units",
+                )?;
+            }
+            number_rules(t, rules, name)?;
+            Value::Number(within(t, name, MIN_TIME, MAX_HORIZON, "time units")?)
         }
         Kind::Level => {
             let level = match value {
                 Value::Percent(p) => *p,
-                other => number(other, name, &example)?,
+                other => number(other, name, example)?,
             };
             if !(level > 0.0 && level < 1.0) {
                 return Err(kind_error(
@@ -469,30 +306,157 @@ pub(crate) fn of_kind(kind: Kind, value: &Value, name: &str) -> Result<Value, Di
             }
             Value::Number(level)
         }
-        Kind::Switch => Value::Word(if switch(value, name)? { "on" } else { "off" }.into()),
-        Kind::Choice(words) => Value::Word(word(value, name, words)?.to_string()),
-        Kind::Numbers(n) => list(numbers(value, name, n, &example)?),
-        Kind::Fractions(n) => list(fractions(value, name, n, &example)?),
-        Kind::Range => match value {
-            Value::Range(a, b) if a.is_finite() && b.is_finite() && a <= b => value.clone(),
-            other => {
-                return Err(kind_error(
-                    name,
-                    "a range `a .. b` with a ≤ b",
-                    other,
-                    "e.g. `10 .. 110`",
-                ))
+        Kind::Switch => Value::switch(switch(value, name, example)?),
+        Kind::Choice(words) if words.iter().all(|w| w.parse::<f64>().is_ok()) => {
+            // Numbers to choose from (`moves 4`): a number not listed is out of range.
+            let quoted = join_quoted(words.iter().copied(), "or");
+            match value {
+                Value::Number(n) => match words.iter().find(|w| **w == format_number(*n)) {
+                    Some(_) => Value::Number(*n),
+                    None => {
+                        let plain = words.join(" or ");
+                        return Err(Diagnostic::error(
+                            "hgs::range",
+                            format!("`{name}` must be {plain}, not {}", format_number(*n)),
+                        )
+                        .with_label(format!("not {plain}"))
+                        .with_help(format!("write {example}")));
+                    }
+                },
+                other => return Err(kind_error(name, &quoted, other, &quoted)),
             }
-        },
-        Kind::Cells | Kind::Start | Kind::Strategy => {
-            return Err(Diagnostic::error(
-                "hgs::kind",
-                format!("`{name}` has a kind that only its own block reads"),
-            )
-            .with_label("not a strategy setting's kind")
-            .with_help("a strategy's settings are numbers, words, switches, ranges or levels"))
         }
+        Kind::Choice(words) => Value::Word(word(value, name, words)?.to_string()),
+        Kind::Numbers { count, max } => {
+            let v = numbers(value, name, count, example)?;
+            for &n in &v {
+                number_rules(n, rules, name)?;
+                within(n, name, 0.0, max, "")?;
+            }
+            list(v)
+        }
+        Kind::Fractions(n) => list(fractions(value, name, n, example)?),
+        Kind::Range { min, max, unit } => {
+            let ends = rules.iter().find_map(|r| match r {
+                Rule::Ends(a, b) => Some((*a, *b)),
+                _ => None,
+            });
+            let (a, b) = match (value, ends) {
+                (Value::Range(a, b), Some(_)) => (*a, *b),
+                (Value::Range(a, b), None) if a.is_finite() && b.is_finite() && a <= b => (*a, *b),
+                (other, Some((ea, eb))) => {
+                    return Err(kind_error(
+                        name,
+                        &format!("a range `{ea} .. {eb}`"),
+                        other,
+                        example,
+                    ))
+                }
+                (other, None) => {
+                    return Err(kind_error(
+                        name,
+                        "a range `a .. b` with a ≤ b",
+                        other,
+                        "e.g. `10 .. 110`",
+                    ))
+                }
+            };
+            let (ea, eb) = ends.unwrap_or(("a", "b"));
+            for (end, which) in [(a, ea), (b, eb)] {
+                if !end.is_finite() {
+                    return Err(Diagnostic::error(
+                        "hgs::range",
+                        format!("{which} of `{name}` is not a finite number"),
+                    )
+                    .with_label("too large")
+                    .with_help(format!("write {example}")));
+                }
+                number_rules(end, rules, name)?;
+                within(end, name, min, max, unit)?;
+            }
+            Value::Range(a, b)
+        }
+        Kind::Cells => Value::points_of(&cells(value, name, example)?),
+        Kind::Start => match start(value, name, example)? {
+            Start::Border => Value::Word("border".into()),
+            Start::Random => Value::Word("random".into()),
+            Start::Cells(c) => Value::points_of(&c),
+        },
+        Kind::Strategy => Value::Word(strategy_name(value, name, role)?.into()),
     })
+}
+
+/// The rules that judge one number, in the row's order.
+fn number_rules(v: f64, rules: &[Rule], name: &str) -> Result<(), Diagnostic> {
+    for rule in rules {
+        match *rule {
+            Rule::NotNegative(help) if v < 0.0 => return Err(negative(name, v, help)),
+            Rule::NotZero {
+                code,
+                means,
+                label,
+                help,
+            } if v == 0.0 => {
+                return Err(
+                    Diagnostic::error(code, format!("`{name}` is zero: {means}"))
+                        .with_label(label)
+                        .with_help(help),
+                )
+            }
+            Rule::TimeSpan { code, help } => time_span(v, name, code, help)?,
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
+/// A strategy's name that `role` may use (MODEL M8, LANGUAGE L2.2).
+fn strategy_name(
+    value: &Value,
+    name: &str,
+    role: Option<Role>,
+) -> Result<&'static str, Diagnostic> {
+    let names = || settings::strategies().into_iter().map(|s| s.name);
+    let w = match value {
+        Value::Word(w) => w.as_str(),
+        other => {
+            return Err(kind_error(
+                name,
+                "a strategy name",
+                other,
+                &format!("one of {}", join_quoted(names(), "or")),
+            ))
+        }
+    };
+    let Some(info) = settings::strategy(w) else {
+        let mut d = Diagnostic::error("hgs::strategy", format!("unknown strategy `{w}`"))
+            .with_label("not a strategy");
+        d = match closest(w, names().map(str::to_string)) {
+            Some(c) => d.with_help(format!("did you mean `{c}`?")),
+            None => d.with_help(format!(
+                "the strategies are {} (docs/model.md, “Strategies”)",
+                join_quoted(names(), "and")
+            )),
+        };
+        return Err(d);
+    };
+    if let Some(role) = role.filter(|r| !info.teams.contains(r)) {
+        let why = info.why_not;
+        let allowed = join_quoted(
+            settings::strategies()
+                .into_iter()
+                .filter(|s| s.teams.contains(&role))
+                .map(|s| s.name),
+            "or",
+        );
+        return Err(Diagnostic::error(
+            "hgs::strategy",
+            format!("{} cannot use the strategy `{w}`", role.name()),
+        )
+        .with_label(format!("not a strategy for {}", role.name()))
+        .with_help(format!("{why}; {} use {allowed}", role.name())));
+    }
+    Ok(info.name)
 }
 
 /// Copies the shared negotiation settings (MODEL M8.6: incomes, waiting limit and queue) of
@@ -650,30 +614,6 @@ fn numbers(v: &Value, name: &str, n: usize, example: &str) -> Result<Vec<f64>, D
     items.iter().map(|i| number(i, name, example)).collect()
 }
 
-/// `map.density`: a fraction of the map's cells in [0, 1] (a number or a percentage), or `off`.
-fn density(v: &Value, name: &str) -> Result<Option<f64>, Diagnostic> {
-    if matches!(v, Value::Word(w) if w == "off") {
-        return Ok(None);
-    }
-    let example = "a fraction of the map's cells, e.g. `15%` or `0.15`, or `off`";
-    let d = match v {
-        Value::Percent(p) => *p,
-        other => number(other, name, example)?,
-    };
-    if !(0.0..=1.0).contains(&d) {
-        return Err(Diagnostic::error(
-            "hgs::range",
-            format!(
-                "`{name}` must be a fraction from 0 to 1 of the map's cells, found {}",
-                format_number(d)
-            ),
-        )
-        .with_label("not a fraction")
-        .with_help(format!("write {example}")));
-    }
-    Ok(Some(d))
-}
-
 /// Exactly `n` fractions in [0, 1], as numbers or percentages.
 fn fractions(v: &Value, name: &str, n: usize, example: &str) -> Result<Vec<f64>, Diagnostic> {
     let as_number = |i: &Value| match i {
@@ -701,9 +641,8 @@ fn fractions(v: &Value, name: &str, n: usize, example: &str) -> Result<Vec<f64>,
     Ok(values)
 }
 
-/// A whole number in `min ..= max`.
-pub fn whole(v: &Value, name: &str, min: u64, max: u64, example: &str) -> Result<u64, Diagnostic> {
-    let n = number(v, name, example)?;
+/// A number that must be whole and in `min ..= max`.
+fn whole_of(n: f64, name: &str, min: u64, max: u64, example: &str) -> Result<u64, Diagnostic> {
     if n.fract() != 0.0 {
         return Err(Diagnostic::error(
             "hgs::kind",
@@ -728,33 +667,15 @@ pub fn whole(v: &Value, name: &str, min: u64, max: u64, example: &str) -> Result
     Ok(n as u64)
 }
 
-fn runs(v: &Value, name: &str) -> Result<u32, Diagnostic> {
-    if matches!(v, Value::Number(n) if *n == 0.0) {
-        return Err(Diagnostic::error(
-            "hgs::runs",
-            format!("`{name}` is zero: nothing would be run"),
-        )
-        .with_label("zero runs")
-        .with_help("give at least one run, e.g. `200` as in the paper's Section 4"));
-    }
-    Ok(whole(
-        v,
-        name,
-        1,
-        u32::MAX as u64,
-        "a whole number of runs ≥ 1, e.g. `200`",
-    )? as u32)
-}
-
-/// A time span: positive and at least one tick.
-fn time_span(t: f64, name: &str, what: &str, max: f64) -> Result<f64, Diagnostic> {
+/// A time span: positive (else `code`, with `help`) and at least one tick.
+fn time_span(t: f64, name: &str, code: &'static str, help: &str) -> Result<(), Diagnostic> {
     if t <= 0.0 {
         return Err(Diagnostic::error(
-            "hgs::range",
+            code,
             format!("`{name}` must be positive, not {}", format_number(t)),
         )
         .with_label("not positive")
-        .with_help(format!("the {what} is a positive number of time units")));
+        .with_help(help.to_string()));
     }
     if t < MIN_TIME {
         return Err(Diagnostic::error(
@@ -766,43 +687,15 @@ fn time_span(t: f64, name: &str, what: &str, max: f64) -> Result<f64, Diagnostic
             "times are kept in ticks of 1/1000 time unit (docs/model.md, “Space and time”)",
         ));
     }
-    within(t, name, MIN_TIME, max, "time units")
+    Ok(())
 }
 
-fn decay(v: &Value, name: &str) -> Result<Option<f64>, Diagnostic> {
-    if matches!(v, Value::Word(w) if w == "off" || w == "none") {
-        return Ok(None);
-    }
-    let d = number(
-        v,
-        name,
-        "a number of time units, e.g. `500` (or `off` for permanent knowledge)",
-    )?;
-    if d <= 0.0 {
-        return Err(Diagnostic::error("hgs::decay", format!("`{name}` must be positive, not {}", format_number(d)))
-            .with_label("not positive")
-            .with_help("the decay D is the time after which an unobserved cell becomes unknown again, at least one tick (docs/model.md, “Tasks”); leave it out (or write `off`) for permanent knowledge"));
-    }
-    Ok(Some(time_span(d, name, "decay", MAX_HORIZON)?))
-}
-
-fn switch(v: &Value, name: &str) -> Result<bool, Diagnostic> {
+fn switch(v: &Value, name: &str, example: &str) -> Result<bool, Diagnostic> {
     match v {
         Value::List(items) if items.is_empty() => Ok(true),
         Value::Word(w) if w == "on" || w == "true" => Ok(true),
         Value::Word(w) if w == "off" || w == "false" => Ok(false),
-        other => Err(kind_error(name, "`on` or `off`", other, "`on` (or nothing) for the perpetual mode, `off` to end the mission when all tasks are gathered")),
-    }
-}
-
-fn moves(v: &Value, name: &str) -> Result<Moves, Diagnostic> {
-    match v {
-        Value::Number(n) if *n == 4.0 => Ok(Moves::Four),
-        Value::Number(n) if *n == 8.0 => Ok(Moves::Eight),
-        Value::Number(n) => Err(Diagnostic::error("hgs::range", format!("`{name}` must be 4 or 8, not {}", format_number(*n)))
-            .with_label("not 4 or 8")
-            .with_help("write `4` for 4-connected moves (the default) or `8` for 8-connected octile moves (docs/model.md, “Space and time”)")),
-        other => Err(kind_error(name, "`4` or `8`", other, "`4` or `8`")),
+        other => Err(kind_error(name, "`on` or `off`", other, example)),
     }
 }
 
@@ -830,27 +723,8 @@ fn word<'a>(v: &Value, name: &str, choices: &[&'a str]) -> Result<&'a str, Diagn
     }
 }
 
-fn margin(v: f64, name: &str, which: &str) -> Result<f64, Diagnostic> {
-    if !v.is_finite() {
-        return Err(Diagnostic::error(
-            "hgs::range",
-            format!("{which} of `{name}` is not a finite number"),
-        )
-        .with_label("too large")
-        .with_help("margins are radii in cells"));
-    }
-    if v < 0.0 {
-        return Err(negative(
-            name,
-            v,
-            "margins are radii in cells ≥ 0 (docs/model.md, “Margins, counters and expected gain”)",
-        ));
-    }
-    within(v, name, 0.0, MAX_RADIUS, "cells")
-}
-
-fn task_cells(v: &Value, name: &str) -> Result<Vec<Point>, Diagnostic> {
-    let help = "one cell `(x, y)` per placed task, e.g. `place (3, 4) (10, 2)`";
+/// Cells `(x, y)`, one or more.
+fn cells(v: &Value, name: &str, help: &str) -> Result<Vec<Point>, Diagnostic> {
     match v {
         Value::Point(x, y) => Ok(vec![Point::new(*x, *y)]),
         Value::List(items) if !items.is_empty() => items
@@ -864,9 +738,7 @@ fn task_cells(v: &Value, name: &str) -> Result<Vec<Point>, Diagnostic> {
     }
 }
 
-fn start(v: &Value, name: &str) -> Result<Start, Diagnostic> {
-    let help =
-        "`border` (the default), `random`, one cell `(x, y)` for all agents, or one cell per agent";
+fn start(v: &Value, name: &str, help: &str) -> Result<Start, Diagnostic> {
     match v {
         Value::Word(w) if w == "border" => Ok(Start::Border),
         Value::Word(w) if w == "random" => Ok(Start::Random),
@@ -901,7 +773,7 @@ fn start(v: &Value, name: &str) -> Result<Start, Diagnostic> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::TeamParam;
+    use crate::model::{TeamParam, TeamSpec};
 
     fn team_path(role: Role, p: TeamParam) -> ParamPath {
         ParamPath::Team(role, p)
@@ -1069,6 +941,106 @@ mod tests {
         assert!(!s.tasks.respawn);
         apply(&mut s, &ParamPath::TasksRespawn, &Value::List(vec![])).unwrap();
         assert!(s.tasks.respawn);
+    }
+
+    /// A value of `kind` other than the defaults, for the round trip below.
+    fn another(kind: Kind) -> Option<Value> {
+        let n = Value::Number;
+        Some(match kind {
+            Kind::Whole { min, max } if min < max => n((min + 1) as f64),
+            Kind::Number { min, max, .. } | Kind::NumberOrOff { min, max, .. } => {
+                n(min.max(0.0) + (max - min.max(0.0)) / 3.0)
+            }
+            Kind::TimeOrOff => n(123.0),
+            Kind::Choice(words) => match words[words.len() - 1].parse::<f64>() {
+                Ok(number) => n(number),
+                Err(_) => Value::Word(words[words.len() - 1].into()),
+            },
+            Kind::Switch => Value::Word("off".into()),
+            Kind::Range { min, .. } => Value::Range(min + 1.0, min + 2.0),
+            Kind::Numbers { count, .. } => Value::List(vec![n(7.0); count]),
+            Kind::Fractions(count) => Value::List(vec![n(0.25); count]),
+            Kind::Cells | Kind::Start => Value::List(vec![Value::Point(1, 2), Value::Point(3, 4)]),
+            _ => return None,
+        })
+    }
+
+    #[test]
+    fn every_rows_getter_reads_back_what_its_setter_wrote() {
+        // A getter and a setter that disagree would make `--explain` (the canonical form)
+        // lose or change a value; each row's default and another value go round.
+        let mut checked = 0;
+        for row in settings::all() {
+            let roles: Vec<Role> = match row.block {
+                Block::Team | Block::Strategy(_) => row.teams.to_vec(),
+                _ => vec![Role::Hunters],
+            };
+            for role in roles {
+                let mut s = scenario();
+                for r in Role::ALL {
+                    let mut t = TeamSpec::with_defaults(r);
+                    if let Block::Strategy(name) = row.block {
+                        t.set_strategy(name);
+                    }
+                    match r {
+                        Role::Hunters => s.hunters = Some(t),
+                        Role::Gatherers => s.gatherers = Some(t),
+                        Role::Generalists => s.generalists = Some(t),
+                    }
+                }
+                let Some(path) = row.path(role) else { continue };
+                let get = |s: &Scenario| -> Option<Value> {
+                    let t = s.team(role).unwrap();
+                    match row.field {
+                        Field::Scenario { get, .. } => get(s),
+                        Field::Team { get, .. } => get(t),
+                        Field::Strategy { get, .. } => get(&t.strategy),
+                        Field::Named | Field::Experiment => None,
+                    }
+                };
+                let values = get(&s).into_iter().chain(another(row.kind));
+                for value in values {
+                    let canonical = check(row, &value, "x", Some(role))
+                        .unwrap_or_else(|e| panic!("{path} = {value}: {}", e.message));
+                    apply(&mut s, &path, &value).unwrap();
+                    assert_eq!(
+                        get(&s).map(|v| v.written()),
+                        Some(canonical.written()),
+                        "{path} = {value}"
+                    );
+                    checked += 1;
+                }
+            }
+        }
+        assert!(checked > 50, "{checked} round trips");
+    }
+
+    #[test]
+    fn a_setting_refused_for_a_team_says_why_in_its_rows_words() {
+        let mut s = scenario();
+        s.hunters = Some(TeamSpec::with_defaults(Role::Hunters));
+        let e = apply(
+            &mut s,
+            &team_path(Role::Hunters, TeamParam::Coordination),
+            &Value::Number(0.5),
+        )
+        .unwrap_err();
+        assert_eq!(e.code, "hgs::unknown-setting");
+        assert!(
+            e.help.unwrap().contains("hunters have none"),
+            "the coordination row's own reason"
+        );
+        let e = apply(
+            &mut s,
+            &team_path(Role::Hunters, TeamParam::Sensor),
+            &Value::Word("off".into()),
+        )
+        .unwrap_err();
+        assert_eq!(e.code, "hgs::sensor");
+        assert_eq!(
+            e.message,
+            "`hunters.sensor` is off, but hunters find tasks by sensing"
+        );
     }
 
     #[test]

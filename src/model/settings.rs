@@ -15,8 +15,11 @@
 //! [`all`] is every setting, the strategies' included.
 
 use super::limits::*;
-use super::param::{ParamPath, TeamParam};
-use super::Role;
+use super::param::{format_number, ParamPath, TeamParam, Value};
+use super::{
+    DistanceKind, Footprint, Margins, Moves, PlanOn, Role, Scenario, Start, StrategySpec, TeamSpec,
+    TieBreak,
+};
 
 /// The block a setting is written in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -86,10 +89,14 @@ pub enum Kind {
     Cells,
     /// `border`, `random`, or cells.
     Start,
-    /// A range `a .. b`.
-    Range,
-    /// Exactly this many numbers, one after another.
-    Numbers(usize),
+    /// A range `a .. b`, each end in `min ..= max`.
+    Range {
+        min: f64,
+        max: f64,
+        unit: &'static str,
+    },
+    /// Exactly `count` numbers, one after another, each in `0 ..= max`.
+    Numbers { count: usize, max: f64 },
     /// Exactly this many fractions in [0, 1] (numbers or percentages).
     Fractions(usize),
     /// A strategy's name, from [`STRATEGIES`], with an optional block of its settings.
@@ -114,8 +121,8 @@ impl Kind {
             Kind::Choice(["index", "random"]) => (1, "`index` or `random`"),
             Kind::Choice(_) => (1, "a word"),
             Kind::Cells | Kind::Start => (usize::MAX, "a point `(x, y)`"),
-            Kind::Range => (1, "a range `a .. b`"),
-            Kind::Numbers(n) | Kind::Fractions(n) => (n, "a number"),
+            Kind::Range { .. } => (1, "a range `a .. b`"),
+            Kind::Numbers { count: n, .. } | Kind::Fractions(n) => (n, "a number"),
             Kind::Strategy => return None,
         })
     }
@@ -148,8 +155,8 @@ impl Kind {
             Kind::Start => {
                 "`border`, `random`, one cell `(x, y)` or one cell per agent".to_string()
             }
-            Kind::Range => "range `a .. b`".to_string(),
-            Kind::Numbers(k) => format!("{k} numbers ≥ 0"),
+            Kind::Range { .. } => "range `a .. b`".to_string(),
+            Kind::Numbers { count: k, .. } => format!("{k} numbers ≥ 0"),
             Kind::Fractions(k) => format!("{k} fractions, 0 ..= 1 (numbers or percentages)"),
             Kind::Strategy => format!(
                 "strategy name: {}",
@@ -161,6 +168,115 @@ impl Kind {
             ),
         }
     }
+}
+
+/// A refusal beyond a kind's shape and range, with the words of its message (LANGUAGE L3.2).
+/// A row's rules are tried in order, after its value is read as a number (for numeric kinds)
+/// and before the kind's range.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Rule {
+    /// A negative number is refused (`hgs::negative`) with this help.
+    NotNegative(&'static str),
+    /// Zero is refused with a message of its own: "`NAME` is zero: {means}".
+    NotZero {
+        code: &'static str,
+        means: &'static str,
+        label: &'static str,
+        help: &'static str,
+    },
+    /// A span of time: positive (else `code`, with `help`) and at least one tick.
+    TimeSpan {
+        code: &'static str,
+        help: &'static str,
+    },
+    /// Out of the kind's range is "`NAME` must be at least MIN", with this help.
+    AtLeast(&'static str),
+    /// A fraction from 0 to 1 (a number or a percentage) of what `of` says.
+    FractionOf(&'static str),
+    /// `off` (or `none`) only for `teams`; another team's is "`NAME` is off, but TEAM {but}".
+    OffOnlyFor {
+        teams: &'static [Role],
+        but: &'static str,
+        label: &'static str,
+        help: &'static str,
+    },
+    /// A range whose ends messages name (`R_c .. R_u`), each end checked by the kind's
+    /// bounds, a ≤ b left to the cross-setting checks.
+    Ends(&'static str, &'static str),
+    /// Why a team outside [`Setting::teams`] has no such setting, and what to do instead.
+    NotFor {
+        why: &'static str,
+        help: &'static str,
+    },
+}
+
+/// How a value is judged beyond its kind: what help says to write, and the row's rules.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Check {
+    /// What to write, as help says it after "write ": "a number of cells per time unit, e.g.
+    /// `1`". Empty: the kind's own words.
+    pub example: &'static str,
+    pub rules: &'static [Rule],
+}
+
+impl Check {
+    /// No rules; help in the kind's words (the settings of rules kept by name).
+    pub const PLAIN: Check = Check {
+        example: "",
+        rules: &[],
+    };
+}
+
+/// Where a setting's value is kept: a typed field of the scenario the engine reads, reached
+/// through a getter and a setter over checked values (see `super::set::check` for the
+/// canonical form each kind gives), or a list of values kept by name.
+#[derive(Clone, Copy)]
+pub enum Field {
+    /// A field of the scenario (its tasks, knowledge or map).
+    Scenario {
+        get: fn(&Scenario) -> Option<Value>,
+        set: fn(&mut Scenario, &Value),
+    },
+    /// A field of a team.
+    Team {
+        get: fn(&TeamSpec) -> Option<Value>,
+        set: fn(&mut TeamSpec, &Value),
+    },
+    /// A field of the team's strategy (of its `StrategySpec` variant).
+    Strategy {
+        get: fn(&StrategySpec) -> Option<Value>,
+        set: fn(&mut StrategySpec, &Value),
+    },
+    /// Kept by name: in `TeamSpec::named` for a team setting, in `StrategySpec::Named` for a
+    /// strategy's; its reader applies the row's default when it is unset.
+    Named,
+    /// Not kept in the scenario: the experiment block's own settings, which its lowering reads.
+    Experiment,
+}
+
+impl std::fmt::Debug for Field {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Field::Scenario { .. } => "Field::Scenario",
+            Field::Team { .. } => "Field::Team",
+            Field::Strategy { .. } => "Field::Strategy",
+            Field::Named => "Field::Named",
+            Field::Experiment => "Field::Experiment",
+        })
+    }
+}
+
+/// What `check --explain` writes for a setting whose getter has no value.
+#[derive(Debug, Clone, Copy)]
+pub enum Absent {
+    /// Nothing (an empty list, a footprint without a sensor).
+    Omitted,
+    /// This comment in its place.
+    Comment(&'static str),
+    /// "NAME: by default DEFAULT", from the row.
+    Default,
+    /// A comment made from the scenario (a default that depends on the map).
+    Computed(fn(&Scenario) -> String),
 }
 
 /// What a setting's parameter path is.
@@ -177,7 +293,7 @@ pub enum Target {
 }
 
 /// One setting.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct Setting {
     /// The word that starts it in its block; for a setting reached by path only, the path's
     /// tail (`margins.certain`).
@@ -195,6 +311,15 @@ pub struct Setting {
     pub target: Target,
     /// One line: what it means, with the model rule it belongs to.
     pub doc: &'static str,
+    /// How a value is judged beyond its kind.
+    pub check: Check,
+    /// Where the value is kept.
+    pub field: Field,
+    /// What `--explain` writes when the field has no value.
+    pub absent: Absent,
+    /// A strategy setting whose value both teams that use the strategy must hold the same
+    /// (set on one, it applies to both; given differently by both, it is an error).
+    pub shared: bool,
 }
 
 impl Setting {
@@ -259,6 +384,10 @@ const ALL_TEAMS: &[Role] = &[Role::Hunters, Role::Gatherers, Role::Generalists];
 const GATHERING: &[Role] = &[Role::Gatherers, Role::Generalists];
 const SPECIALISTS: &[Role] = &[Role::Hunters, Role::Gatherers];
 
+/// Help for a negative margin, shared by the margins and their parts.
+const MARGINS_NOT_NEGATIVE: &str =
+    "margins are radii in cells ≥ 0 (docs/model.md, “Margins, counters and expected gain”)";
+
 /// Every setting, in the order `check --explain` and `docs/settings.md` write them.
 pub(crate) static SETTINGS: &[Setting] = &[
     // ---------------------------------------------------------------- scenario
@@ -272,6 +401,13 @@ pub(crate) static SETTINGS: &[Setting] = &[
         default: "1",
         target: Target::Fixed(ParamPath::Seed),
         doc: "The scenario seed s; run k draws from its own stream of (s, k) (docs/model.md, “Runs, seeds and statistics”).",
+        check: Check { example: "a whole number ≥ 0, e.g. `2021`", rules: &[] },
+        field: Field::Scenario {
+            get: |s| Some(Value::Number(s.seed as f64)),
+            set: |s, v| s.seed = v.number() as u64,
+        },
+        absent: Absent::Omitted,
+        shared: false,
     },
     Setting {
         name: "horizon",
@@ -283,6 +419,13 @@ pub(crate) static SETTINGS: &[Setting] = &[
         default: "1000",
         target: Target::Fixed(ParamPath::Horizon),
         doc: "The mission's horizon T = τ_max in time units; the mission stops there (docs/model.md, “Space and time”).",
+        check: Check { example: "a number of time units, e.g. `1000`", rules: &[Rule::TimeSpan { code: "hgs::range", help: "the horizon is a positive number of time units" }] },
+        field: Field::Scenario {
+            get: |s| Some(Value::Number(s.horizon)),
+            set: |s, v| s.horizon = v.number(),
+        },
+        absent: Absent::Omitted,
+        shared: false,
     },
     Setting {
         name: "runs",
@@ -294,6 +437,13 @@ pub(crate) static SETTINGS: &[Setting] = &[
         default: "100",
         target: Target::Fixed(ParamPath::Runs),
         doc: "How many missions `hgsim run` runs, run k with its own seed (docs/model.md, “Runs, seeds and statistics”).",
+        check: Check { example: "a whole number of runs ≥ 1, e.g. `200`", rules: &[Rule::NotZero { code: "hgs::runs", means: "nothing would be run", label: "zero runs", help: "give at least one run, e.g. `200` as in the paper's Section 4" }] },
+        field: Field::Scenario {
+            get: |s| Some(Value::Number(s.runs as f64)),
+            set: |s, v| s.runs = v.number() as u32,
+        },
+        absent: Absent::Omitted,
+        shared: false,
     },
     // ---------------------------------------------------------------- map
     Setting {
@@ -306,9 +456,24 @@ pub(crate) static SETTINGS: &[Setting] = &[
         default: "4",
         target: Target::Fixed(ParamPath::MapMoves),
         doc: "4-connected moves, or 8-connected octile moves (docs/model.md, “Space and time”).",
+        check: Check { example: "`4` for 4-connected moves (the default) or `8` for 8-connected octile moves (docs/model.md, “Space and time”)", rules: &[] },
+        field: Field::Scenario {
+            get: |s| Some(Value::Number(s.map.moves.count() as f64)),
+            set: |s, v| s.map.moves = if v.number() == 8.0 { Moves::Eight } else { Moves::Four },
+        },
+        absent: Absent::Omitted,
+        shared: false,
     },
     Setting { name: "density", aliases: &[], block: Block::Map, teams: &[], in_block: true, kind: Kind::NumberOrOff { min: 0.0, max: 1.0, unit: "of the cells (or a percentage)" }, default: "off", target: Target::Fixed(ParamPath::MapDensity),
-        doc: "Each `scatter` stops at the first block that makes obstacles cover this fraction of the map's cells, its N blocks the most it draws; the same draws as without it, so sparser maps are parts of denser ones (docs/language.md, “The map”).", },
+        doc: "Each `scatter` stops at the first block that makes obstacles cover this fraction of the map's cells, its N blocks the most it draws; the same draws as without it, so sparser maps are parts of denser ones (docs/language.md, “The map”).",
+        check: Check { example: "a fraction of the map's cells, e.g. `15%` or `0.15`, or `off`", rules: &[Rule::FractionOf(" of the map's cells")] },
+        field: Field::Scenario {
+            get: |s| s.map.density.map(Value::Percent),
+            set: |s, v| s.map.density = v.number_or_off(),
+        },
+        absent: Absent::Omitted,
+        shared: false,
+    },
     // ---------------------------------------------------------------- tasks
     Setting {
         name: "count",
@@ -320,6 +485,13 @@ pub(crate) static SETTINGS: &[Setting] = &[
         default: "25",
         target: Target::Fixed(ParamPath::TasksCount),
         doc: "m, the number of tasks on the map (docs/model.md, “Tasks”).",
+        check: Check { example: "a whole number, e.g. `25`", rules: &[] },
+        field: Field::Scenario {
+            get: |s| Some(Value::Number(s.tasks.count as f64)),
+            set: |s, v| s.tasks.count = v.number() as u32,
+        },
+        absent: Absent::Omitted,
+        shared: false,
     },
     Setting {
         name: "respawn",
@@ -331,6 +503,13 @@ pub(crate) static SETTINGS: &[Setting] = &[
         default: "on",
         target: Target::Fixed(ParamPath::TasksRespawn),
         doc: "The perpetual mode: a gathered task reappears at a random free cell, so there are always m (docs/model.md, “Tasks”).",
+        check: Check { example: "`on` (or nothing) for the perpetual mode, `off` to end the mission when all tasks are gathered", rules: &[] },
+        field: Field::Scenario {
+            get: |s| Some(Value::switch(s.tasks.respawn)),
+            set: |s, v| s.tasks.respawn = v.word() == "on",
+        },
+        absent: Absent::Omitted,
+        shared: false,
     },
     Setting {
         name: "place",
@@ -342,6 +521,13 @@ pub(crate) static SETTINGS: &[Setting] = &[
         default: "none: every task at a random free cell",
         target: Target::Fixed(ParamPath::TasksPlace),
         doc: "Cells of the first tasks, placed as written; the rest and every respawn are drawn (docs/model.md, “Tasks”).",
+        check: Check { example: "one cell `(x, y)` per placed task, e.g. `place (3, 4) (10, 2)`", rules: &[] },
+        field: Field::Scenario {
+            get: |s| (!s.tasks.place.is_empty()).then(|| Value::points_of(&s.tasks.place)),
+            set: |s, v| s.tasks.place = v.points(),
+        },
+        absent: Absent::Omitted,
+        shared: false,
     },
     // ---------------------------------------------------------------- knowledge
     Setting {
@@ -354,6 +540,13 @@ pub(crate) static SETTINGS: &[Setting] = &[
         default: "off",
         target: Target::Fixed(ParamPath::KnowledgeDecay),
         doc: "D: a cell not observed for D time units becomes unknown again (docs/model.md, “Tasks”).",
+        check: Check { example: "a number of time units, e.g. `500` (or `off` for permanent knowledge)", rules: &[Rule::TimeSpan { code: "hgs::decay", help: "the decay D is the time after which an unobserved cell becomes unknown again, at least one tick (docs/model.md, “Tasks”); leave it out (or write `off`) for permanent knowledge" }] },
+        field: Field::Scenario {
+            get: |s| s.knowledge.decay.map(Value::Number),
+            set: |s, v| s.knowledge.decay = v.number_or_off(),
+        },
+        absent: Absent::Comment("no decay: knowledge is permanent (write `decay D` to let it fade)"),
+        shared: false,
     },
     Setting {
         name: "distance",
@@ -365,6 +558,13 @@ pub(crate) static SETTINGS: &[Setting] = &[
         default: "path",
         target: Target::Fixed(ParamPath::KnowledgeDistance),
         doc: "The distance decisions use: shortest path length, or Euclidean (still infinite without a path) (docs/model.md, “Margins, counters and expected gain”, M9.10).",
+        check: Check { example: "", rules: &[] },
+        field: Field::Scenario {
+            get: |s| Some(Value::Word(s.knowledge.distance.name().into())),
+            set: |s, v| s.knowledge.distance = if v.word() == "euclidean" { DistanceKind::Euclidean } else { DistanceKind::Path },
+        },
+        absent: Absent::Omitted,
+        shared: false,
     },
     // ---------------------------------------------------------------- teams
     Setting {
@@ -377,6 +577,13 @@ pub(crate) static SETTINGS: &[Setting] = &[
         default: "hunters 4, gatherers 2, generalists 6",
         target: Target::Team(TeamParam::Count),
         doc: "How many agents the team has (n_h, n_g).",
+        check: Check { example: "a whole number of agents, e.g. `4`", rules: &[] },
+        field: Field::Team {
+            get: |t| Some(Value::Number(t.count as f64)),
+            set: |t, v| t.count = v.number() as u32,
+        },
+        absent: Absent::Omitted,
+        shared: false,
     },
     Setting {
         name: "start",
@@ -388,6 +595,13 @@ pub(crate) static SETTINGS: &[Setting] = &[
         default: "border",
         target: Target::Team(TeamParam::Start),
         doc: "Where agents start: distinct random border cells, random cells, or given cells (docs/model.md, “Tasks”, M9.2).",
+        check: Check { example: "`border` (the default), `random`, one cell `(x, y)` for all agents, or one cell per agent", rules: &[] },
+        field: Field::Team {
+            get: |t| Some(match &t.start { Start::Border => Value::Word("border".into()), Start::Random => Value::Word("random".into()), Start::Cells(c) => Value::points_of(c) }),
+            set: |t, v| t.start = match v { Value::Word(w) if w == "border" => Start::Border, Value::Word(_) => Start::Random, cells => Start::Cells(cells.points()) },
+        },
+        absent: Absent::Omitted,
+        shared: false,
     },
     Setting {
         name: "speed",
@@ -399,6 +613,13 @@ pub(crate) static SETTINGS: &[Setting] = &[
         default: "1",
         target: Target::Team(TeamParam::Speed),
         doc: "Cells per time unit; a step takes 1/speed, rounded to ticks (docs/model.md, “Space and time”, M9.11).",
+        check: Check { example: "a number of cells per time unit, e.g. `1`", rules: &[Rule::NotNegative("a speed is a positive number of cells per time unit"), Rule::NotZero { code: "hgs::speed", means: "these agents would never move", label: "zero speed", help: "give a positive number of cells per time unit, e.g. `1` (one step per time unit)" }] },
+        field: Field::Team {
+            get: |t| Some(Value::Number(t.speed)),
+            set: |t, v| t.speed = v.number(),
+        },
+        absent: Absent::Omitted,
+        shared: false,
     },
     Setting {
         name: "sensor",
@@ -410,6 +631,13 @@ pub(crate) static SETTINGS: &[Setting] = &[
         default: "hunters 3, gatherers off, generalists 3",
         target: Target::Team(TeamParam::Sensor),
         doc: "Sensor radius r in cells, or `off`; gatherers given one reveal cells but detect no task (docs/model.md, “Knowledge: the shared board”, M2.4, M2.5).",
+        check: Check { example: "a radius in cells, e.g. `3` (or `off`: no sensor, gatherers only)", rules: &[Rule::OffOnlyFor { teams: &[Role::Gatherers], but: "find tasks by sensing", label: "no sensor", help: "only gatherers may go without a sensor (docs/model.md, “Knowledge: the shared board”); give a radius in cells, e.g. `3`" }, Rule::NotNegative("a sensor radius is a number of cells ≥ 0")] },
+        field: Field::Team {
+            get: |t| Some(t.sensor.map_or(Value::Word("off".into()), Value::Number)),
+            set: |t, v| t.sensor = v.number_or_off(),
+        },
+        absent: Absent::Omitted,
+        shared: false,
     },
     Setting {
         name: "footprint",
@@ -421,6 +649,13 @@ pub(crate) static SETTINGS: &[Setting] = &[
         default: "disc",
         target: Target::Team(TeamParam::Footprint),
         doc: "The cells a sensor observes: `disc` d ≤ r in line of sight, `platform` d < r with no line of sight (the authors' platform), `square` max(|dx|, |dy|) ≤ r with no line of sight (docs/model.md, “Knowledge: the shared board”, M2.4).",
+        check: Check { example: "", rules: &[] },
+        field: Field::Team {
+            get: |t| (t.sensor.is_some() || t.footprint != Footprint::default()).then(|| Value::Word(t.footprint.name().into())),
+            set: |t, v| t.footprint = Footprint::ALL.into_iter().find(|f| f.name() == v.word()).unwrap_or_default(),
+        },
+        absent: Absent::Omitted,
+        shared: false,
     },
     Setting {
         name: "margins",
@@ -428,10 +663,17 @@ pub(crate) static SETTINGS: &[Setting] = &[
         block: Block::Team,
         teams: ALL_TEAMS,
         in_block: true,
-        kind: Kind::Range,
+        kind: Kind::Range { min: 0.0, max: MAX_RADIUS, unit: "cells" },
         default: "hunters 10 .. 110, gatherers 30 .. 40, generalists 30 .. 110",
         target: Target::Team(TeamParam::Margins),
         doc: "The certainty and uncertainty radii R_c .. R_u, with R_c ≤ R_u (docs/model.md, “Margins, counters and expected gain”).",
+        check: Check { example: "the certainty and uncertainty radii as a range, e.g. `10 .. 110`", rules: &[Rule::Ends("R_c", "R_u"), Rule::NotNegative(MARGINS_NOT_NEGATIVE)] },
+        field: Field::Team {
+            get: |t| Some(Value::Range(t.margins.certain, t.margins.uncertain)),
+            set: |t, v| if let Value::Range(c, u) = v { t.margins = Margins { certain: *c, uncertain: *u } },
+        },
+        absent: Absent::Omitted,
+        shared: false,
     },
     Setting {
         name: "margins.certain",
@@ -443,6 +685,13 @@ pub(crate) static SETTINGS: &[Setting] = &[
         default: "hunters 10, gatherers 30, generalists 30",
         target: Target::Team(TeamParam::MarginsCertain),
         doc: "R_c alone, for sweeps (docs/model.md, “Margins, counters and expected gain”).",
+        check: Check { example: "a radius in cells, e.g. `10`", rules: &[Rule::NotNegative(MARGINS_NOT_NEGATIVE)] },
+        field: Field::Team {
+            get: |t| Some(Value::Number(t.margins.certain)),
+            set: |t, v| t.margins.certain = v.number(),
+        },
+        absent: Absent::Omitted,
+        shared: false,
     },
     Setting {
         name: "margins.uncertain",
@@ -454,6 +703,13 @@ pub(crate) static SETTINGS: &[Setting] = &[
         default: "hunters 110, gatherers 40, generalists 110",
         target: Target::Team(TeamParam::MarginsUncertain),
         doc: "R_u alone, for sweeps (docs/model.md, “Margins, counters and expected gain”).",
+        check: Check { example: "a radius in cells, e.g. `110`", rules: &[Rule::NotNegative(MARGINS_NOT_NEGATIVE)] },
+        field: Field::Team {
+            get: |t| Some(Value::Number(t.margins.uncertain)),
+            set: |t, v| t.margins.uncertain = v.number(),
+        },
+        absent: Absent::Omitted,
+        shared: false,
     },
     Setting {
         name: "weight",
@@ -465,6 +721,13 @@ pub(crate) static SETTINGS: &[Setting] = &[
         default: "hunters 0.2, gatherers 1, generalists 1",
         target: Target::Team(TeamParam::Weight),
         doc: "ρ, the team's cost weight per unit of path (docs/model.md, “Measures”).",
+        check: Check { example: "a cost weight ρ ≥ 0, e.g. `0.2`", rules: &[Rule::NotNegative("a cost weight ρ is a number ≥ 0 (the paper uses ρ_h / ρ_g = 0.2)")] },
+        field: Field::Team {
+            get: |t| Some(Value::Number(t.weight)),
+            set: |t, v| t.weight = v.number(),
+        },
+        absent: Absent::Omitted,
+        shared: false,
     },
     Setting {
         name: "coordination",
@@ -476,6 +739,13 @@ pub(crate) static SETTINGS: &[Setting] = &[
         default: "0.4",
         target: Target::Team(TeamParam::Coordination),
         doc: "μ, the gatherers' coordination factor: a gatherer's gain is multiplied by 1 + μ λ_z, λ_z the frontiers near z (docs/model.md, “Margins, counters and expected gain”).",
+        check: Check { example: "a coordination factor μ ≥ 0, e.g. `0.4`", rules: &[Rule::NotFor { why: "μ is the gatherers' coordination factor, hunters have none (docs/model.md, “Margins, counters and expected gain”)", help: "Remove it, or give it to `gatherers` or `generalists`" }, Rule::NotNegative("the coordination factor μ is a number ≥ 0 (docs/model.md, “Margins, counters and expected gain”); the paper uses 0 to 1")] },
+        field: Field::Team {
+            get: |t| Some(Value::Number(t.coordination)),
+            set: |t, v| t.coordination = v.number(),
+        },
+        absent: Absent::Omitted,
+        shared: false,
     },
     Setting {
         name: "plan",
@@ -487,6 +757,13 @@ pub(crate) static SETTINGS: &[Setting] = &[
         default: "hunters board, gatherers true",
         target: Target::Team(TeamParam::Plan),
         doc: "The map paths are planned on: the online board (unknown counts as free) or the true map (docs/model.md, “Knowledge: the shared board”).",
+        check: Check { example: "", rules: &[Rule::NotFor { why: "generalists walk to frontiers on the board and to tasks on the true map (docs/model.md, “Strategies”)", help: "Remove it: `plan` is a setting of hunters and gatherers" }] },
+        field: Field::Team {
+            get: |t| Some(Value::Word(t.plan.name().into())),
+            set: |t, v| t.plan = if v.word() == "true" { PlanOn::True } else { PlanOn::Board },
+        },
+        absent: Absent::Omitted,
+        shared: false,
     },
     Setting {
         name: "ties",
@@ -498,6 +775,13 @@ pub(crate) static SETTINGS: &[Setting] = &[
         default: "index",
         target: Target::Team(TeamParam::Ties),
         doc: "How equal choices are broken at the path step and in job choice: the smallest cell index, or a draw from the agent's own random stream (docs/model.md, “Order, ties and edge cases”, M9.5).",
+        check: Check { example: "", rules: &[] },
+        field: Field::Team {
+            get: |t| Some(Value::Word(t.ties.name().into())),
+            set: |t, v| t.ties = if v.word() == "random" { TieBreak::Random } else { TieBreak::Index },
+        },
+        absent: Absent::Omitted,
+        shared: false,
     },
     Setting {
         name: "strategy",
@@ -509,6 +793,13 @@ pub(crate) static SETTINGS: &[Setting] = &[
         default: "eg",
         target: Target::Team(TeamParam::Strategy),
         doc: "The team's decision rule, `strategy NAME { settings }` (docs/model.md, “Margins, counters and expected gain”, M8).",
+        check: Check { example: "", rules: &[] },
+        field: Field::Team {
+            get: |t| Some(Value::Word(t.strategy.name().into())),
+            set: |t, v| t.set_strategy(v.word()),
+        },
+        absent: Absent::Omitted,
+        shared: false,
     },
     // ---------------------------------------------------------------- experiment
     Setting {
@@ -521,6 +812,10 @@ pub(crate) static SETTINGS: &[Setting] = &[
         default: "the scenario's `runs`",
         target: Target::None,
         doc: "Runs per point or variant, with common random numbers across them (docs/model.md, “Runs, seeds and statistics”).",
+        check: Check { example: "a whole number of runs ≥ 1, e.g. `200`", rules: &[] },
+        field: Field::Experiment,
+        absent: Absent::Omitted,
+        shared: false,
     },
     Setting {
         name: "alpha",
@@ -532,6 +827,10 @@ pub(crate) static SETTINGS: &[Setting] = &[
         default: "0.05",
         target: Target::None,
         doc: "The significance level α of every interval and test (docs/model.md, “Runs, seeds and statistics”, M7.4).",
+        check: Check { example: "", rules: &[] },
+        field: Field::Experiment,
+        absent: Absent::Omitted,
+        shared: false,
     },
 ];
 
@@ -887,7 +1186,7 @@ mod tests {
         for s in all() {
             for role in s.teams.iter().copied().chain([Role::Hunters]) {
                 if let Some(p) = s.path(role) {
-                    assert_eq!(by_path(&p), Some(s), "{p}");
+                    assert!(by_path(&p).is_some_and(|r| std::ptr::eq(r, s)), "{p}");
                 }
             }
         }

@@ -48,6 +48,13 @@ strategy_table! {
                 default: "the map's larger side / 4",
                 target: Target::StrategySetting,
                 doc: "L_max, the longest flight of the truncated power law (docs/model.md, “Strategies”).",
+                check: Check { example: "the longest flight L_max in cells, e.g. `25`", rules: &[Rule::AtLeast("L_max is the longest flight of the truncated power law, at least 1 cell (docs/model.md, “Strategies”)")] },
+                field: Field::Strategy {
+                    get: |st| match st { StrategySpec::RandomWalk { flight } => flight.map(Value::Number), _ => None },
+                    set: |st, v| if let StrategySpec::RandomWalk { flight } = st { *flight = Some(v.number()) },
+                },
+                absent: Absent::Computed(|s| format!("flight {}: by default the map's larger side / 4 (docs/model.md, “Strategies”)", format_number(s.grid.width().max(s.grid.height()) as f64 / 4.0))),
+                shared: false,
             },
         ],
         build: |spec, _, ctx| Box::new(RandomWalk::for_spec(spec, ctx)),
@@ -74,10 +81,17 @@ strategy_table! {
                 block: Block::Strategy("negotiation"),
                 teams: SPECIALISTS,
                 in_block: true,
-                kind: Kind::Numbers(3),
+                kind: Kind::Numbers { count: 3, max: MAX_AMOUNT },
                 default: "140 140 140",
                 target: Target::StrategySetting,
                 doc: "I_h I_g I_ex, the incomes of hunting, gathering and exploring; shared by both teams (docs/model.md, “Strategies”, M8.6).",
+                check: Check { example: "three incomes `I_h I_g I_ex`, e.g. `140 140 140`", rules: &[Rule::NotNegative("incomes are amounts ≥ 0 (docs/model.md, “Strategies”)")] },
+                field: Field::Strategy {
+                    get: |st| match st { StrategySpec::Negotiation(n) => Some(Value::numbers_of(&n.incomes)), _ => None },
+                    set: |st, v| if let StrategySpec::Negotiation(n) = st { let i = v.numbers(); n.incomes = [i[0], i[1], i[2]]; },
+                },
+                absent: Absent::Omitted,
+                shared: true,
             },
             Setting {
                 name: "margins",
@@ -89,6 +103,13 @@ strategy_table! {
                 default: "hunters 0.1 0.1, gatherers 0.45 0.45",
                 target: Target::StrategySetting,
                 doc: "α β, this team's bargaining margins (docs/model.md, “Strategies”).",
+                check: Check { example: "two fractions `α β`, e.g. `0.1 0.1`", rules: &[] },
+                field: Field::Strategy {
+                    get: |st| match st { StrategySpec::Negotiation(n) => Some(Value::numbers_of(&[n.margins.0, n.margins.1])), _ => None },
+                    set: |st, v| if let StrategySpec::Negotiation(n) = st { let m = v.numbers(); n.margins = (m[0], m[1]); },
+                },
+                absent: Absent::Omitted,
+                shared: false,
             },
             Setting {
                 name: "margins.alpha",
@@ -100,6 +121,13 @@ strategy_table! {
                 default: "hunters 0.1, gatherers 0.45",
                 target: Target::StrategySetting,
                 doc: "α alone, for sweeps such as the platform's α_h ∈ [0, 0.15] (docs/model.md, “Strategies”).",
+                check: Check { example: "a fraction α, e.g. `0.1`", rules: &[] },
+                field: Field::Strategy {
+                    get: |st| match st { StrategySpec::Negotiation(n) => Some(Value::Number(n.margins.0)), _ => None },
+                    set: |st, v| if let StrategySpec::Negotiation(n) = st { n.margins.0 = v.number(); },
+                },
+                absent: Absent::Omitted,
+                shared: false,
             },
             Setting {
                 name: "margins.beta",
@@ -111,6 +139,13 @@ strategy_table! {
                 default: "hunters 0.1, gatherers 0.45",
                 target: Target::StrategySetting,
                 doc: "β alone, for sweeps such as the platform's β_h ∈ [0, 0.15] (docs/model.md, “Strategies”).",
+                check: Check { example: "a fraction β, e.g. `0.1`", rules: &[] },
+                field: Field::Strategy {
+                    get: |st| match st { StrategySpec::Negotiation(n) => Some(Value::Number(n.margins.1)), _ => None },
+                    set: |st, v| if let StrategySpec::Negotiation(n) = st { n.margins.1 = v.number(); },
+                },
+                absent: Absent::Omitted,
+                shared: false,
             },
             Setting {
                 name: "wait",
@@ -122,6 +157,13 @@ strategy_table! {
                 default: "50",
                 target: Target::StrategySetting,
                 doc: "t_h, how long a hunter waits for a gatherer to trade with; shared by both teams (docs/model.md, “Strategies”, M8.6).",
+                check: Check { example: "a waiting limit in time units, e.g. `50`", rules: &[Rule::NotNegative("the waiting limit t_h is a number of time units ≥ 0")] },
+                field: Field::Strategy {
+                    get: |st| match st { StrategySpec::Negotiation(n) => Some(Value::Number(n.wait)), _ => None },
+                    set: |st, v| if let StrategySpec::Negotiation(n) = st { n.wait = v.number(); },
+                },
+                absent: Absent::Omitted,
+                shared: true,
             },
             Setting {
                 name: "queue",
@@ -133,6 +175,13 @@ strategy_table! {
                 default: "1",
                 target: Target::StrategySetting,
                 doc: "q_g, how many bought tasks a gatherer may queue; shared by both teams (docs/model.md, “Strategies”, M8.6).",
+                check: Check { example: "a queue capacity q_g ≥ 1, e.g. `1`", rules: &[] },
+                field: Field::Strategy {
+                    get: |st| match st { StrategySpec::Negotiation(n) => Some(Value::Number(n.queue as f64)), _ => None },
+                    set: |st, v| if let StrategySpec::Negotiation(n) = st { n.queue = v.number() as u32; },
+                },
+                absent: Absent::Omitted,
+                shared: true,
             },
         ],
         // Negotiating hunters explore by nearest frontier, negotiating gatherers walk their
