@@ -12,9 +12,7 @@
 use super::limits::*;
 use super::param::{closest, format_number, TeamParam, Value};
 use super::settings::{Block, Check, Field, Kind, Rule, Setting};
-use super::{
-    defaults, settings, NegotiationSpec, ParamPath, Point, Role, Scenario, Start, StrategySpec,
-};
+use super::{settings, ParamPath, Point, Role, Scenario, Start, StrategySpec};
 use crate::diagnostic::Diagnostic;
 
 /// Whether `role` may use the strategy `name` (MODEL M8.2, M8.3, M8.5), by the registry.
@@ -31,35 +29,9 @@ pub(crate) fn join_quoted<'a>(words: impl IntoIterator<Item = &'a str>, last: &s
     }
 }
 
-/// The negotiation settings both teams share (MODEL M8.6).
-pub(crate) const SHARED_NEGOTIATION: [&str; 3] = ["incomes", "wait", "queue"];
-
-/// A strategy with its defaults for a team (MODEL M8.2, M8.4).
+/// A strategy with its defaults for a team (MODEL M8), from its row.
 pub(crate) fn default_strategy(name: &str, role: Role) -> Option<StrategySpec> {
-    Some(match name {
-        "eg" => StrategySpec::Eg,
-        "nearest" => StrategySpec::Nearest,
-        "random-walk" => StrategySpec::RandomWalk { flight: None },
-        "partition" => StrategySpec::Partition,
-        "negotiation" => StrategySpec::Negotiation(default_negotiation(role)),
-        _ => StrategySpec::Named {
-            name: settings::strategy(name)?.name,
-            values: Vec::new(),
-        },
-    })
-}
-
-/// The negotiation benchmark's defaults (MODEL M8.4): the margins depend on the team.
-pub(crate) fn default_negotiation(role: Role) -> NegotiationSpec {
-    NegotiationSpec {
-        incomes: [defaults::NEGOTIATION_INCOME; 3],
-        margins: match role {
-            Role::Gatherers => defaults::NEGOTIATION_GATHERER_MARGINS,
-            _ => defaults::NEGOTIATION_HUNTER_MARGINS,
-        },
-        wait: defaults::NEGOTIATION_WAIT,
-        queue: defaults::NEGOTIATION_QUEUE,
-    }
+    settings::strategy(name).map(|info| info.spec(role))
 }
 
 /// Applies `value` to the setting `path` of `s`. On error `s` is unchanged.
@@ -459,30 +431,37 @@ fn strategy_name(
     Ok(info.name)
 }
 
-/// Copies the shared negotiation settings (MODEL M8.6: incomes, waiting limit and queue) of
-/// `from`'s strategy to the other specialist team, if both negotiate. `only` restricts the
-/// copy to one setting.
-pub(crate) fn share_negotiation(s: &mut Scenario, from: Role, only: Option<&str>) {
-    let other = match from {
-        Role::Hunters => Role::Gatherers,
-        Role::Gatherers => Role::Hunters,
-        Role::Generalists => return,
+/// Copies the shared settings (rows marked `shared`, such as the negotiation benchmark's
+/// incomes, waiting limit and queue, MODEL M8.6) of `from`'s strategy to every other team
+/// that uses the same strategy. `only` restricts the copy to one setting.
+pub(crate) fn share(s: &mut Scenario, from: Role, only: Option<&str>) {
+    let Some(strategy) = s.team(from).map(|t| t.strategy.clone()) else {
+        return;
     };
-    let source = match s.team(from).map(|t| &t.strategy) {
-        Some(StrategySpec::Negotiation(n)) => *n,
-        _ => return,
+    let Some(info) = settings::strategy(strategy.name()) else {
+        return;
     };
-    if let Some(StrategySpec::Negotiation(n)) = s.team_mut(other).map(|t| &mut t.strategy) {
-        for setting in SHARED_NEGOTIATION {
-            if only.is_none_or(|o| o == setting) {
-                match setting {
-                    "incomes" => n.incomes = source.incomes,
-                    "wait" => n.wait = source.wait,
-                    _ => n.queue = source.queue,
-                }
+    let shared: Vec<(&Setting, Option<Value>)> = info
+        .settings()
+        .filter(|row| row.shared && only.is_none_or(|o| o == row.name))
+        .map(|row| (row, row.strategy_value(&strategy)))
+        .collect();
+    for role in Role::ALL.into_iter().filter(|r| *r != from) {
+        if let Some(team) = s
+            .team_mut(role)
+            .filter(|t| t.strategy.name() == strategy.name())
+        {
+            for (row, value) in &shared {
+                row.set_strategy_value(&mut team.strategy, value.as_ref());
             }
         }
     }
+}
+
+/// Whether `setting` of the strategy `name` is one both its teams hold the same.
+pub(crate) fn is_shared(name: &str, setting: &str) -> bool {
+    settings::strategy(name)
+        .is_some_and(|info| info.settings().any(|row| row.shared && row.name == setting))
 }
 
 // ---------------------------------------------------------------- value kinds
@@ -773,7 +752,7 @@ fn start(v: &Value, name: &str, help: &str) -> Result<Start, Diagnostic> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::{TeamParam, TeamSpec};
+    use crate::model::{defaults, TeamParam, TeamSpec};
 
     fn team_path(role: Role, p: TeamParam) -> ParamPath {
         ParamPath::Team(role, p)
@@ -878,7 +857,7 @@ mod tests {
             Value::Number(3.0),
         ]);
         apply(&mut s, &incomes, &v).unwrap();
-        share_negotiation(&mut s, Role::Hunters, Some("incomes"));
+        share(&mut s, Role::Hunters, Some("incomes"));
         let StrategySpec::Negotiation(n) = s.gatherers.as_ref().unwrap().strategy else {
             panic!()
         };

@@ -17,8 +17,8 @@
 use super::limits::*;
 use super::param::{format_number, ParamPath, TeamParam, Value};
 use super::{
-    DistanceKind, Footprint, Margins, Moves, PlanOn, Role, Scenario, Start, StrategySpec, TeamSpec,
-    TieBreak,
+    defaults, DistanceKind, Footprint, Margins, Moves, NegotiationSpec, PlanOn, Role, Scenario,
+    Start, StrategySpec, TeamSpec, TieBreak,
 };
 
 /// The block a setting is written in.
@@ -368,6 +368,32 @@ impl Setting {
             Target::Team(_) => Some(format!("{team}.{}", self.name)),
             Target::StrategySetting => Some(format!("{team}.strategy.{}", self.name)),
             Target::None => None,
+        }
+    }
+
+    /// The value `strategy` holds for this setting of it (`None`: unset, or not its rule's).
+    pub(crate) fn strategy_value(&self, strategy: &StrategySpec) -> Option<Value> {
+        match self.field {
+            Field::Strategy { get, .. } => get(strategy),
+            Field::Named => strategy.value(self.name).cloned(),
+            _ => None,
+        }
+    }
+
+    /// Makes `strategy` hold `value` (a checked value, or `None`: unset) for this setting.
+    pub(crate) fn set_strategy_value(&self, strategy: &mut StrategySpec, value: Option<&Value>) {
+        match (self.field, strategy, value) {
+            (Field::Strategy { set, .. }, strategy, Some(v)) => set(strategy, v),
+            (Field::Named, StrategySpec::Named { values, .. }, Some(v)) => {
+                match values.iter_mut().find(|(n, _)| *n == self.name) {
+                    Some(slot) => slot.1 = v.clone(),
+                    None => values.push((self.name, v.clone())),
+                }
+            }
+            (Field::Named, StrategySpec::Named { values, .. }, None) => {
+                values.retain(|(n, _)| *n != self.name)
+            }
+            _ => {}
         }
     }
 
@@ -852,6 +878,39 @@ impl StrategyInfo {
         let own = STRATEGIES.iter().position(|s| s.name == self.name);
         own.map_or(&[][..], |i| STRATEGY_SETTINGS[i]).iter()
     }
+
+    /// The strategy with its defaults for `role`: its own `StrategySpec` variant, or
+    /// `StrategySpec::Named` with no values.
+    pub(crate) fn spec(&'static self, role: Role) -> StrategySpec {
+        let own = STRATEGIES.iter().position(|s| s.name == self.name);
+        match own.and_then(|i| STRATEGY_SPECS[i]) {
+            Some(spec) => spec(role),
+            None => StrategySpec::Named {
+                name: self.name,
+                values: Vec::new(),
+            },
+        }
+    }
+
+    /// Whether all its teams must use it together, with the words of the error when only
+    /// some do (`None` for registered strategies).
+    pub fn together(&self) -> Option<&'static Together> {
+        let own = STRATEGIES.iter().position(|s| s.name == self.name)?;
+        STRATEGY_TOGETHER[own].as_ref()
+    }
+}
+
+/// A rule that every team it may drive must use, if one does (the negotiation benchmark's
+/// sellers and buyers, MODEL M8.6), with the words of the error when only one does: "the
+/// hunters {verb} but the gatherers use `eg`", and help "{why}: give the gatherers `strategy
+/// NAME` too, or neither".
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Together {
+    /// The code of that error, and of shared settings given differently.
+    pub code: &'static str,
+    pub verb: &'static str,
+    pub label: &'static str,
+    pub why: &'static str,
 }
 
 /// The built-in strategies, in the order messages list them: the declaring columns of
@@ -864,6 +923,8 @@ macro_rules! strategy_table {
         why_not: $why_not:literal,
         doc: $doc:literal,
         settings: $settings:expr,
+        spec: $spec:expr,
+        together: $together:expr,
         build: $build:expr,
         protocol: $protocol:expr $(,)?
     }),* $(,)?) => {
@@ -877,6 +938,13 @@ macro_rules! strategy_table {
 
         /// The settings of each of [`STRATEGIES`], in the same order.
         static STRATEGY_SETTINGS: &[&[Setting]] = &[$($settings),*];
+
+        /// The `StrategySpec` with its defaults for a team, of each of [`STRATEGIES`] that
+        /// has a variant of its own.
+        static STRATEGY_SPECS: &[Option<fn(Role) -> StrategySpec>] = &[$($spec),*];
+
+        /// Whether each of [`STRATEGIES`] must be used by all its teams together.
+        static STRATEGY_TOGETHER: &[Option<Together>] = &[$($together),*];
     };
 }
 

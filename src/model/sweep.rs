@@ -15,9 +15,9 @@ use crate::diagnostic::{Diagnostic, Location};
 use super::grid::Grid;
 use super::limits::{MAX_CHECK_WORK, MAX_RUN_UNITS, MAX_SWEEP_POINTS, MAX_VARIANTS};
 use super::param::TeamParam;
-use super::set::{self, SHARED_NEGOTIATION};
+use super::set;
 use super::validate::{self, locate, GridFacts};
-use super::{Experiment, MapOp, ParamPath, Role, Scenario, StrategySpec, Subject, Value};
+use super::{Experiment, MapOp, ParamPath, Role, Scenario, Subject, Value};
 
 /// One setting to apply, with where it was written (if anywhere) for diagnostics.
 pub(crate) type SetAt = (ParamPath, Value, Option<Location>);
@@ -132,31 +132,28 @@ impl Scenario {
     }
 }
 
-/// Keeps the shared negotiation settings equal after a change (MODEL M8.6): a shared setting
-/// set on one team applies to both; a team that starts to negotiate takes the other's.
+/// Keeps the shared strategy settings (rows marked `shared`, MODEL M8.6) equal after a
+/// change: a shared setting set on one team applies to every team with its strategy; a team
+/// that starts to use a strategy another team already uses takes that team's.
 fn share_after(
     s: &mut Scenario,
     role: Role,
     param: &TeamParam,
     before: &[Option<&'static str>; 3],
 ) {
+    let now = s.team(role).map(|t| t.strategy.name());
     match param {
-        TeamParam::StrategySetting(name) if SHARED_NEGOTIATION.contains(&name.as_str()) => {
-            set::share_negotiation(s, role, Some(name));
+        TeamParam::StrategySetting(name) if now.is_some_and(|st| set::is_shared(st, name)) => {
+            set::share(s, role, Some(name));
         }
         TeamParam::Strategy => {
             let idx = Role::ALL.iter().position(|r| *r == role).expect("a role");
-            let now = s.team(role).map(|t| t.strategy.name());
-            if now == Some("negotiation") && before[idx] != Some("negotiation") {
-                let other = match role {
-                    Role::Hunters => Role::Gatherers,
-                    _ => Role::Hunters,
-                };
-                if matches!(
-                    s.team(other).map(|t| &t.strategy),
-                    Some(StrategySpec::Negotiation(_))
-                ) {
-                    set::share_negotiation(s, other, None);
+            if now != before[idx] {
+                let other = Role::ALL
+                    .into_iter()
+                    .find(|r| *r != role && s.team(*r).map(|t| t.strategy.name()) == now);
+                if let Some(other) = other {
+                    set::share(s, other, None);
                 }
             }
         }
@@ -691,7 +688,7 @@ fn check_sweep(s: &Scenario, exp: &Experiment) -> Vec<Diagnostic> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::{validate::blank_scenario, TeamSpec, Vary};
+    use crate::model::{validate::blank_scenario, StrategySpec, TeamSpec, Vary};
 
     fn base() -> Scenario {
         let mut s = blank_scenario("t");

@@ -14,10 +14,10 @@ use crate::diagnostic::{Diagnostic, Location};
 use super::build::{self, MapProblem};
 use super::grid::Grid;
 use super::param::{format_number, TeamParam};
-use super::set::SHARED_NEGOTIATION;
+use super::settings;
 use super::{
     defaults, DistanceKind, KnowledgeSpec, MapOp, MapSpec, Moves, Origins, ParamPath, Point, Role,
-    Scenario, Start, StrategySpec, Subject, TaskSpec,
+    Scenario, Start, Subject, TaskSpec, TeamSpec,
 };
 
 /// A scenario with every default and no team, on a placeholder 1 × 1 grid: the starting point
@@ -143,7 +143,7 @@ pub fn check(s: &Scenario, facts: Option<&GridFacts>) -> Vec<Diagnostic> {
     check_sensors(s, &mut out);
     check_density(s, &mut out);
     check_margins(s, &mut out);
-    check_negotiation(s, &mut out);
+    check_shared_strategies(s, &mut out);
     if let Some(facts) = facts {
         check_starts(s, facts, &mut out);
     }
@@ -308,69 +308,98 @@ fn check_margins(s: &Scenario, out: &mut Vec<Diagnostic>) {
     }
 }
 
-fn check_negotiation(s: &Scenario, out: &mut Vec<Diagnostic>) {
-    let (Some(h), Some(g)) = (&s.hunters, &s.gatherers) else {
+/// Strategies across teams (MODEL M8.6): a strategy that its teams must use together is
+/// used by all of them or none, and teams with the same strategy hold its shared settings
+/// (rows marked `shared`) the same. The rows say which; nothing here names a rule.
+fn check_shared_strategies(s: &Scenario, out: &mut Vec<Diagnostic>) {
+    let teams: Vec<&TeamSpec> = s.teams().collect();
+    for (i, a) in teams.iter().enumerate() {
+        for b in &teams[i + 1..] {
+            let (sa, sb) = (a.strategy.name(), b.strategy.name());
+            if sa == sb {
+                shared_settings_agree(s, a, b, out);
+            } else if let Some(lone) = alone(a, b).or_else(|| alone(b, a)) {
+                out.push(used_alone(s, lone.0, lone.1));
+            }
+        }
+    }
+}
+
+/// `(user, other)` when `user`'s strategy must be used together and `other` may but does not.
+fn alone<'t>(user: &'t TeamSpec, other: &'t TeamSpec) -> Option<(&'t TeamSpec, &'t TeamSpec)> {
+    let info = settings::strategy(user.strategy.name())?;
+    (info.together().is_some() && info.teams.contains(&other.role)).then_some((user, other))
+}
+
+fn used_alone(s: &Scenario, user: &TeamSpec, other: &TeamSpec) -> Diagnostic {
+    let name = user.strategy.name();
+    let together = settings::strategy(name)
+        .and_then(|i| i.together())
+        .expect("`alone` checked it");
+    let strategy_at = |role: Role| locate(&s.origins, &team_subjects(role, TeamParam::Strategy));
+    let mut d = Diagnostic::error(
+        together.code,
+        format!(
+            "the {} {} but the {} use `{}`",
+            user.role.name(),
+            together.verb,
+            other.role.name(),
+            other.strategy.name()
+        ),
+    )
+    .or_located(strategy_at(user.role))
+    .with_label(together.label)
+    .with_help(format!(
+        "{}: give the {} `strategy {name}` too, or neither",
+        together.why,
+        other.role.name()
+    ));
+    if let Some(l) = s.origins.get(&Subject::Param(ParamPath::Team(
+        other.role,
+        TeamParam::Strategy,
+    ))) {
+        d = d.with_related(l.clone(), format!("the {}' strategy", other.role.name()));
+    }
+    d
+}
+
+/// The shared settings of the strategy teams `a` and `b` both use, given differently.
+fn shared_settings_agree(s: &Scenario, a: &TeamSpec, b: &TeamSpec, out: &mut Vec<Diagnostic>) {
+    let name = a.strategy.name();
+    let Some(info) = settings::strategy(name) else {
         return;
     };
-    let strategy_at = |role: Role| locate(&s.origins, &team_subjects(role, TeamParam::Strategy));
-    match (&h.strategy, &g.strategy) {
-        (StrategySpec::Negotiation(hn), StrategySpec::Negotiation(gn)) => {
-            for setting in SHARED_NEGOTIATION {
-                let differ = match setting {
-                    "incomes" => hn.incomes != gn.incomes,
-                    "wait" => hn.wait != gn.wait,
-                    _ => hn.queue != gn.queue,
-                };
-                if !differ {
-                    continue;
-                }
-                let subject = |role| {
-                    Subject::Param(ParamPath::Team(
-                        role,
-                        TeamParam::StrategySetting(setting.to_string()),
-                    ))
-                };
-                let mut d = Diagnostic::error(
-                    "hgs::negotiation",
-                    format!("the hunters and the gatherers give different negotiation `{setting}`"),
-                )
-                .or_located(locate(&s.origins, &[subject(Role::Gatherers), subject(Role::Hunters), Subject::Team(Role::Gatherers)]))
-                .with_label("the gatherers' value")
-                .with_help(format!("`{setting}` is shared by both teams (docs/model.md, “Strategies”): give it once, or give both teams the same value"));
-                if let (Some(_), Some(l)) = (
-                    s.origins.get(&subject(Role::Gatherers)),
-                    s.origins.get(&subject(Role::Hunters)),
-                ) {
-                    d = d.with_related(l.clone(), "the hunters' value");
-                }
-                out.push(d);
-            }
+    let code = info.together().map_or("hgs::shared", |t| t.code);
+    for row in info.settings().filter(|row| row.shared) {
+        if row.strategy_value(&a.strategy) == row.strategy_value(&b.strategy) {
+            continue;
         }
-        (StrategySpec::Negotiation(_), other) | (other, StrategySpec::Negotiation(_)) => {
-            let (negotiating, role_other) = if matches!(h.strategy, StrategySpec::Negotiation(_)) {
-                (Role::Hunters, Role::Gatherers)
-            } else {
-                (Role::Gatherers, Role::Hunters)
-            };
-            let mut d = Diagnostic::error(
-                "hgs::negotiation",
-                format!("the {} negotiate but the {} use `{}`", negotiating.name(), role_other.name(), other.name()),
-            )
-            .or_located(strategy_at(negotiating))
-            .with_label("negotiation on one team only")
-            .with_help(format!(
-                "the negotiation benchmark needs both teams (docs/model.md, “Strategies”, M8.6): give the {} `strategy negotiation` too, or neither",
-                role_other.name()
-            ));
-            if let Some(l) = s.origins.get(&Subject::Param(ParamPath::Team(
-                role_other,
-                TeamParam::Strategy,
-            ))) {
-                d = d.with_related(l.clone(), format!("the {}' strategy", role_other.name()));
-            }
-            out.push(d);
+        let setting = row.name;
+        let subject = |role| {
+            Subject::Param(ParamPath::Team(
+                role,
+                TeamParam::StrategySetting(setting.to_string()),
+            ))
+        };
+        let (ra, rb) = (a.role, b.role);
+        let mut d = Diagnostic::error(
+            code,
+            format!(
+                "the {} and the {} give different {name} `{setting}`",
+                ra.name(),
+                rb.name()
+            ),
+        )
+        .or_located(locate(
+            &s.origins,
+            &[subject(rb), subject(ra), Subject::Team(rb)],
+        ))
+        .with_label(format!("the {}' value", rb.name()))
+        .with_help(format!("`{setting}` is shared by both teams (docs/model.md, “Strategies”): give it once, or give both teams the same value"));
+        if let (Some(_), Some(l)) = (s.origins.get(&subject(rb)), s.origins.get(&subject(ra))) {
+            d = d.with_related(l.clone(), format!("the {}' value", ra.name()));
         }
-        _ => {}
+        out.push(d);
     }
 }
 

@@ -60,6 +60,8 @@ macro_rules! strategy_table {
         why_not: $why_not:literal,
         doc: $doc:literal,
         settings: $settings:expr,
+        spec: $spec:expr,
+        together: $together:expr,
         build: $build:expr,
         protocol: $protocol:expr $(,)?
     }),* $(,)?) => {

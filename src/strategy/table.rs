@@ -11,8 +11,11 @@
 //
 // Adding a built-in rule: its own file in src/strategy/ (with its `mod` line) and one row
 // here. A setting of it is a `Setting` in its row's `settings` (block `Strategy(its name)`);
-// a rule without a `StrategySpec` variant of its own keeps its values in
-// `StrategySpec::Named` and reads them with `StrategySpec::value`.
+// `spec` makes a team's `StrategySpec` with the rule's defaults; a rule without a variant of
+// its own (`spec: None`) keeps its values in `StrategySpec::Named` and reads them with
+// `StrategySpec::value`. A setting both teams of a
+// rule must hold the same is `shared: true`; a rule that all its teams must use together
+// (one side alone cannot run it) says so in `together`.
 strategy_table! {
     {
         name: "eg",
@@ -20,6 +23,8 @@ strategy_table! {
         why_not: "",
         doc: "The paper's expected-gain rule (docs/model.md, “Margins, counters and expected gain”).",
         settings: &[],
+        spec: Some(|_| StrategySpec::Eg),
+        together: None,
         build: |_, _, _| Box::new(ExpectedGain),
         protocol: None,
     },
@@ -29,6 +34,8 @@ strategy_table! {
         why_not: "",
         doc: "The nearest selectable job (docs/model.md, “Strategies”).",
         settings: &[],
+        spec: Some(|_| StrategySpec::Nearest),
+        together: None,
         build: |_, _, _| Box::new(Nearest),
         protocol: None,
     },
@@ -57,6 +64,8 @@ strategy_table! {
                 shared: false,
             },
         ],
+        spec: Some(|_| StrategySpec::RandomWalk { flight: None }),
+        together: None,
         build: |spec, _, ctx| Box::new(RandomWalk::for_spec(spec, ctx)),
         protocol: None,
     },
@@ -66,6 +75,8 @@ strategy_table! {
         why_not: "scene partitioning splits frontiers among hunters (docs/model.md, “Strategies”)",
         doc: "Voronoi scene partitioning of frontiers among hunters (docs/model.md, “Strategies”).",
         settings: &[],
+        spec: Some(|_| StrategySpec::Partition),
+        together: None,
         build: |_, _, _| Box::new(Partition),
         protocol: None,
     },
@@ -184,6 +195,24 @@ strategy_table! {
                 shared: true,
             },
         ],
+        spec: Some(|role| {
+            StrategySpec::Negotiation(NegotiationSpec {
+                incomes: [defaults::NEGOTIATION_INCOME; 3],
+                // Each team's own margins (MODEL M8.4).
+                margins: match role {
+                    Role::Gatherers => defaults::NEGOTIATION_GATHERER_MARGINS,
+                    _ => defaults::NEGOTIATION_HUNTER_MARGINS,
+                },
+                wait: defaults::NEGOTIATION_WAIT,
+                queue: defaults::NEGOTIATION_QUEUE,
+            })
+        }),
+        together: Some(Together {
+            code: "hgs::negotiation",
+            verb: "negotiate",
+            label: "negotiation on one team only",
+            why: "the negotiation benchmark needs both teams (docs/model.md, “Strategies”, M8.6)",
+        }),
         // Negotiating hunters explore by nearest frontier, negotiating gatherers walk their
         // queues; the trading between them is the team protocol (MODEL M8.4).
         build: |_, role, _| match role {

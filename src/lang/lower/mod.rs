@@ -105,7 +105,7 @@ pub(crate) fn lower(
     // Cross-setting checks only on a file whose structure was read as written: after a
     // syntax error or a skipped block they would report what recovery left out.
     if syntax_ok && l.structure_ok {
-        l.reconcile_negotiation();
+        l.reconcile_shared();
         let mut cross = if l.map_broken {
             model::validate::check(&l.s, None)
         } else {
@@ -871,40 +871,50 @@ impl<'a> Lowerer<'a> {
         }
     }
 
-    /// Shared negotiation settings given by one team only apply to both (MODEL M8.6). Where
-    /// both give them, `validate` checks that they agree.
-    fn reconcile_negotiation(&mut self) {
-        for setting in set::SHARED_NEGOTIATION {
-            // Where the team gave it: in this file, or in a base.
-            let given = |role| {
-                self.s
-                    .origins
-                    .get(&Subject::Param(ParamPath::Team(
-                        role,
-                        TeamParam::StrategySetting(setting.to_string()),
-                    )))
-                    .map(|l| Arc::ptr_eq(&l.source, self.source))
-            };
-            // Given by one team, or written here over what a base gave the other team: that
-            // value holds for both (docs/language.md, "Sharing a base").
-            let (from, to) = match (given(Role::Hunters), given(Role::Gatherers)) {
-                (Some(_), None) | (Some(true), Some(false)) => (Role::Hunters, Role::Gatherers),
-                (None, Some(_)) | (Some(false), Some(true)) => (Role::Gatherers, Role::Hunters),
-                _ => continue,
-            };
-            set::share_negotiation(&mut self.s, from, Some(setting));
-            let path = |role| {
-                Subject::Param(ParamPath::Team(
-                    role,
-                    TeamParam::StrategySetting(setting.to_string()),
-                ))
-            };
-            if let (Some(at), Some(_)) = (
-                self.s.origins.get(&path(from)).cloned(),
-                self.s.origins.get(&path(to)),
-            ) {
-                self.s.origins.set(path(to), at);
+    /// Shared strategy settings (rows marked `shared`, MODEL M8.6) given by one team only
+    /// apply to every team with the strategy. Where two teams give them, `validate` checks
+    /// that they agree.
+    fn reconcile_shared(&mut self) {
+        for info in settings::strategies() {
+            let roles: Vec<Role> = info.teams.to_vec();
+            for row in info.settings().filter(|row| row.shared) {
+                for (i, &first) in roles.iter().enumerate() {
+                    for &second in &roles[i + 1..] {
+                        self.share_between(row.name, first, second);
+                    }
+                }
             }
+        }
+    }
+
+    /// [`Self::reconcile_shared`] for the setting `setting` between two teams.
+    fn share_between(&mut self, setting: &str, first: Role, second: Role) {
+        let path = |role| {
+            Subject::Param(ParamPath::Team(
+                role,
+                TeamParam::StrategySetting(setting.to_string()),
+            ))
+        };
+        // Where the team gave it: in this file, or in a base.
+        let given = |role| {
+            self.s
+                .origins
+                .get(&path(role))
+                .map(|l| Arc::ptr_eq(&l.source, self.source))
+        };
+        // Given by one team, or written here over what a base gave the other team: that
+        // value holds for both (docs/language.md, "Sharing a base").
+        let (from, to) = match (given(first), given(second)) {
+            (Some(_), None) | (Some(true), Some(false)) => (first, second),
+            (None, Some(_)) | (Some(false), Some(true)) => (second, first),
+            _ => return,
+        };
+        set::share(&mut self.s, from, Some(setting));
+        if let (Some(at), Some(_)) = (
+            self.s.origins.get(&path(from)).cloned(),
+            self.s.origins.get(&path(to)),
+        ) {
+            self.s.origins.set(path(to), at);
         }
     }
 }
