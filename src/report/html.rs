@@ -13,7 +13,7 @@ use serde::Serialize;
 
 use crate::model::{CellIndex, Moves, Role, TICKS_PER_UNIT};
 use crate::world::board::{HoldStatus, Known};
-use crate::world::trace::{Event, JobRef, Margin, Xy};
+use crate::world::trace::{Event, JobRef, Margin, Naming, Xy};
 
 use super::replay::{Recording, TaskStatus};
 use super::svg::{colours, escape, short, team_colour, TRAIL_TICKS};
@@ -485,37 +485,14 @@ pub fn describe(rec: &Recording, e: &Event) -> String {
         Event::Bump { agent, cell: c } => format!("{} bumps into {}", who(*agent), cell(*c)),
         Event::Decay { cell: c } => format!("{} decays", cell(*c)),
         Event::Stop { agent } => format!("{} stops to trade", who(*agent)),
-        Event::Post { hunter, task, .. } => format!("{} posts task {task}", who(*hunter)),
-        Event::Ready { gatherer, task } => format!("{} is ready for task {task}", who(*gatherer)),
-        Event::Offer {
-            hunter,
-            gatherer,
-            task,
-            share,
-        } => format!(
-            "{} offers {} {} for task {task}",
-            who(*hunter),
-            who(*gatherer),
-            short(*share)
+        // A protocol's own events say themselves what they mean.
+        Event::Protocol(p) => (p.words)(
+            p,
+            &Naming {
+                agent: &who,
+                amount: &short,
+            },
         ),
-        Event::Accept { gatherer, task, .. } => {
-            format!("{} accepts task {task}", who(*gatherer))
-        }
-        Event::Refuse { gatherer, task } => format!("{} refuses task {task}", who(*gatherer)),
-        Event::Bid {
-            gatherer,
-            task,
-            bid,
-        } => {
-            format!("{} bids {} for task {task}", who(*gatherer), short(*bid))
-        }
-        Event::Award {
-            hunter,
-            gatherer,
-            task,
-            ..
-        } => format!("{} awards task {task} to {}", who(*hunter), who(*gatherer)),
-        Event::Abandon { hunter, task } => format!("{} abandons task {task}", who(*hunter)),
     }
 }
 

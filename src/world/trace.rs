@@ -44,8 +44,9 @@ pub struct Candidate {
     pub gain: f64,
 }
 
-/// Something that happened.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// Something that happened. No variant names a rule: a team protocol's own events are
+/// [`Event::Protocol`].
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub enum Event {
     /// An agent placed at time 0 (MODEL M9.2).
     Place { agent: u32, team: Role, cell: Xy },
@@ -95,43 +96,104 @@ pub enum Event {
     Bump { agent: u32, cell: Xy },
     /// A known cell decayed back to unknown (MODEL M3.5).
     Decay { cell: Xy },
-    /// Negotiation (MODEL M8.4): a hunter stopped because its sensing saw new tasks.
+    /// A team protocol paused the agent where it stands (`Ops::pause`, or a sighting the
+    /// protocol stops at: MODEL M8.4's hunters stop to sell what they saw).
     Stop { agent: u32 },
-    /// A hunter posted a task with its prices p1, p2, p3.
-    Post {
-        hunter: u32,
-        task: u32,
-        prices: [f64; 3],
-    },
-    /// A gatherer signalled readiness for a posted task.
-    Ready { gatherer: u32, task: u32 },
-    /// A hunter offered a gatherer the share `share` of I_ex.
-    Offer {
-        hunter: u32,
-        gatherer: u32,
-        task: u32,
-        share: f64,
-    },
-    /// The gatherer accepted the offer: the task joins its queue.
-    Accept {
-        gatherer: u32,
-        task: u32,
-        share: f64,
-    },
-    /// The gatherer refused the offer.
-    Refuse { gatherer: u32, task: u32 },
-    /// A gatherer's bid in an auction (the share it leaves the hunter).
-    Bid { gatherer: u32, task: u32, bid: f64 },
-    /// The hunter took the highest bid: the task joins the winner's queue.
-    Award {
-        hunter: u32,
-        gatherer: u32,
-        task: u32,
-        bid: f64,
-    },
-    /// The hunter gave the task up (it could not price it, or waited too long); the task is
-    /// undetected again for the other hunters.
-    Abandon { hunter: u32, task: u32 },
+    /// An event of a team protocol, which defines and describes it (the negotiation
+    /// benchmark's trading: `strategy/negotiation/`). Written like the variants above,
+    /// `Kind(field: value, …)`, so it needs no variant of its own here.
+    #[serde(untagged)]
+    Protocol(ProtocolEvent),
+}
+
+/// A value in a protocol event.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum Datum {
+    /// An agent or task id.
+    Id(u32),
+    /// An amount (a share, a bid).
+    Amount(f64),
+    /// Three amounts (prices p1, p2, p3).
+    Amounts([f64; 3]),
+}
+
+/// How a replay names agents and amounts, for a protocol event's words.
+pub struct Naming<'a> {
+    pub agent: &'a dyn Fn(u32) -> String,
+    pub amount: &'a dyn Fn(f64) -> String,
+}
+
+/// An event a team protocol defines: its kind (written as a variant name), its fields' names
+/// and values in order (the first is the agent the event is about), and its words.
+#[derive(Debug, Clone, Copy)]
+pub struct ProtocolEvent {
+    pub kind: &'static str,
+    pub names: &'static [&'static str],
+    /// The values of `names`, in order; those past `names.len()` are unused.
+    pub values: [Datum; ProtocolEvent::MAX_FIELDS],
+    /// The event in words, for replays.
+    pub words: fn(&ProtocolEvent, &Naming<'_>) -> String,
+}
+
+impl ProtocolEvent {
+    /// The most fields a protocol event has.
+    pub const MAX_FIELDS: usize = 4;
+
+    /// The value of the field `name`.
+    pub fn get(&self, name: &str) -> Option<Datum> {
+        let i = self.names.iter().position(|n| *n == name)?;
+        Some(self.values[i])
+    }
+
+    /// The id in the field `name` (0 if it holds none: a protocol's own words ask only for
+    /// its own fields).
+    pub fn id(&self, name: &str) -> u32 {
+        match self.get(name) {
+            Some(Datum::Id(id)) => id,
+            _ => 0,
+        }
+    }
+
+    /// The amount in the field `name` (NaN if it holds none).
+    pub fn amount(&self, name: &str) -> f64 {
+        match self.get(name) {
+            Some(Datum::Amount(x)) => x,
+            _ => f64::NAN,
+        }
+    }
+
+    /// The three amounts in the field `name` (NaN if it holds none).
+    pub fn amounts(&self, name: &str) -> [f64; 3] {
+        match self.get(name) {
+            Some(Datum::Amounts(x)) => x,
+            _ => [f64::NAN; 3],
+        }
+    }
+
+    fn fields(&self) -> impl Iterator<Item = (&'static str, &Datum)> {
+        self.names.iter().copied().zip(&self.values)
+    }
+}
+
+/// Equal kinds and fields; the words are the kind's.
+impl PartialEq for ProtocolEvent {
+    fn eq(&self, other: &ProtocolEvent) -> bool {
+        self.kind == other.kind && self.fields().eq(other.fields())
+    }
+}
+
+/// As a struct variant named by its kind: RON writes `Offer(hunter: 0, gatherer: 4, …)`,
+/// exactly what a variant `Event::Offer { hunter, gatherer, … }` would.
+impl Serialize for ProtocolEvent {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStructVariant;
+        let mut v = serializer.serialize_struct_variant("Event", 0, self.kind, self.names.len())?;
+        for (name, value) in self.fields() {
+            v.serialize_field(name, value)?;
+        }
+        v.end()
+    }
 }
 
 impl Event {
@@ -152,14 +214,10 @@ impl Event {
             | Event::Bump { agent, .. } => Some(*agent),
             Event::Detect { hunter, .. } => Some(*hunter),
             Event::Stop { agent } => Some(*agent),
-            Event::Post { hunter, .. }
-            | Event::Offer { hunter, .. }
-            | Event::Award { hunter, .. }
-            | Event::Abandon { hunter, .. } => Some(*hunter),
-            Event::Ready { gatherer, .. }
-            | Event::Accept { gatherer, .. }
-            | Event::Refuse { gatherer, .. }
-            | Event::Bid { gatherer, .. } => Some(*gatherer),
+            Event::Protocol(p) => match p.values[0] {
+                Datum::Id(agent) if !p.names.is_empty() => Some(agent),
+                _ => None,
+            },
             Event::Task { .. } | Event::Spawn { .. } | Event::Decay { .. } => None,
         }
     }
@@ -184,14 +242,7 @@ impl Event {
             Event::Bump { .. } => "Bump",
             Event::Decay { .. } => "Decay",
             Event::Stop { .. } => "Stop",
-            Event::Post { .. } => "Post",
-            Event::Ready { .. } => "Ready",
-            Event::Offer { .. } => "Offer",
-            Event::Accept { .. } => "Accept",
-            Event::Refuse { .. } => "Refuse",
-            Event::Bid { .. } => "Bid",
-            Event::Award { .. } => "Award",
-            Event::Abandon { .. } => "Abandon",
+            Event::Protocol(p) => p.kind,
         }
     }
 }

@@ -265,11 +265,12 @@ proptest! {
                     }
                 }
                 // Negotiation (M8.4): a posted task is detected; an abandoned one is not any more.
-                Event::Post { task, .. } => {
-                    prop_assert!(detected.insert(*task, *t).is_none(), "task {task} posted twice");
+                Event::Protocol(p) if p.kind == "Post" => {
+                    let task = p.id("task");
+                    prop_assert!(detected.insert(task, *t).is_none(), "task {task} posted twice");
                 }
-                Event::Abandon { task, .. } => {
-                    detected.remove(task);
+                Event::Protocol(p) if p.kind == "Abandon" => {
+                    detected.remove(&p.id("task"));
                 }
                 Event::Gather { task, .. } => {
                     prop_assert!(detected.contains_key(task), "task {task} gathered before detection");

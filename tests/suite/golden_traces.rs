@@ -19,7 +19,7 @@ use hgsim::kernel::{Tick, VecSink};
 use hgsim::model::{Point, Role, Scenario};
 use hgsim::report::trace;
 use hgsim::world::paths;
-use hgsim::world::trace::{Event, JobRef, Margin, Xy};
+use hgsim::world::trace::{Event, JobRef, Margin, ProtocolEvent, Xy};
 
 /// No golden trace should grow beyond this: they are meant to be read.
 const MAX_EVENTS: usize = 300;
@@ -804,37 +804,43 @@ impl Golden {
     }
 }
 
+/// Whether `e` is the trading event `kind` (a protocol event of `strategy/negotiation/`)
+/// with these ids.
+fn trade(e: &Event, kind: &str, ids: &[(&str, u32)]) -> bool {
+    matches!(e, Event::Protocol(p) if p.kind == kind && ids.iter().all(|&(f, id)| p.id(f) == id))
+}
+
+/// The protocol event `e` is.
+fn protocol(e: &Event) -> &ProtocolEvent {
+    match e {
+        Event::Protocol(p) => p,
+        other => panic!("not a protocol event: {other:?}"),
+    }
+}
+
 #[test]
 fn a_bargain_succeeds_on_the_second_offer_when_the_gatherers_tour_shrinks() {
     let g = golden("negotiation-bargain");
     let k_gatherer = 0.5 * 20.0; // α_g I_g
-    let post = g.first("the post of task 1", |e| {
-        matches!(e, Event::Post { task: 1, .. })
-    });
-    let Event::Post { prices, .. } = g.events[post].1 else {
-        unreachable!()
-    };
+    let post = g.first("the post of task 1", |e| trade(e, "Post", &[("task", 1)]));
+    let prices = protocol(&g.events[post].1).amounts("prices");
     // c_h: the way since the hunter's previous post (of task 0).
-    let previous = g.first("the post of task 0", |e| {
-        matches!(e, Event::Post { task: 0, .. })
-    });
+    let previous = g.first("the post of task 0", |e| trade(e, "Post", &[("task", 0)]));
     let c_h = g.walked_before(post, 0) - g.walked_before(previous, 0);
     assert_eq!(c_h, 9.0);
     assert_eq!(prices[0], p1(c_h));
     assert_eq!(prices[2], 0.99);
-    let offers = g.find(|e| matches!(e, Event::Offer { task: 1, .. }));
+    let offers = g.find(|e| trade(e, "Offer", &[("task", 1)]));
     assert_eq!(offers.len(), 2, "{}", g.text);
     for (k, &i) in offers.iter().enumerate() {
-        let Event::Offer { share, .. } = g.events[i].1 else {
-            unreachable!()
-        };
+        let share = protocol(&g.events[i].1).amount("share");
         assert!((share - (1.0 - prices[k]) * I_EX).abs() < 1e-12);
         // Task 0 is still in the queue: the tour visits both, nearest first.
         let d = g.tour_before(i, 1, &[0, 1]);
         let accepts = share + k_gatherer - d > 0.0;
         let answer = &g.events[i + 1].1;
         assert_eq!(
-            matches!(answer, Event::Accept { task: 1, .. }),
+            trade(answer, "Accept", &[("task", 1)]),
             accepts,
             "offer {k}: share {share}, tour {d}: {answer:?}"
         );
@@ -863,13 +869,12 @@ fn a_bargain_succeeds_on_the_second_offer_when_the_gatherers_tour_shrinks() {
 fn an_auction_is_won_by_the_highest_bid() {
     let g = golden("negotiation-auction");
     let k_gatherer = 0.25 * 20.0;
-    let bids = g.find(|e| matches!(e, Event::Bid { .. }));
+    let bids = g.find(|e| trade(e, "Bid", &[]));
     assert_eq!(bids.len(), 2, "{}", g.text);
     let mut best = (u32::MAX, f64::NEG_INFINITY);
     for &i in &bids {
-        let Event::Bid { gatherer, bid, .. } = g.events[i].1 else {
-            unreachable!()
-        };
+        let p = protocol(&g.events[i].1);
+        let (gatherer, bid) = (p.id("gatherer"), p.amount("bid"));
         let d = g.tour_before(i, gatherer, &[0]);
         let smallest_i = (0..=100)
             .find(|&i| i as f64 / 100.0 * I_EX + k_gatherer - d > 0.0)
@@ -879,10 +884,9 @@ fn an_auction_is_won_by_the_highest_bid() {
             best = (gatherer, bid);
         }
     }
-    let award = g.first("the award", |e| matches!(e, Event::Award { .. }));
-    let Event::Award { gatherer, bid, .. } = g.events[award].1 else {
-        unreachable!()
-    };
+    let award = g.first("the award", |e| trade(e, "Award", &[]));
+    let p = protocol(&g.events[award].1);
+    let (gatherer, bid) = (p.id("gatherer"), p.amount("bid"));
     assert_eq!((gatherer, bid), best);
     assert_eq!(gatherer, 2, "the farther gatherer bid first and lost");
     g.first("the winner's gather", |e| {
@@ -895,15 +899,15 @@ fn an_auction_is_won_by_the_highest_bid() {
 fn a_task_is_abandoned_after_the_waiting_limit_and_its_credit_lost() {
     let g = golden("negotiation-abandon");
     let wait = 3_000;
-    let post = g.first("the post", |e| matches!(e, Event::Post { task: 0, .. }));
+    let post = g.first("the post", |e| trade(e, "Post", &[("task", 0)]));
     let abandon = g.first("the abandon", |e| {
-        matches!(e, Event::Abandon { hunter: 0, task: 0 })
+        trade(e, "Abandon", &[("hunter", 0), ("task", 0)])
     });
     // Rounds one unit apart from one unit after the post; the first round that has waited
     // longer than t_h abandons.
     assert_eq!(g.tick(abandon) - g.tick(post), wait + 1000);
-    assert!(g.find(|e| matches!(e, Event::Ready { .. })).is_empty());
-    assert_eq!(g.find(|e| matches!(e, Event::Post { .. })).len(), 1);
+    assert!(g.find(|e| trade(e, "Ready", &[])).is_empty());
+    assert_eq!(g.find(|e| trade(e, "Post", &[])).len(), 1);
     assert!(g.find(|e| matches!(e, Event::Gather { .. })).is_empty());
     // The hunter explored on after abandoning.
     assert!(g
@@ -1059,7 +1063,7 @@ fn after_a_failed_trade_the_task_is_not_shown_again_and_is_abandoned_at_the_wait
     // MODEL M8.4: three refusals at t = 5, 6, 7; then no readiness and no offer for the task,
     // and the abandon comes at the first round where the waiting exceeds t_h = 6 (t = 13).
     let g = golden("negotiation-failed");
-    let refusals = g.find(|e| matches!(e, Event::Refuse { .. }));
+    let refusals = g.find(|e| trade(e, "Refuse", &[]));
     assert_eq!(
         refusals.iter().map(|&i| g.tick(i)).collect::<Vec<_>>(),
         vec![5000, 6000, 7000],
@@ -1069,19 +1073,14 @@ fn after_a_failed_trade_the_task_is_not_shown_again_and_is_abandoned_at_the_wait
     let last = *refusals.last().unwrap();
     let after = g.events[last + 1..]
         .iter()
-        .filter(|(_, e)| {
-            matches!(
-                e,
-                Event::Ready { .. } | Event::Offer { .. } | Event::Bid { .. }
-            )
-        })
+        .filter(|(_, e)| ["Ready", "Offer", "Bid"].iter().any(|k| trade(e, k, &[])))
         .count();
     assert_eq!(
         after, 0,
         "the failed trade's task was shown again:\n{}",
         g.text
     );
-    let abandons = g.find(|e| matches!(e, Event::Abandon { hunter: 0, task: 0 }));
+    let abandons = g.find(|e| trade(e, "Abandon", &[("hunter", 0), ("task", 0)]));
     assert_eq!(abandons.len(), 1, "{}", g.text);
     assert_eq!(g.tick(abandons[0]), 13000);
     insta::assert_snapshot!("negotiation-failed", g.text);

@@ -3,11 +3,12 @@
 //!
 //! The trades themselves (posting, rounds, offers, auctions, abandons) are [`Trading`], a
 //! [`crate::world::TeamProtocol`] between the teams (`trading.rs`), priced by the pure
-//! [`Economics`] (`economics.rs`). What is left to the agents' rules: hunters explore by
+//! [`Economics`] (`economics.rs`), and recorded as its own trace events (`events.rs`). What is left to the agents' rules: hunters explore by
 //! nearest frontier (M8.1), and a gatherer walks to the nearest task of its queue, the tasks
 //! the protocol assigned to it, and stays still when it is empty.
 
 mod economics;
+mod events;
 mod trading;
 
 use std::sync::Arc;

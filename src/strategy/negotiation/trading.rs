@@ -14,12 +14,12 @@
 
 use std::collections::VecDeque;
 
+use super::events;
 use crate::kernel::Tick;
 use crate::model::{CellIndex, Role, TICKS_PER_UNIT};
 use crate::rng::RngExt;
 use crate::world::agents::AgentId;
 use crate::world::tasks::TaskId;
-use crate::world::trace::Event;
 use crate::world::{Ops, TeamProtocol, View};
 
 use super::economics::{nearest_first_tour, Economics};
@@ -106,7 +106,7 @@ fn post_next(ops: &mut Ops<'_>, h: AgentId) {
             // Not even the whole income pays for the way here: abandoned unposted.
             n.ignored[h as usize].push(t);
             ops.forget_sighting(t);
-            ops.record(&Event::Abandon { hunter: h, task: t });
+            ops.record(&events::abandon(h, t));
             continue;
         };
         n.trades[h as usize] = Some(Trade {
@@ -119,11 +119,7 @@ fn post_next(ops: &mut Ops<'_>, h: AgentId) {
         });
         n.posted.push((t, h));
         ops.credit_detection(h, t);
-        ops.record(&Event::Post {
-            hunter: h,
-            task: t,
-            prices,
-        });
+        ops.record(&events::post(h, t, prices));
         ops.schedule_timer(h, now + TICKS_PER_UNIT);
         scan_all(ops);
         return;
@@ -199,26 +195,14 @@ fn offer(ops: &mut Ops<'_>, h: AgentId) {
         unreachable!("offers are made while bargaining")
     };
     let share = n.economics.offer(&trade.prices, k);
-    ops.record(&Event::Offer {
-        hunter: h,
-        gatherer: g,
-        task: trade.task,
-        share,
-    });
+    ops.record(&events::offer(h, g, trade.task, share));
     let d = tour(ops, g, Some(trade.task));
     if ops.state::<Market>().economics.gatherer_profits(share, d) {
-        ops.record(&Event::Accept {
-            gatherer: g,
-            task: trade.task,
-            share,
-        });
+        ops.record(&events::accept(g, trade.task, share));
         agree(ops, h, g);
         return;
     }
-    ops.record(&Event::Refuse {
-        gatherer: g,
-        task: trade.task,
-    });
+    ops.record(&events::refuse(g, trade.task));
     let n = ops.state::<Market>();
     let tr = n.trades[h as usize].as_mut().expect("a trade");
     if k + 1 < 3 {
@@ -244,11 +228,7 @@ fn auction(ops: &mut Ops<'_>, h: AgentId, ready: Vec<AgentId>) {
     for g in ready {
         let d = tour(ops, g, Some(trade.task));
         if let Some(bid) = ops.state::<Market>().economics.bid(d) {
-            ops.record(&Event::Bid {
-                gatherer: g,
-                task: trade.task,
-                bid,
-            });
+            ops.record(&events::bid(g, trade.task, bid));
             bids.push((g, bid));
         }
     }
@@ -266,12 +246,7 @@ fn auction(ops: &mut Ops<'_>, h: AgentId, ready: Vec<AgentId>) {
         .hunter_takes(best, trade.c_h);
     match winner {
         Some(g) if takes => {
-            ops.record(&Event::Award {
-                hunter: h,
-                gatherer: g,
-                task: trade.task,
-                bid: best,
-            });
+            ops.record(&events::award(h, g, trade.task, best));
             agree(ops, h, g);
         }
         _ => {
@@ -315,10 +290,7 @@ fn abandon(ops: &mut Ops<'_>, h: AgentId) {
         }
     }
     ops.withdraw_detection(h, trade.task);
-    ops.record(&Event::Abandon {
-        hunter: h,
-        task: trade.task,
-    });
+    ops.record(&events::abandon(h, trade.task));
     scan_all(ops);
     post_next(ops, h);
 }
@@ -364,10 +336,7 @@ fn scan(ops: &mut Ops<'_>, g: AgentId) {
     if n.ready[g as usize] != choice {
         n.ready[g as usize] = choice;
         if let Some(t) = choice {
-            ops.record(&Event::Ready {
-                gatherer: g,
-                task: t,
-            });
+            ops.record(&events::ready(g, t));
         }
     }
 }
