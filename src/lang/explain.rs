@@ -262,7 +262,7 @@ impl Writer<'_> {
     fn strategy(&mut self, role: Role) {
         let strategy = &self.s.team(role).expect("a team block").strategy;
         let name = strategy.name();
-        let path = ParamPath::Team(role, TeamParam::Strategy);
+        let path = ParamPath::Team(role, TeamParam::Setting("strategy"));
         let has_settings = settings::strategy(name).is_some_and(|i| i.settings().next().is_some());
         if !has_settings {
             self.setting(2, &path, format!("strategy {name}"));

@@ -363,8 +363,8 @@ pub struct TeamSpec {
     pub coordination: f64,
     pub plan: PlanOn,
     pub strategy: StrategySpec,
-    /// The values given to team settings declared with `TeamParam::Named` paths (settings
-    /// without a field of their own), checked by their rows' kinds; unset ones are absent.
+    /// The values given to team settings whose rows keep them by name (`Field::Named`: no
+    /// field of their own here), checked by their rows' kinds; unset ones are absent.
     pub named: Vec<(&'static str, Value)>,
 }
 
@@ -413,8 +413,8 @@ impl TeamSpec {
         }
     }
 
-    /// The value given to the team setting `name` (one declared with a `TeamParam::Named`
-    /// path); `None` when unset, and the reader applies the row's default.
+    /// The value given to the team setting `name` (one whose row keeps it by name,
+    /// `Field::Named`); `None` when unset, and the reader applies the row's default.
     pub fn value(&self, name: &str) -> Option<&Value> {
         self.named.iter().find(|(n, _)| *n == name).map(|(_, v)| v)
     }

@@ -7,49 +7,27 @@
 use std::fmt;
 use std::str::FromStr;
 
-use super::settings::{self, Target, SETTINGS};
+use super::settings::{self, Block, Target, SETTINGS};
 use super::{Point, Role};
 
 /// A setting of a team, as the last part of a path.
 #[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum TeamParam {
-    Count,
-    Start,
-    Speed,
-    Sensor,
-    /// The sensor's footprint (MODEL M2.4).
-    Footprint,
-    /// The tie-break of path steps and job choice (MODEL M9.5).
-    Ties,
-    /// Both radii at once, `R_c .. R_u`.
-    Margins,
-    MarginsCertain,
-    MarginsUncertain,
-    Weight,
-    Coordination,
-    Plan,
-    Strategy,
+    /// A team setting: the name of its row in the settings table (`count`, `margins.certain`,
+    /// `strategy`). The row says how its value is checked and where it is kept (a typed field
+    /// of `TeamSpec`, or by name in `TeamSpec::named`), so a new team setting needs no variant.
+    Setting(&'static str),
     /// A setting of the team's strategy (`hunters.strategy.flight`).
     StrategySetting(String),
-    /// A team setting without a field of its own in `TeamSpec`: its row's name. Its value is
-    /// checked by the row's kind and kept in `TeamSpec::named` (`TeamSpec::value` reads it).
-    Named(&'static str),
 }
 
 /// A path to one setting (LANGUAGE L2.4, plus `tasks.respawn`, `map.moves`, `map.density` and strategy
 /// settings, which the contract's list does not forbid and sweeps need).
 #[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum ParamPath {
-    Seed,
-    Horizon,
-    Runs,
-    TasksCount,
-    TasksRespawn,
-    TasksPlace,
-    KnowledgeDecay,
-    KnowledgeDistance,
-    MapMoves,
-    MapDensity,
+    /// A setting outside the teams: its row's block and name (`Tasks`, `count` is
+    /// `tasks.count`), so a new setting needs no variant.
+    Setting(Block, &'static str),
     Team(Role, TeamParam),
 }
 
@@ -60,10 +38,10 @@ impl ParamPath {
         let mut v = Vec::new();
         for s in SETTINGS {
             match &s.target {
-                Target::Fixed(p) => v.push(p.clone()),
-                Target::Team(t) => {
+                Target::Fixed => v.push(ParamPath::Setting(s.block, s.name)),
+                Target::Team => {
                     for role in Role::ALL.into_iter().filter(|r| s.teams.contains(r)) {
-                        v.push(ParamPath::Team(role, t.clone()));
+                        v.push(ParamPath::Team(role, TeamParam::Setting(s.name)));
                     }
                 }
                 Target::StrategySetting | Target::None => {}
@@ -140,13 +118,15 @@ impl FromStr for ParamPath {
             (Some(role), [_, rest @ ..]) => {
                 let tail = rest.join(".");
                 SETTINGS.iter().find_map(|st| match &st.target {
-                    Target::Team(t) if st.name == tail => Some(ParamPath::Team(role, t.clone())),
+                    Target::Team if st.name == tail => {
+                        Some(ParamPath::Team(role, TeamParam::Setting(st.name)))
+                    }
                     _ => None,
                 })
             }
             _ => SETTINGS.iter().find_map(|st| match &st.target {
-                Target::Fixed(p) if st.path_text("").as_deref() == Some(joined.as_str()) => {
-                    Some(p.clone())
+                Target::Fixed if st.path_text("").as_deref() == Some(joined.as_str()) => {
+                    Some(ParamPath::Setting(st.block, st.name))
                 }
                 _ => None,
             }),
@@ -402,9 +382,12 @@ mod tests {
         }
         assert_eq!(
             "gatherers.μ".parse::<ParamPath>().unwrap(),
-            ParamPath::Team(Role::Gatherers, TeamParam::Coordination)
+            ParamPath::Team(Role::Gatherers, TeamParam::Setting("coordination"))
         );
-        assert_eq!("τ".parse::<ParamPath>().unwrap(), ParamPath::Horizon);
+        assert_eq!(
+            "τ".parse::<ParamPath>().unwrap(),
+            ParamPath::Setting(Block::Scenario, "horizon")
+        );
         assert_eq!(
             "hunters.strategy.flight".parse::<ParamPath>().unwrap(),
             ParamPath::Team(Role::Hunters, TeamParam::StrategySetting("flight".into()))

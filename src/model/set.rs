@@ -768,14 +768,14 @@ mod tests {
         s.hunters = Some(TeamSpec::with_defaults(Role::Hunters));
         let e = apply(
             &mut s,
-            &team_path(Role::Hunters, TeamParam::Speed),
+            &team_path(Role::Hunters, TeamParam::Setting("speed")),
             &Value::Number(-1.0),
         )
         .unwrap_err();
         assert_eq!(e.code, "hgs::negative");
         let e = apply(
             &mut s,
-            &team_path(Role::Hunters, TeamParam::Speed),
+            &team_path(Role::Hunters, TeamParam::Setting("speed")),
             &Value::Number(0.0),
         )
         .unwrap_err();
@@ -786,7 +786,7 @@ mod tests {
     fn renaming_a_strategy_resets_its_settings_but_naming_it_again_keeps_them() {
         let mut s = scenario();
         s.hunters = Some(TeamSpec::with_defaults(Role::Hunters));
-        let strategy = team_path(Role::Hunters, TeamParam::Strategy);
+        let strategy = team_path(Role::Hunters, TeamParam::Setting("strategy"));
         let flight = team_path(Role::Hunters, TeamParam::StrategySetting("flight".into()));
         apply(&mut s, &strategy, &Value::Word("random-walk".into())).unwrap();
         apply(&mut s, &flight, &Value::Number(20.0)).unwrap();
@@ -810,7 +810,7 @@ mod tests {
         s.gatherers = Some(TeamSpec::with_defaults(Role::Gatherers));
         let e = apply(
             &mut s,
-            &team_path(Role::Gatherers, TeamParam::Strategy),
+            &team_path(Role::Gatherers, TeamParam::Setting("strategy")),
             &Value::Word("random-walk".into()),
         )
         .unwrap_err();
@@ -822,7 +822,7 @@ mod tests {
         );
         let e = apply(
             &mut s,
-            &team_path(Role::Gatherers, TeamParam::Strategy),
+            &team_path(Role::Gatherers, TeamParam::Setting("strategy")),
             &Value::Word("nearst".into()),
         )
         .unwrap_err();
@@ -834,7 +834,7 @@ mod tests {
         let mut s = scenario();
         let e = apply(
             &mut s,
-            &team_path(Role::Generalists, TeamParam::Count),
+            &team_path(Role::Generalists, TeamParam::Setting("count")),
             &Value::Number(3.0),
         )
         .unwrap_err();
@@ -916,9 +916,19 @@ mod tests {
     #[test]
     fn respawn_reads_bare_on_and_off() {
         let mut s = scenario();
-        apply(&mut s, &ParamPath::TasksRespawn, &Value::Word("off".into())).unwrap();
+        apply(
+            &mut s,
+            &ParamPath::Setting(Block::Tasks, "respawn"),
+            &Value::Word("off".into()),
+        )
+        .unwrap();
         assert!(!s.tasks.respawn);
-        apply(&mut s, &ParamPath::TasksRespawn, &Value::List(vec![])).unwrap();
+        apply(
+            &mut s,
+            &ParamPath::Setting(Block::Tasks, "respawn"),
+            &Value::List(vec![]),
+        )
+        .unwrap();
         assert!(s.tasks.respawn);
     }
 
@@ -1000,7 +1010,7 @@ mod tests {
         s.hunters = Some(TeamSpec::with_defaults(Role::Hunters));
         let e = apply(
             &mut s,
-            &team_path(Role::Hunters, TeamParam::Coordination),
+            &team_path(Role::Hunters, TeamParam::Setting("coordination")),
             &Value::Number(0.5),
         )
         .unwrap_err();
@@ -1011,7 +1021,7 @@ mod tests {
         );
         let e = apply(
             &mut s,
-            &team_path(Role::Hunters, TeamParam::Sensor),
+            &team_path(Role::Hunters, TeamParam::Setting("sensor")),
             &Value::Word("off".into()),
         )
         .unwrap_err();
@@ -1028,7 +1038,7 @@ mod tests {
         s.hunters = Some(TeamSpec::with_defaults(Role::Hunters));
         let e = apply(
             &mut s,
-            &team_path(Role::Hunters, TeamParam::Count),
+            &team_path(Role::Hunters, TeamParam::Setting("count")),
             &Value::Number(1e300),
         )
         .unwrap_err();

@@ -6,8 +6,12 @@
 //! description. Everything that names settings reads this table: path parsing and printing
 //! ([`super::param`]), the lowering's lists of known settings and "did you mean" help, the
 //! shapes that syntax messages report, `docs/settings.md` (generated, checked by a test), and
-//! the grammar's keyword list (checked by a test). What a value is checked against beyond its
-//! kind lives with the setting's application in [`super::set`].
+//! the grammar's keyword list (checked by a test). A row also says how a value is judged
+//! beyond its kind (its [`Check`]: the words of its help and its [`Rule`]s), where it is kept
+//! (its [`Field`]: the typed scenario field the engine reads, through a getter and a setter,
+//! or by name), what `--explain` writes when it is unset ([`Absent`]), and, for a strategy's
+//! setting, whether both teams of the strategy hold it the same (`shared`); the one generic
+//! application of a value, [`super::set::apply`], and `--explain` read those.
 //!
 //! The strategies a team block may name are [`STRATEGIES`], with their settings: the
 //! declaring columns of the one row per rule in `src/strategy/table.rs`, whose constructor
@@ -22,7 +26,7 @@ use super::{
 };
 
 /// The block a setting is written in.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Block {
     Scenario,
     Tasks,
@@ -282,10 +286,10 @@ pub enum Absent {
 /// What a setting's parameter path is.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Target {
-    /// A path of its own (`seed`, `tasks.count`).
-    Fixed(ParamPath),
+    /// A path of its own (`seed`, `tasks.count`): `ParamPath::Setting` of its block and name.
+    Fixed,
     /// `TEAM.<…>` for each team in [`Setting::teams`].
-    Team(TeamParam),
+    Team,
     /// `TEAM.strategy.NAME` for a team whose strategy has the setting.
     StrategySetting,
     /// No path: only written in its block (the experiment's own settings).
@@ -350,8 +354,8 @@ impl Setting {
     /// strategy blocks); `None` for settings without a path.
     pub fn path(&self, role: Role) -> Option<ParamPath> {
         match &self.target {
-            Target::Fixed(p) => Some(p.clone()),
-            Target::Team(t) => Some(ParamPath::Team(role, t.clone())),
+            Target::Fixed => Some(ParamPath::Setting(self.block, self.name)),
+            Target::Team => Some(ParamPath::Team(role, TeamParam::Setting(self.name))),
             Target::StrategySetting => Some(ParamPath::Team(
                 role,
                 TeamParam::StrategySetting(self.name.to_string()),
@@ -363,9 +367,9 @@ impl Setting {
     /// Its path as text, with `team` as the first segment of team paths.
     pub(crate) fn path_text(&self, team: &str) -> Option<String> {
         match &self.target {
-            Target::Fixed(_) if self.block == Block::Scenario => Some(self.name.to_string()),
-            Target::Fixed(_) => Some(format!("{}.{}", self.block.word(), self.name)),
-            Target::Team(_) => Some(format!("{team}.{}", self.name)),
+            Target::Fixed if self.block == Block::Scenario => Some(self.name.to_string()),
+            Target::Fixed => Some(format!("{}.{}", self.block.word(), self.name)),
+            Target::Team => Some(format!("{team}.{}", self.name)),
             Target::StrategySetting => Some(format!("{team}.strategy.{}", self.name)),
             Target::None => None,
         }
@@ -425,7 +429,7 @@ pub(crate) static SETTINGS: &[Setting] = &[
         in_block: true,
         kind: Kind::Whole { min: 0, max: MAX_SEED },
         default: "1",
-        target: Target::Fixed(ParamPath::Seed),
+        target: Target::Fixed,
         doc: "The scenario seed s; run k draws from its own stream of (s, k) (docs/model.md, “Runs, seeds and statistics”).",
         check: Check { example: "a whole number ≥ 0, e.g. `2021`", rules: &[] },
         field: Field::Scenario {
@@ -443,7 +447,7 @@ pub(crate) static SETTINGS: &[Setting] = &[
         in_block: true,
         kind: Kind::Number { min: MIN_TIME, max: MAX_HORIZON, unit: "time units" },
         default: "1000",
-        target: Target::Fixed(ParamPath::Horizon),
+        target: Target::Fixed,
         doc: "The mission's horizon T = τ_max in time units; the mission stops there (docs/model.md, “Space and time”).",
         check: Check { example: "a number of time units, e.g. `1000`", rules: &[Rule::TimeSpan { code: "hgs::range", help: "the horizon is a positive number of time units" }] },
         field: Field::Scenario {
@@ -461,7 +465,7 @@ pub(crate) static SETTINGS: &[Setting] = &[
         in_block: true,
         kind: Kind::Whole { min: 1, max: u32::MAX as u64 },
         default: "100",
-        target: Target::Fixed(ParamPath::Runs),
+        target: Target::Fixed,
         doc: "How many missions `hgsim run` runs, run k with its own seed (docs/model.md, “Runs, seeds and statistics”).",
         check: Check { example: "a whole number of runs ≥ 1, e.g. `200`", rules: &[Rule::NotZero { code: "hgs::runs", means: "nothing would be run", label: "zero runs", help: "give at least one run, e.g. `200` as in the paper's Section 4" }] },
         field: Field::Scenario {
@@ -480,7 +484,7 @@ pub(crate) static SETTINGS: &[Setting] = &[
         in_block: true,
         kind: Kind::Choice(&["4", "8"]),
         default: "4",
-        target: Target::Fixed(ParamPath::MapMoves),
+        target: Target::Fixed,
         doc: "4-connected moves, or 8-connected octile moves (docs/model.md, “Space and time”).",
         check: Check { example: "`4` for 4-connected moves (the default) or `8` for 8-connected octile moves (docs/model.md, “Space and time”)", rules: &[] },
         field: Field::Scenario {
@@ -490,7 +494,7 @@ pub(crate) static SETTINGS: &[Setting] = &[
         absent: Absent::Omitted,
         shared: false,
     },
-    Setting { name: "density", aliases: &[], block: Block::Map, teams: &[], in_block: true, kind: Kind::NumberOrOff { min: 0.0, max: 1.0, unit: "of the cells (or a percentage)" }, default: "off", target: Target::Fixed(ParamPath::MapDensity),
+    Setting { name: "density", aliases: &[], block: Block::Map, teams: &[], in_block: true, kind: Kind::NumberOrOff { min: 0.0, max: 1.0, unit: "of the cells (or a percentage)" }, default: "off", target: Target::Fixed,
         doc: "Each `scatter` stops at the first block that makes obstacles cover this fraction of the map's cells, its N blocks the most it draws; the same draws as without it, so sparser maps are parts of denser ones (docs/language.md, “The map”).",
         check: Check { example: "a fraction of the map's cells, e.g. `15%` or `0.15`, or `off`", rules: &[Rule::FractionOf(" of the map's cells")] },
         field: Field::Scenario {
@@ -509,7 +513,7 @@ pub(crate) static SETTINGS: &[Setting] = &[
         in_block: true,
         kind: Kind::Whole { min: 0, max: u32::MAX as u64 },
         default: "25",
-        target: Target::Fixed(ParamPath::TasksCount),
+        target: Target::Fixed,
         doc: "m, the number of tasks on the map (docs/model.md, “Tasks”).",
         check: Check { example: "a whole number, e.g. `25`", rules: &[] },
         field: Field::Scenario {
@@ -527,7 +531,7 @@ pub(crate) static SETTINGS: &[Setting] = &[
         in_block: true,
         kind: Kind::Switch,
         default: "on",
-        target: Target::Fixed(ParamPath::TasksRespawn),
+        target: Target::Fixed,
         doc: "The perpetual mode: a gathered task reappears at a random free cell, so there are always m (docs/model.md, “Tasks”).",
         check: Check { example: "`on` (or nothing) for the perpetual mode, `off` to end the mission when all tasks are gathered", rules: &[] },
         field: Field::Scenario {
@@ -545,7 +549,7 @@ pub(crate) static SETTINGS: &[Setting] = &[
         in_block: true,
         kind: Kind::Cells,
         default: "none: every task at a random free cell",
-        target: Target::Fixed(ParamPath::TasksPlace),
+        target: Target::Fixed,
         doc: "Cells of the first tasks, placed as written; the rest and every respawn are drawn (docs/model.md, “Tasks”).",
         check: Check { example: "one cell `(x, y)` per placed task, e.g. `place (3, 4) (10, 2)`", rules: &[] },
         field: Field::Scenario {
@@ -564,7 +568,7 @@ pub(crate) static SETTINGS: &[Setting] = &[
         in_block: true,
         kind: Kind::TimeOrOff,
         default: "off",
-        target: Target::Fixed(ParamPath::KnowledgeDecay),
+        target: Target::Fixed,
         doc: "D: a cell not observed for D time units becomes unknown again (docs/model.md, “Tasks”).",
         check: Check { example: "a number of time units, e.g. `500` (or `off` for permanent knowledge)", rules: &[Rule::TimeSpan { code: "hgs::decay", help: "the decay D is the time after which an unobserved cell becomes unknown again, at least one tick (docs/model.md, “Tasks”); leave it out (or write `off`) for permanent knowledge" }] },
         field: Field::Scenario {
@@ -582,7 +586,7 @@ pub(crate) static SETTINGS: &[Setting] = &[
         in_block: true,
         kind: Kind::Choice(&["path", "euclidean"]),
         default: "path",
-        target: Target::Fixed(ParamPath::KnowledgeDistance),
+        target: Target::Fixed,
         doc: "The distance decisions use: shortest path length, or Euclidean (still infinite without a path) (docs/model.md, “Margins, counters and expected gain”, M9.10).",
         check: Check { example: "", rules: &[] },
         field: Field::Scenario {
@@ -601,7 +605,7 @@ pub(crate) static SETTINGS: &[Setting] = &[
         in_block: true,
         kind: Kind::Whole { min: 0, max: MAX_TEAM_COUNT as u64 },
         default: "hunters 4, gatherers 2, generalists 6",
-        target: Target::Team(TeamParam::Count),
+        target: Target::Team,
         doc: "How many agents the team has (n_h, n_g).",
         check: Check { example: "a whole number of agents, e.g. `4`", rules: &[] },
         field: Field::Team {
@@ -619,7 +623,7 @@ pub(crate) static SETTINGS: &[Setting] = &[
         in_block: true,
         kind: Kind::Start,
         default: "border",
-        target: Target::Team(TeamParam::Start),
+        target: Target::Team,
         doc: "Where agents start: distinct random border cells, random cells, or given cells (docs/model.md, “Tasks”, M9.2).",
         check: Check { example: "`border` (the default), `random`, one cell `(x, y)` for all agents, or one cell per agent", rules: &[] },
         field: Field::Team {
@@ -637,7 +641,7 @@ pub(crate) static SETTINGS: &[Setting] = &[
         in_block: true,
         kind: Kind::Number { min: MIN_SPEED, max: MAX_SPEED, unit: "cells per time unit" },
         default: "1",
-        target: Target::Team(TeamParam::Speed),
+        target: Target::Team,
         doc: "Cells per time unit; a step takes 1/speed, rounded to ticks (docs/model.md, “Space and time”, M9.11).",
         check: Check { example: "a number of cells per time unit, e.g. `1`", rules: &[Rule::NotNegative("a speed is a positive number of cells per time unit"), Rule::NotZero { code: "hgs::speed", means: "these agents would never move", label: "zero speed", help: "give a positive number of cells per time unit, e.g. `1` (one step per time unit)" }] },
         field: Field::Team {
@@ -655,7 +659,7 @@ pub(crate) static SETTINGS: &[Setting] = &[
         in_block: true,
         kind: Kind::NumberOrOff { min: 0.0, max: MAX_RADIUS, unit: "cells" },
         default: "hunters 3, gatherers off, generalists 3",
-        target: Target::Team(TeamParam::Sensor),
+        target: Target::Team,
         doc: "Sensor radius r in cells, or `off`; gatherers given one reveal cells but detect no task (docs/model.md, “Knowledge: the shared board”, M2.4, M2.5).",
         check: Check { example: "a radius in cells, e.g. `3` (or `off`: no sensor, gatherers only)", rules: &[Rule::OffOnlyFor { teams: &[Role::Gatherers], but: "find tasks by sensing", label: "no sensor", help: "only gatherers may go without a sensor (docs/model.md, “Knowledge: the shared board”); give a radius in cells, e.g. `3`" }, Rule::NotNegative("a sensor radius is a number of cells ≥ 0")] },
         field: Field::Team {
@@ -673,7 +677,7 @@ pub(crate) static SETTINGS: &[Setting] = &[
         in_block: true,
         kind: Kind::Choice(&["disc", "platform", "square"]),
         default: "disc",
-        target: Target::Team(TeamParam::Footprint),
+        target: Target::Team,
         doc: "The cells a sensor observes: `disc` d ≤ r in line of sight, `platform` d < r with no line of sight (the authors' platform), `square` max(|dx|, |dy|) ≤ r with no line of sight (docs/model.md, “Knowledge: the shared board”, M2.4).",
         check: Check { example: "", rules: &[] },
         field: Field::Team {
@@ -691,7 +695,7 @@ pub(crate) static SETTINGS: &[Setting] = &[
         in_block: true,
         kind: Kind::Range { min: 0.0, max: MAX_RADIUS, unit: "cells" },
         default: "hunters 10 .. 110, gatherers 30 .. 40, generalists 30 .. 110",
-        target: Target::Team(TeamParam::Margins),
+        target: Target::Team,
         doc: "The certainty and uncertainty radii R_c .. R_u, with R_c ≤ R_u (docs/model.md, “Margins, counters and expected gain”).",
         check: Check { example: "the certainty and uncertainty radii as a range, e.g. `10 .. 110`", rules: &[Rule::Ends("R_c", "R_u"), Rule::NotNegative(MARGINS_NOT_NEGATIVE)] },
         field: Field::Team {
@@ -709,7 +713,7 @@ pub(crate) static SETTINGS: &[Setting] = &[
         in_block: false,
         kind: Kind::Number { min: 0.0, max: MAX_RADIUS, unit: "cells" },
         default: "hunters 10, gatherers 30, generalists 30",
-        target: Target::Team(TeamParam::MarginsCertain),
+        target: Target::Team,
         doc: "R_c alone, for sweeps (docs/model.md, “Margins, counters and expected gain”).",
         check: Check { example: "a radius in cells, e.g. `10`", rules: &[Rule::NotNegative(MARGINS_NOT_NEGATIVE)] },
         field: Field::Team {
@@ -727,7 +731,7 @@ pub(crate) static SETTINGS: &[Setting] = &[
         in_block: false,
         kind: Kind::Number { min: 0.0, max: MAX_RADIUS, unit: "cells" },
         default: "hunters 110, gatherers 40, generalists 110",
-        target: Target::Team(TeamParam::MarginsUncertain),
+        target: Target::Team,
         doc: "R_u alone, for sweeps (docs/model.md, “Margins, counters and expected gain”).",
         check: Check { example: "a radius in cells, e.g. `110`", rules: &[Rule::NotNegative(MARGINS_NOT_NEGATIVE)] },
         field: Field::Team {
@@ -745,7 +749,7 @@ pub(crate) static SETTINGS: &[Setting] = &[
         in_block: true,
         kind: Kind::Number { min: 0.0, max: MAX_AMOUNT, unit: "" },
         default: "hunters 0.2, gatherers 1, generalists 1",
-        target: Target::Team(TeamParam::Weight),
+        target: Target::Team,
         doc: "ρ, the team's cost weight per unit of path (docs/model.md, “Measures”).",
         check: Check { example: "a cost weight ρ ≥ 0, e.g. `0.2`", rules: &[Rule::NotNegative("a cost weight ρ is a number ≥ 0 (the paper uses ρ_h / ρ_g = 0.2)")] },
         field: Field::Team {
@@ -763,7 +767,7 @@ pub(crate) static SETTINGS: &[Setting] = &[
         in_block: true,
         kind: Kind::Number { min: 0.0, max: MAX_AMOUNT, unit: "" },
         default: "0.4",
-        target: Target::Team(TeamParam::Coordination),
+        target: Target::Team,
         doc: "μ, the gatherers' coordination factor: a gatherer's gain is multiplied by 1 + μ λ_z, λ_z the frontiers near z (docs/model.md, “Margins, counters and expected gain”).",
         check: Check { example: "a coordination factor μ ≥ 0, e.g. `0.4`", rules: &[Rule::NotFor { why: "μ is the gatherers' coordination factor, hunters have none (docs/model.md, “Margins, counters and expected gain”)", help: "Remove it, or give it to `gatherers` or `generalists`" }, Rule::NotNegative("the coordination factor μ is a number ≥ 0 (docs/model.md, “Margins, counters and expected gain”); the paper uses 0 to 1")] },
         field: Field::Team {
@@ -781,7 +785,7 @@ pub(crate) static SETTINGS: &[Setting] = &[
         in_block: true,
         kind: Kind::Choice(&["board", "true"]),
         default: "hunters board, gatherers true",
-        target: Target::Team(TeamParam::Plan),
+        target: Target::Team,
         doc: "The map paths are planned on: the online board (unknown counts as free) or the true map (docs/model.md, “Knowledge: the shared board”).",
         check: Check { example: "", rules: &[Rule::NotFor { why: "generalists walk to frontiers on the board and to tasks on the true map (docs/model.md, “Strategies”)", help: "Remove it: `plan` is a setting of hunters and gatherers" }] },
         field: Field::Team {
@@ -799,7 +803,7 @@ pub(crate) static SETTINGS: &[Setting] = &[
         in_block: true,
         kind: Kind::Choice(&["index", "random"]),
         default: "index",
-        target: Target::Team(TeamParam::Ties),
+        target: Target::Team,
         doc: "How equal choices are broken at the path step and in job choice: the smallest cell index, or a draw from the agent's own random stream (docs/model.md, “Order, ties and edge cases”, M9.5).",
         check: Check { example: "", rules: &[] },
         field: Field::Team {
@@ -817,7 +821,7 @@ pub(crate) static SETTINGS: &[Setting] = &[
         in_block: true,
         kind: Kind::Strategy,
         default: "eg",
-        target: Target::Team(TeamParam::Strategy),
+        target: Target::Team,
         doc: "The team's decision rule, `strategy NAME { settings }` (docs/model.md, “Margins, counters and expected gain”, M8).",
         check: Check { example: "", rules: &[] },
         field: Field::Team {
@@ -1026,8 +1030,8 @@ pub(crate) fn lookup_word(word: &str, name: &str) -> Option<&'static Setting> {
 /// The setting a parameter path names.
 pub(crate) fn by_path(path: &ParamPath) -> Option<&'static Setting> {
     all().find(|s| match (&s.target, path) {
-        (Target::Fixed(p), q) => p == q,
-        (Target::Team(t), ParamPath::Team(_, u)) => t == u,
+        (Target::Fixed, ParamPath::Setting(block, name)) => s.block == *block && s.name == *name,
+        (Target::Team, ParamPath::Team(_, TeamParam::Setting(n))) => s.name == *n,
         (Target::StrategySetting, ParamPath::Team(_, TeamParam::StrategySetting(n))) => s.name == n,
         _ => false,
     })
@@ -1258,6 +1262,70 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn every_path_the_code_names_is_a_row() {
+        // Paths are named by their rows (`TeamParam::Setting("start")`,
+        // `ParamPath::Setting(Block::Tasks, "place")`); a typo in the code would name no
+        // setting, so every such literal in src/ is checked against the table here.
+        fn sources(dir: &std::path::Path, out: &mut Vec<std::path::PathBuf>) {
+            for entry in std::fs::read_dir(dir).expect("src/ reads").flatten() {
+                let path = entry.path();
+                if path.is_dir() {
+                    sources(&path, out);
+                } else if path.extension().is_some_and(|e| e == "rs") {
+                    out.push(path);
+                }
+            }
+        }
+        let mut files = Vec::new();
+        sources(
+            &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src"),
+            &mut files,
+        );
+        let blocks = [
+            ("Scenario", Block::Scenario),
+            ("Map", Block::Map),
+            ("Tasks", Block::Tasks),
+            ("Knowledge", Block::Knowledge),
+        ];
+        let team = concat!("TeamParam::Setting", "(\"");
+        let fixed = concat!("ParamPath::Setting", "(Block::");
+        let mut seen = 0;
+        for file in files {
+            let text = std::fs::read_to_string(&file).expect("a source reads");
+            let at = |what: &str| format!("{}: {what}", file.display());
+            for (i, _) in text.match_indices(team) {
+                let rest = &text[i + team.len()..];
+                let name = &rest[..rest.find('"').expect("a closing quote")];
+                let row = SETTINGS
+                    .iter()
+                    .find(|s| s.block == Block::Team && s.name == name);
+                assert!(
+                    row.is_some(),
+                    "{}",
+                    at(&format!("`{name}` is no team setting"))
+                );
+                seen += 1;
+            }
+            for (i, _) in text.match_indices(fixed) {
+                let rest = &text[i + fixed.len()..];
+                let (word, rest) = rest.split_once(", \"").expect("a block and a name");
+                let name = &rest[..rest.find('"').expect("a closing quote")];
+                let block = blocks.iter().find(|(w, _)| *w == word).map(|b| b.1);
+                let row = SETTINGS.iter().find(|s| {
+                    Some(s.block) == block && s.name == name && s.target == Target::Fixed
+                });
+                assert!(
+                    row.is_some(),
+                    "{}",
+                    at(&format!("`{word}` `{name}` is no setting"))
+                );
+                seen += 1;
+            }
+        }
+        assert!(seen > 40, "{seen} paths found");
     }
 
     #[test]

@@ -16,6 +16,7 @@ use super::grid::Grid;
 use super::limits::{MAX_CHECK_WORK, MAX_RUN_UNITS, MAX_SWEEP_POINTS, MAX_VARIANTS};
 use super::param::TeamParam;
 use super::set;
+use super::settings::Block;
 use super::validate::{self, locate, GridFacts};
 use super::{Experiment, MapOp, ParamPath, Role, Scenario, Subject, Value};
 
@@ -95,9 +96,9 @@ fn apply_sets(base: &Scenario, sets: &[SetAt], cache: &mut FactsCache) -> Applie
                 rebuild |= has_scatter
                     && matches!(
                         path,
-                        ParamPath::Seed
-                            | ParamPath::MapDensity
-                            | ParamPath::Team(_, TeamParam::Start)
+                        ParamPath::Setting(Block::Scenario, "seed")
+                            | ParamPath::Setting(Block::Map, "density")
+                            | ParamPath::Team(_, TeamParam::Setting("start"))
                     );
             }
             Err(d) => {
@@ -146,7 +147,7 @@ fn share_after(
         TeamParam::StrategySetting(name) if now.is_some_and(|st| set::is_shared(st, name)) => {
             set::share(s, role, Some(name));
         }
-        TeamParam::Strategy => {
+        TeamParam::Setting("strategy") => {
             let idx = Role::ALL.iter().position(|r| *r == role).expect("a role");
             if now != before[idx] {
                 let other = Role::ALL
@@ -169,7 +170,7 @@ fn record_origin(s: &mut Scenario, path: &ParamPath, value: &Value, location: &L
         Value::List(items) => items.len(),
         _ => 1,
     };
-    if let ParamPath::Team(role, TeamParam::Start) = path {
+    if let ParamPath::Team(role, TeamParam::Setting("start")) = path {
         s.origins
             .spans
             .retain(|k, _| !matches!(k, Subject::StartCell(r, _) if r == role));
@@ -178,7 +179,7 @@ fn record_origin(s: &mut Scenario, path: &ParamPath, value: &Value, location: &L
                 .set(Subject::StartCell(*role, k), location.clone());
         }
     }
-    if *path == ParamPath::TasksPlace {
+    if *path == ParamPath::Setting(Block::Tasks, "place") {
         s.origins
             .spans
             .retain(|k, _| !matches!(k, Subject::TaskCell(_)));
@@ -245,12 +246,17 @@ pub(crate) fn rebuild_work(s: &Scenario, exp: &Experiment) -> u64 {
     let rebuilds = exp.varies.iter().any(|v| {
         matches!(
             v.path,
-            ParamPath::Seed | ParamPath::MapDensity | ParamPath::Team(_, TeamParam::Start)
+            ParamPath::Setting(Block::Scenario, "seed")
+                | ParamPath::Setting(Block::Map, "density")
+                | ParamPath::Team(_, TeamParam::Setting("start"))
         )
     });
     if has_scatter && rebuilds {
-        let density =
-            s.map.density.is_some() || exp.varies.iter().any(|v| v.path == ParamPath::MapDensity);
+        let density = s.map.density.is_some()
+            || exp
+                .varies
+                .iter()
+                .any(|v| v.path == ParamPath::Setting(Block::Map, "density"));
         let counted = if density { s.grid.len() as u64 } else { 0 };
         (s.grid.len() as u64 + counted).saturating_add(scatter)
     } else {
@@ -740,11 +746,17 @@ mod tests {
         });
         assert!(validate::finish(&mut s).is_empty());
         let other = s
-            .with_sets(&[(ParamPath::Seed, Value::Number(99.0))])
+            .with_sets(&[(
+                ParamPath::Setting(Block::Scenario, "seed"),
+                Value::Number(99.0),
+            )])
             .unwrap();
         assert_ne!(other.grid, s.grid);
         let same = s
-            .with_sets(&[(ParamPath::Seed, Value::Number(s.seed as f64))])
+            .with_sets(&[(
+                ParamPath::Setting(Block::Scenario, "seed"),
+                Value::Number(s.seed as f64),
+            )])
             .unwrap();
         assert_eq!(same.grid, s.grid);
     }
@@ -792,11 +804,11 @@ mod tests {
             runs: None,
             varies: vec![
                 Vary {
-                    path: ParamPath::Seed,
+                    path: ParamPath::Setting(Block::Scenario, "seed"),
                     values: vec![Value::Number(1.0), Value::Number(2.0)],
                 },
                 Vary {
-                    path: ParamPath::Horizon,
+                    path: ParamPath::Setting(Block::Scenario, "horizon"),
                     values: vec![
                         Value::Number(10.0),
                         Value::Number(20.0),

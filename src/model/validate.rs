@@ -14,7 +14,7 @@ use crate::diagnostic::{Diagnostic, Location};
 use super::build::{self, MapProblem};
 use super::grid::Grid;
 use super::param::{format_number, TeamParam};
-use super::settings;
+use super::settings::{self, Block};
 use super::{
     defaults, DistanceKind, KnowledgeSpec, MapOp, MapSpec, Moves, Origins, ParamPath, Point, Role,
     Scenario, Start, Subject, TaskSpec, TeamSpec,
@@ -159,7 +159,7 @@ fn check_runs(s: &Scenario, out: &mut Vec<Diagnostic>) {
                 "hgs::runs",
                 format!("{} runs are more than the {MAX_RUN_UNITS} one command may do", s.runs),
             )
-            .or_located(locate(&s.origins, &[Subject::Param(ParamPath::Runs), Subject::Scenario]))
+            .or_located(locate(&s.origins, &[Subject::Param(ParamPath::Setting(Block::Scenario, "runs")), Subject::Scenario]))
             .with_label("too many runs")
             .with_help("every run's outcome is kept for the report: use fewer runs, or split them over several seeds (see the limits in docs/language.md)"),
         );
@@ -197,7 +197,7 @@ fn check_teams(s: &Scenario, out: &mut Vec<Diagnostic>) {
         }
         (_, _, Some(0)) => out.push(
             Diagnostic::error("hgs::team", "the generalist team has no agents")
-                .or_located(at(&team_subjects(Role::Generalists, TeamParam::Count)))
+                .or_located(at(&team_subjects(Role::Generalists, TeamParam::Setting("count"))))
                 .with_label("count 0")
                 .with_help("give it at least one agent, e.g. `count 6`"),
         ),
@@ -205,7 +205,7 @@ fn check_teams(s: &Scenario, out: &mut Vec<Diagnostic>) {
         (h, g, None) => {
             if g.unwrap_or(0) > 0 && h.unwrap_or(0) == 0 {
                 let (subjects, label) = match h {
-                    Some(_) => (team_subjects(Role::Hunters, TeamParam::Count), "no hunters"),
+                    Some(_) => (team_subjects(Role::Hunters, TeamParam::Setting("count")), "no hunters"),
                     None => (vec![Subject::Team(Role::Gatherers)], "these gatherers wait for tasks nobody finds"),
                 };
                 out.push(
@@ -217,7 +217,7 @@ fn check_teams(s: &Scenario, out: &mut Vec<Diagnostic>) {
             }
             if h.unwrap_or(0) > 0 && g.unwrap_or(0) == 0 {
                 let (subjects, label) = match g {
-                    Some(_) => (team_subjects(Role::Gatherers, TeamParam::Count), "no gatherers"),
+                    Some(_) => (team_subjects(Role::Gatherers, TeamParam::Setting("count")), "no gatherers"),
                     None => (vec![Subject::Team(Role::Hunters)], "these hunters find tasks nobody gathers"),
                 };
                 out.push(
@@ -230,7 +230,7 @@ fn check_teams(s: &Scenario, out: &mut Vec<Diagnostic>) {
             if h == Some(0) && g == Some(0) {
                 out.push(
                     Diagnostic::error("hgs::team", "both teams have no agents")
-                        .or_located(at(&team_subjects(Role::Hunters, TeamParam::Count)))
+                        .or_located(at(&team_subjects(Role::Hunters, TeamParam::Setting("count"))))
                         .with_label("count 0")
                         .with_help("give the hunters and the gatherers at least one agent each"),
                 );
@@ -242,7 +242,7 @@ fn check_teams(s: &Scenario, out: &mut Vec<Diagnostic>) {
 /// A footprint written for a team without a sensor changes nothing (MODEL M2.4, M2.5).
 fn check_sensors(s: &Scenario, out: &mut Vec<Diagnostic>) {
     for team in s.teams().filter(|t| t.sensor.is_none()) {
-        let path = ParamPath::Team(team.role, TeamParam::Footprint);
+        let path = ParamPath::Team(team.role, TeamParam::Setting("footprint"));
         if let Some(l) = s.origins.get(&Subject::Param(path.clone())) {
             out.push(
                 Diagnostic::warning(
@@ -268,7 +268,10 @@ fn check_density(s: &Scenario, out: &mut Vec<Diagnostic>) {
     if s.map.density.is_none() || scatters {
         return;
     }
-    if let Some(l) = s.origins.get(&Subject::Param(ParamPath::MapDensity)) {
+    if let Some(l) = s
+        .origins
+        .get(&Subject::Param(ParamPath::Setting(Block::Map, "density")))
+    {
         out.push(
             Diagnostic::warning("hgs::scatter", "the map's `density` is given, but the map has no `scatter`")
                 .located(l.clone())
@@ -285,9 +288,15 @@ fn check_margins(s: &Scenario, out: &mut Vec<Diagnostic>) {
             // The single radii first: they are set later than the pair (by `--set` or a
             // sweep), so they are what made the margins cross.
             let subjects = [
-                Subject::Param(ParamPath::Team(team.role, TeamParam::MarginsCertain)),
-                Subject::Param(ParamPath::Team(team.role, TeamParam::MarginsUncertain)),
-                Subject::Param(ParamPath::Team(team.role, TeamParam::Margins)),
+                Subject::Param(ParamPath::Team(
+                    team.role,
+                    TeamParam::Setting("margins.certain"),
+                )),
+                Subject::Param(ParamPath::Team(
+                    team.role,
+                    TeamParam::Setting("margins.uncertain"),
+                )),
+                Subject::Param(ParamPath::Team(team.role, TeamParam::Setting("margins"))),
                 Subject::Team(team.role),
             ];
             out.push(
@@ -336,7 +345,12 @@ fn used_alone(s: &Scenario, user: &TeamSpec, other: &TeamSpec) -> Diagnostic {
     let together = settings::strategy(name)
         .and_then(|i| i.together())
         .expect("`alone` checked it");
-    let strategy_at = |role: Role| locate(&s.origins, &team_subjects(role, TeamParam::Strategy));
+    let strategy_at = |role: Role| {
+        locate(
+            &s.origins,
+            &team_subjects(role, TeamParam::Setting("strategy")),
+        )
+    };
     let mut d = Diagnostic::error(
         together.code,
         format!(
@@ -356,7 +370,7 @@ fn used_alone(s: &Scenario, user: &TeamSpec, other: &TeamSpec) -> Diagnostic {
     ));
     if let Some(l) = s.origins.get(&Subject::Param(ParamPath::Team(
         other.role,
-        TeamParam::Strategy,
+        TeamParam::Setting("strategy"),
     ))) {
         d = d.with_related(l.clone(), format!("the {}' strategy", other.role.name()));
     }
@@ -411,7 +425,7 @@ fn check_starts(s: &Scenario, facts: &GridFacts, out: &mut Vec<Diagnostic>) {
     let mut fixed: Vec<Point> = Vec::new();
     let mut first_border_team = None;
     for team in s.teams() {
-        let start_subjects = team_subjects(team.role, TeamParam::Start);
+        let start_subjects = team_subjects(team.role, TeamParam::Setting("start"));
         match &team.start {
             Start::Border => {
                 on_border += team.count as u64;
@@ -493,7 +507,7 @@ fn check_starts(s: &Scenario, facts: &GridFacts, out: &mut Vec<Diagnostic>) {
                 "hgs::start",
                 format!("{on_border} agents start on the border, but the map's border has only {border_free} free cells"),
             )
-            .or_located(locate(&s.origins, &team_subjects(role, TeamParam::Start)))
+            .or_located(locate(&s.origins, &team_subjects(role, TeamParam::Setting("start"))))
             .with_label("`start border` (the default)")
             .with_help("border starts take distinct free cells with x ∈ {0, W−1} or y ∈ {0, H−1} (docs/model.md, “Order, ties and edge cases”): free some border cells, or write `start random` or `start (x, y)`"),
         );
@@ -522,7 +536,7 @@ fn check_starts(s: &Scenario, facts: &GridFacts, out: &mut Vec<Diagnostic>) {
                 "hgs::tasks",
                 format!("{} tasks do not fit: the map has {} free cells and the agents' start cells take {taken}", s.tasks.count, facts.free),
             )
-            .or_located(locate(&s.origins, &[Subject::Param(ParamPath::TasksCount), Subject::Map]))
+            .or_located(locate(&s.origins, &[Subject::Param(ParamPath::Setting(Block::Tasks, "count")), Subject::Map]))
             .with_label(format!("at most {room} tasks fit"))
             .with_help("tasks go on distinct free cells that are not start cells (docs/model.md, “Tasks”): use fewer tasks or a larger map"),
         );
@@ -536,7 +550,12 @@ fn check_placed_tasks(s: &Scenario, fixed_starts: &[Point], out: &mut Vec<Diagno
     let grid = &s.grid;
     let (w, h) = (grid.width(), grid.height());
     let place = &s.tasks.place;
-    let subjects = |k: usize| vec![Subject::TaskCell(k), Subject::Param(ParamPath::TasksPlace)];
+    let subjects = |k: usize| {
+        vec![
+            Subject::TaskCell(k),
+            Subject::Param(ParamPath::Setting(Block::Tasks, "place")),
+        ]
+    };
     if place.len() as u64 > s.tasks.count as u64 {
         out.push(
             Diagnostic::error(
@@ -547,7 +566,7 @@ fn check_placed_tasks(s: &Scenario, fixed_starts: &[Point], out: &mut Vec<Diagno
                     s.tasks.count
                 ),
             )
-            .or_located(locate(&s.origins, &[Subject::Param(ParamPath::TasksPlace)]))
+            .or_located(locate(&s.origins, &[Subject::Param(ParamPath::Setting(Block::Tasks, "place"))]))
             .with_label(format!("{} cells", place.len()))
             .with_help(format!(
                 "placed cells are those of the first tasks: raise `count` to at least {}, or place fewer",

@@ -181,7 +181,7 @@ fn greek_aliases_and_percentages_lower_to_their_settings() {
     assert_eq!(e.variants[1].sets[0], (coordination, Value::Number(0.0)));
     assert_eq!(
         e.variants[1].sets[1],
-        (ParamPath::Horizon, Value::Number(800.0))
+        ("horizon".parse().unwrap(), Value::Number(800.0))
     );
     assert_eq!(e.tests[0].margin, TestMargin::FractionOfBaseline(0.15));
     assert_eq!(e.tests[0].alternative, Alternative::Greater);

@@ -63,7 +63,11 @@ impl Lowerer<'_> {
                     if name == "runs" {
                         // The same check as the scenario's runs.
                         let mut probe = self.s.clone();
-                        match set::apply(&mut probe, &ParamPath::Runs, &value) {
+                        match set::apply(
+                            &mut probe,
+                            &ParamPath::Setting(Block::Scenario, "runs"),
+                            &value,
+                        ) {
                             Ok(()) => exp.runs = Some(probe.runs),
                             Err(d) => {
                                 let d = Diagnostic {

@@ -744,14 +744,16 @@ impl<'a> Lowerer<'a> {
                         self.setting(st, &format!("the `{block}` block"), scope, &mut seen)
                     {
                         let path = scope.path(&name);
-                        if path == ParamPath::TasksPlace {
+                        if path == ParamPath::Setting(Block::Tasks, "place") {
                             // A base's task cells are replaced, not pointed at.
                             self.s
                                 .origins
                                 .spans
                                 .retain(|k, _| !matches!(k, Subject::TaskCell(_)));
                         }
-                        if self.apply(path.clone(), &value, span) && path == ParamPath::TasksPlace {
+                        if self.apply(path.clone(), &value, span)
+                            && path == ParamPath::Setting(Block::Tasks, "place")
+                        {
                             for (k, v) in st.values.iter().enumerate() {
                                 if matches!(v.kind, ValueKind::Point(_)) {
                                     self.origin(Subject::TaskCell(k), v.span);
@@ -801,7 +803,7 @@ impl<'a> Lowerer<'a> {
                         continue;
                     };
                     let path = scope.path(&name);
-                    if let ParamPath::Team(_, TeamParam::Strategy) = path {
+                    if let ParamPath::Team(_, TeamParam::Setting("strategy")) = path {
                         // `strategy` with no name parses as a setting.
                         let d = Diagnostic::error("hgs::syntax", "`strategy` needs a name")
                             .at(self.loc(st.name.span), "which strategy?")
@@ -809,7 +811,7 @@ impl<'a> Lowerer<'a> {
                         self.error(d);
                         continue;
                     }
-                    let start = path == ParamPath::Team(role, TeamParam::Start);
+                    let start = path == ParamPath::Team(role, TeamParam::Setting("start"));
                     if start {
                         // A base's start cells are replaced, not pointed at.
                         self.s
@@ -837,7 +839,7 @@ impl<'a> Lowerer<'a> {
                     }
                     seen.insert("strategy".into(), sst.keyword);
                     let name = sst.name.node.clone();
-                    let path = ParamPath::Team(role, TeamParam::Strategy);
+                    let path = ParamPath::Team(role, TeamParam::Setting("strategy"));
                     if !self.apply(path, &Value::Word(name.clone()), sst.name.span) {
                         continue;
                     }
