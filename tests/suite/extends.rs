@@ -313,60 +313,98 @@ fn fmt_keeps_extends() {
     );
 }
 
-/// The paper's files that repeated a base and now extend it. Each must lower to exactly the
-/// scenario its flat text did at [`FLAT`], the commit before the conversion (golden traces
-/// and experiment outputs follow from the scenario).
-const CONVERTED: [&str; 16] = [
-    "scenarios/paper/figures/fig5-fairness.hgs",
-    "scenarios/paper/figures/fig6a-hunter-margins.hgs",
-    "scenarios/paper/figures/fig6a-hunter-margins-full.hgs",
-    "scenarios/paper/figures/fig6b-gatherer-margins.hgs",
-    "scenarios/paper/figures/fig6b-gatherer-margins-full.hgs",
-    "scenarios/paper/figures/fig8-simple-mu-test.hgs",
-    "scenarios/paper/figures/fig8-confined-mu-test.hgs",
-    "scenarios/paper/figures/fig8-sparse-mu-test.hgs",
-    "scenarios/paper/figures/fig10-exploration.hgs",
-    "scenarios/paper/figures/fig11-simple.hgs",
-    "scenarios/paper/figures/fig11-confined.hgs",
-    "scenarios/paper/figures/fig11-sparse.hgs",
-    "scenarios/paper/figures/fig11-generalists-simple.hgs",
-    "scenarios/paper/figures/fig11-generalists-confined.hgs",
-    "scenarios/paper/figures/fig11-generalists-sparse.hgs",
-    "scenarios/paper/readings/lanes-simple.hgs",
+/// The paper's files that repeated a base and now extend it, each with the commit before its
+/// conversion. Each must lower to exactly the scenario its flat text did at that commit (golden
+/// traces and experiment outputs follow from the scenario).
+const CONVERTED: [(&str, &str); 22] = [
+    ("scenarios/paper/figures/fig5-fairness.hgs", "2d95bbd"),
+    (
+        "scenarios/paper/figures/fig6a-hunter-margins.hgs",
+        "2d95bbd",
+    ),
+    (
+        "scenarios/paper/figures/fig6a-hunter-margins-full.hgs",
+        "2d95bbd",
+    ),
+    (
+        "scenarios/paper/figures/fig6b-gatherer-margins.hgs",
+        "2d95bbd",
+    ),
+    (
+        "scenarios/paper/figures/fig6b-gatherer-margins-full.hgs",
+        "2d95bbd",
+    ),
+    ("scenarios/paper/figures/fig8-simple-mu-test.hgs", "2d95bbd"),
+    (
+        "scenarios/paper/figures/fig8-confined-mu-test.hgs",
+        "2d95bbd",
+    ),
+    ("scenarios/paper/figures/fig8-sparse-mu-test.hgs", "2d95bbd"),
+    ("scenarios/paper/figures/fig10-exploration.hgs", "2d95bbd"),
+    ("scenarios/paper/figures/fig11-simple.hgs", "2d95bbd"),
+    ("scenarios/paper/figures/fig11-confined.hgs", "2d95bbd"),
+    ("scenarios/paper/figures/fig11-sparse.hgs", "2d95bbd"),
+    (
+        "scenarios/paper/figures/fig11-generalists-simple.hgs",
+        "2d95bbd",
+    ),
+    (
+        "scenarios/paper/figures/fig11-generalists-confined.hgs",
+        "2d95bbd",
+    ),
+    (
+        "scenarios/paper/figures/fig11-generalists-sparse.hgs",
+        "2d95bbd",
+    ),
+    ("scenarios/paper/readings/lanes-simple.hgs", "2d95bbd"),
+    ("scenarios/paper/figures/fig9-simple.hgs", "291c7f9"),
+    (
+        "scenarios/paper/readings/benchmark-margins-simple.hgs",
+        "291c7f9",
+    ),
+    ("scenarios/paper/figures/fig9-sparse.hgs", "291c7f9"),
+    (
+        "scenarios/paper/readings/benchmark-margins-sparse.hgs",
+        "291c7f9",
+    ),
+    ("scenarios/paper/figures/fig9-confined.hgs", "291c7f9"),
+    (
+        "scenarios/paper/readings/benchmark-margins-confined.hgs",
+        "291c7f9",
+    ),
 ];
-const FLAT: &str = "2d95bbd";
 
 #[test]
 fn converted_paper_files_lower_as_their_flat_originals() {
-    let inside = std::process::Command::new("git")
-        .args(["cat-file", "-e", &format!("{FLAT}^{{commit}}")])
-        .output();
-    if !inside.is_ok_and(|o| o.status.success()) {
-        // A source tarball or a shallow clone: the flat texts are not at hand.
-        eprintln!("skipped: commit {FLAT} is not in this checkout");
-        return;
-    }
-    for path in CONVERTED {
+    for (path, flat_at) in CONVERTED {
+        let inside = std::process::Command::new("git")
+            .args(["cat-file", "-e", &format!("{flat_at}^{{commit}}")])
+            .output();
+        if !inside.is_ok_and(|o| o.status.success()) {
+            // A source tarball or a shallow clone: the flat texts are not at hand.
+            eprintln!("skipped: commit {flat_at} is not in this checkout");
+            return;
+        }
         let new = valid(Path::new(path));
         let text = std::process::Command::new("git")
-            .args(["show", &format!("{FLAT}:{path}")])
+            .args(["show", &format!("{flat_at}:{path}")])
             .output()
             .unwrap();
-        assert!(text.status.success(), "{path} at {FLAT}");
+        assert!(text.status.success(), "{path} at {flat_at}");
         let flat = String::from_utf8(text.stdout).unwrap();
         assert!(
             !flat.contains("extends"),
-            "{path} at {FLAT} is the flat text"
+            "{path} at {flat_at} is the flat text"
         );
         let old = check_source(
             SourceFile::new(path, flat),
             Path::new(path).parent().unwrap(),
         )
         .scenario
-        .unwrap_or_else(|| panic!("{path} at {FLAT} was valid"));
+        .unwrap_or_else(|| panic!("{path} at {flat_at} was valid"));
         // If a base is changed on purpose, its extending files change with it (that is the
         // point of a base): then this comparison is due to move to that commit.
-        assert!(new == old, "{path} no longer lowers as it did at {FLAT}");
+        assert!(new == old, "{path} no longer lowers as it did at {flat_at}");
         assert!(
             std::fs::read_to_string(path)
                 .unwrap()
