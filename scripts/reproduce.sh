@@ -2,8 +2,8 @@
 # Runs every experiment behind docs/REPRODUCTION.md: the paper's Figures 5, 6 (coarse grids),
 # 8, 9 (eg against the benchmark at 16 pairs of its margins), 10 and 11, the single-team
 # missions of Section 4.5, the readings (footprint and ties, the authors' platform preset,
-# the platform's sensing on Figures 8 and 9) and the sparse map's density sweep, into OUT
-# (default results/).
+# the platform's sensing on Figures 5, 6, 8, 9, 10 and 11) and the sparse map's density
+# sweep, into OUT (default results/).
 # Each experiment writes OUT/<name>/{runs.csv,summary.json,plots/}; a second call resumes
 # what an interrupted one left (--resume) and skips what is complete.
 # Usage: scripts/reproduce.sh [OUT] [extra hgsim experiment flags, e.g. --jobs 2]
@@ -72,4 +72,14 @@ platform=(--set hunters.footprint=platform --set gatherers.sensor=1 --set gather
 for map in simple sparse confined; do
   experiment "platform-fig8-$map-mu-test" "scenarios/paper/figures/fig8-$map-mu-test.hgs" "${platform[@]}"
   experiment "platform-fig9-$map" "scenarios/paper/figures/fig9-$map.hgs" --runs 100 "${platform[@]}"
+  experiment "platform-fig11-$map" "scenarios/paper/figures/fig11-$map.hgs" "${platform[@]}"
+  if [ ! -f "$out/platform-generalist-$map.json" ]; then # the generalists with the same footprint
+    echo "== platform-generalist-$map"
+    "$hgsim" run "scenarios/paper/generalist-$map.hgs" --set generalists.footprint=platform \
+      --format json --out "$out/platform-generalist-$map.json"
+  fi
 done
+experiment platform-fig5-fairness scenarios/paper/figures/fig5-fairness.hgs "${platform[@]}"
+experiment platform-fig10-exploration scenarios/paper/figures/fig10-exploration.hgs "${platform[@]}"
+experiment platform-fig6a scenarios/paper/figures/fig6a-hunter-margins.hgs "${platform[@]}"
+experiment platform-fig6b scenarios/paper/figures/fig6b-gatherer-margins.hgs "${platform[@]}"
