@@ -300,7 +300,7 @@ fn every_bundled_scenario_highlights_with_the_right_scopes() {
     let spans = scopes(&set, &variants);
     let got = scope_at(&spans, &variants, "= negotiation", 2);
     assert!(got.ends_with("support.function.strategy.hgs"), "{got}");
-    let got = scope_at(&spans, &variants, "moves 4 # 4-connected", 8);
+    let got = scope_at(&spans, &variants, "count 50 # as the paper", 9);
     assert!(
         got.ends_with("comment.line.number-sign.hgs"),
         "a trailing comment: {got}"
