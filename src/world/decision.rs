@@ -119,6 +119,8 @@ pub struct DecisionCtx<'a> {
     agent: AgentId,
     rng: &'a mut StreamRng,
     candidates: Option<Vec<Candidate>>,
+    /// How many candidates the rule has recorded (kept with or without detail: a measure).
+    weighed: u32,
 }
 
 impl<'a> DecisionCtx<'a> {
@@ -137,6 +139,7 @@ impl<'a> DecisionCtx<'a> {
             agent,
             rng,
             candidates: detail.then(Vec::new),
+            weighed: 0,
         }
     }
 
@@ -190,8 +193,10 @@ impl<'a> DecisionCtx<'a> {
         self.candidates.is_some()
     }
 
-    /// Records a candidate the rule weighed (kept only when the trace asked for detail).
+    /// Records a candidate the rule weighed (kept only when the trace asked for detail; always
+    /// counted, for the decision measures of `world::measures`).
     pub fn record(&mut self, job: JobTarget, margin: Margin, distance: f64, gain: f64) {
+        self.weighed += 1;
         if let Some(c) = self.candidates.as_mut() {
             let job = match job {
                 JobTarget::Frontier(cell) => JobRef::Frontier(Xy::of(&self.world.grid, cell)),
@@ -204,6 +209,11 @@ impl<'a> DecisionCtx<'a> {
                 gain,
             });
         }
+    }
+
+    /// How many candidates the rule has recorded in this decision.
+    pub fn weighed(&self) -> u32 {
+        self.weighed
     }
 
     /// The recorded candidates.
