@@ -213,6 +213,17 @@ mod tests {
                     hunted: 3,
                     eta: None,
                     idle: 0.0,
+                    decisions: Some(crate::world::measures::Decisions {
+                        count: 7,
+                        candidates: Some(crate::world::measures::CandidateCounts {
+                            none: 2,
+                            one: 4,
+                            several: 1,
+                            total: 9,
+                        }),
+                        idle_no_open_job: 0.1 + 0.2,
+                        idle_out_of_reach: 1e-300,
+                    }),
                 }],
             },
         }
@@ -233,6 +244,25 @@ mod tests {
         let c = read(&p).unwrap();
         assert_eq!(c.rows.values().cloned().collect::<Vec<_>>(), rows);
         assert!(!c.torn);
+    }
+
+    /// A run journalled before the decision measures existed (no `decisions` field) still
+    /// reads, with them absent, rather than as a damaged line.
+    #[test]
+    fn a_run_journalled_without_decision_measures_reads_with_them_absent() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("j.jsonl");
+        let mut line = serde_json::to_value(row(0, 0, 0.5)).unwrap();
+        line["outcome"]["agents"][0]
+            .as_object_mut()
+            .unwrap()
+            .remove("decisions")
+            .expect("the field is written");
+        std::fs::write(&p, format!("{line}\n")).unwrap();
+        let c = read(&p).unwrap();
+        let agent = &c.rows.values().next().unwrap().outcome.agents[0];
+        assert_eq!(agent.decisions, None);
+        assert_eq!(agent.distance, 12.5);
     }
 
     /// Regression for the kill -9 case: a partial last line is dropped on resume, then the

@@ -24,9 +24,10 @@ use super::plot::{
     Series,
 };
 use super::svg::short;
-use super::Report;
+use super::{team_decision_cells, Report, TEAM_DECISION_COLUMNS};
 
-/// Columns of the measures in `runs.csv`, after the point's columns, `run` and `seed`.
+/// Columns of the measures in `runs.csv`, after the point's columns, `run` and `seed`; each
+/// team's decision columns follow them (`TEAM.decisions`, … [`TEAM_DECISION_COLUMNS`]).
 pub(crate) const MEASURE_COLUMNS: [&str; 9] = [
     "eta_total",
     "cost_total",
@@ -528,6 +529,15 @@ fn runs_csv(plan: &Plan, outcomes: &[Vec<RunOutcome>]) -> String {
     header.push("run".into());
     header.push("seed".into());
     header.extend(MEASURE_COLUMNS.iter().map(|s| s.to_string()));
+    // The base scenario's teams: every point has the same ones (a point changes settings).
+    let roles: Vec<crate::model::Role> = plan.base.teams().map(|t| t.role).collect();
+    for role in &roles {
+        header.extend(
+            TEAM_DECISION_COLUMNS
+                .iter()
+                .map(|c| format!("{}.{c}", role.name())),
+        );
+    }
     w.write_record(&header).expect("in memory");
     let opt = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
     for p in &plan.points {
@@ -548,6 +558,9 @@ fn runs_csv(plan: &Plan, outcomes: &[Vec<RunOutcome>]) -> String {
             row.push(o.idle_time.to_string());
             row.push(o.events.to_string());
             row.push(o.end_time.to_string());
+            for &role in &roles {
+                row.extend(team_decision_cells(o.team_decisions(role).as_ref()));
+            }
             w.write_record(&row).expect("in memory");
         }
     }
@@ -996,6 +1009,7 @@ mod tests {
             hunted: 1,
             eta: Some(0.1),
             idle: 0.0,
+            decisions: None,
         };
         let outcome = RunOutcome {
             run,

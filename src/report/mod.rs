@@ -18,6 +18,7 @@ use serde::Serialize;
 
 use crate::experiment::stats::{self, Fairness, Summary};
 use crate::model::{defaults, Role, Scenario};
+use crate::world::measures::TeamDecisions;
 use crate::world::RunOutcome;
 
 /// Output formats of `hgsim run`.
@@ -80,6 +81,89 @@ pub struct TeamReport {
     pub strategy: String,
     pub weight: f64,
     pub agents: Vec<AgentReport>,
+    /// What the team's decisions found, per run (docs/model.md, "Measures").
+    pub decisions: DecisionReport,
+}
+
+/// A team's decision measures over runs: each a summary of one value per run.
+#[derive(Debug, Clone, Serialize)]
+pub struct DecisionReport {
+    /// Decisions of all the team's agents.
+    pub decisions: Summary,
+    /// Fractions of the decisions whose rule weighed no candidate, one, two or more (absent
+    /// in every run for a rule that records no candidates).
+    pub no_candidate: Summary,
+    pub one_candidate: Summary,
+    pub several_candidates: Summary,
+    /// Of the decisions with a candidate, the fraction with two or more.
+    pub several_of_any: Summary,
+    pub candidates_per_decision: Summary,
+    /// Idle time per agent with no open job of the team's kind on the board, and with open
+    /// jobs its rule did not take (out of its reach), in time units.
+    pub idle_no_open_job: Summary,
+    pub idle_out_of_reach: Summary,
+    /// The fraction of the team's idle time with open jobs out of reach.
+    pub out_of_reach_share: Summary,
+}
+
+impl DecisionReport {
+    fn of(runs: &[Option<TeamDecisions>]) -> DecisionReport {
+        let pick = |f: &dyn Fn(&TeamDecisions) -> Option<f64>| {
+            summary(
+                &runs
+                    .iter()
+                    .map(|r| r.as_ref().and_then(f))
+                    .collect::<Vec<_>>(),
+            )
+        };
+        DecisionReport {
+            decisions: pick(&|d| Some(d.decisions as f64)),
+            no_candidate: pick(&|d| d.no_candidate),
+            one_candidate: pick(&|d| d.one_candidate),
+            several_candidates: pick(&|d| d.several_candidates),
+            several_of_any: pick(&|d| d.several_of_any),
+            candidates_per_decision: pick(&|d| d.candidates_per_decision),
+            idle_no_open_job: pick(&|d| Some(d.idle_no_open_job)),
+            idle_out_of_reach: pick(&|d| Some(d.idle_out_of_reach)),
+            out_of_reach_share: pick(&|d| d.out_of_reach_share),
+        }
+    }
+}
+
+/// Per-team columns of `hgsim run --format csv` and of an experiment's `runs.csv`, each after
+/// `TEAM.`: the team's decisions, those with no candidate, one, two or more (counts), the
+/// mean candidates per decision, and idle time per agent with no open job and with open jobs
+/// out of reach (docs/model.md, "Measures").
+pub(crate) const TEAM_DECISION_COLUMNS: [&str; 7] = [
+    "decisions",
+    "decisions_0",
+    "decisions_1",
+    "decisions_2plus",
+    "candidates_per_decision",
+    "idle_no_open_job",
+    "idle_out_of_reach",
+];
+
+/// The cells of [`TEAM_DECISION_COLUMNS`] for one team in one run (empty where absent).
+pub(crate) fn team_decision_cells(d: Option<&TeamDecisions>) -> Vec<String> {
+    let Some(d) = d else {
+        return vec![String::new(); TEAM_DECISION_COLUMNS.len()];
+    };
+    let counts = d.counts.filter(|_| d.decisions > 0);
+    let count = |f: fn(&crate::world::measures::CandidateCounts) -> u32| {
+        counts.map(|c| f(&c).to_string()).unwrap_or_default()
+    };
+    vec![
+        d.decisions.to_string(),
+        count(|c| c.none),
+        count(|c| c.one),
+        count(|c| c.several),
+        d.candidates_per_decision
+            .map(|x| x.to_string())
+            .unwrap_or_default(),
+        d.idle_no_open_job.to_string(),
+        d.idle_out_of_reach.to_string(),
+    ]
 }
 
 /// A team's fairness test (MODEL M7.3).
@@ -108,6 +192,8 @@ pub struct RunAgent {
 pub struct RunTeam {
     pub name: String,
     pub agents: Vec<RunAgent>,
+    /// What its decisions found (absent for a run recorded before it was measured).
+    pub decisions: Option<TeamDecisions>,
 }
 
 /// One run.
@@ -207,12 +293,17 @@ impl Report {
                 .map(|a| outcomes.iter().map(|o| o.agents[a].eta).collect())
                 .collect();
             fairness.extend(fairness_reports(team.role, &etas));
+            let decided: Vec<Option<TeamDecisions>> = outcomes
+                .iter()
+                .map(|o| o.team_decisions(team.role))
+                .collect();
             teams.push(TeamReport {
                 name: team.role.name().to_string(),
                 tasks_counted: tasks_counted(team.role).to_string(),
                 strategy: team.strategy.name().to_string(),
                 weight: team.weight,
                 agents,
+                decisions: DecisionReport::of(&decided),
             });
         }
         let per_run = outcomes
@@ -235,6 +326,7 @@ impl Report {
                         RunTeam {
                             name: t.role.name().to_string(),
                             agents,
+                            decisions: o.team_decisions(t.role),
                         }
                     })
                     .collect();
@@ -297,7 +389,8 @@ impl Report {
         }
     }
 
-    /// One row per run: the mission measures, then every agent's η, distance and tasks.
+    /// One row per run: the mission measures, then every agent's η, distance and tasks, then
+    /// each team's decision measures.
     fn csv(&self) -> String {
         let mut w = csv::Writer::from_writer(Vec::new());
         let mut header: Vec<String> = [
@@ -322,6 +415,13 @@ impl Report {
                 }
             }
         }
+        for t in &self.teams {
+            header.extend(
+                TEAM_DECISION_COLUMNS
+                    .iter()
+                    .map(|c| format!("{}.{c}", t.name)),
+            );
+        }
         w.write_record(&header).expect("in memory");
         let opt = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
         for r in &self.per_run {
@@ -343,6 +443,9 @@ impl Report {
                     row.push(a.distance.to_string());
                     row.push(a.tasks.to_string());
                 }
+            }
+            for t in &r.teams {
+                row.extend(team_decision_cells(t.decisions.as_ref()));
             }
             w.write_record(&row).expect("in memory");
         }
@@ -418,6 +521,7 @@ impl Report {
                     num(a.idle.mean)
                 );
             }
+            decision_rows(&mut s, &t.decisions);
         }
         if !self.fairness.is_empty() {
             let _ = writeln!(s);
@@ -435,6 +539,40 @@ impl Report {
             }
         }
         s
+    }
+}
+
+/// A team's decision measures in the text report, under its agents (docs/model.md,
+/// "Measures").
+fn decision_rows(s: &mut String, d: &DecisionReport) {
+    let _ = writeln!(
+        s,
+        "  {:<26}{:>12}{:>12}   95% interval",
+        "decisions (team, per run)", "mean", "sd"
+    );
+    let rows: [(&str, &Summary); 9] = [
+        ("  decisions", &d.decisions),
+        ("  no candidate (share)", &d.no_candidate),
+        ("  one candidate (share)", &d.one_candidate),
+        ("  two or more (share)", &d.several_candidates),
+        ("  two or more / any", &d.several_of_any),
+        ("  candidates per decision", &d.candidates_per_decision),
+        ("  idle, no open job", &d.idle_no_open_job),
+        ("  idle, jobs out of reach", &d.idle_out_of_reach),
+        ("  out of reach / idle", &d.out_of_reach_share),
+    ];
+    for (name, sm) in rows {
+        let _ = writeln!(
+            s,
+            "  {:<26}{:>12}{:>12}   {}",
+            name,
+            num(sm.mean),
+            num(sm.sd),
+            interval(sm.ci95)
+        );
+    }
+    if d.candidates_per_decision.n == 0 && d.decisions.mean.is_some_and(|m| m > 0.0) {
+        let _ = writeln!(s, "    (its rule records no candidates)");
     }
 }
 

@@ -5,6 +5,7 @@ use crate::model::{CellIndex, PlanOn, Role, TeamSpec};
 
 use super::board::HoldStatus;
 use super::decision::Flight;
+use super::measures::DecisionTally;
 use super::paths::Step;
 use super::sensing::Sensor;
 use super::tasks::TaskId;
@@ -59,6 +60,8 @@ pub struct Agent {
     pub tasks: u32,
     /// Tasks detected (generalists; equals `tasks` for hunters).
     pub hunted: u32,
+    /// Its decisions' candidates and its idle time by what the board held.
+    pub tally: DecisionTally,
 }
 
 impl Agent {

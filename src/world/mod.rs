@@ -93,6 +93,23 @@ impl World {
         self.path_map(agent, JobTarget::Task(0))
     }
 
+    /// Whether the board holds a job of `team`'s kind that no agent holds: a detected task
+    /// for a team that gathers, a frontier for one that hunts (either for generalists).
+    pub(crate) fn has_open_job(&self, team: &Team) -> bool {
+        let open_task = || {
+            let tasks = &self.tasks;
+            tasks
+                .detected()
+                .iter()
+                .any(|&t| tasks.get(t).hold.is_none())
+        };
+        let open_frontier = || {
+            let board = &self.board;
+            board.frontiers().iter().any(|&f| board.hold(f).is_none())
+        };
+        (team.gathers() && open_task()) || (team.hunts() && open_frontier())
+    }
+
     /// The map an agent walks to frontiers on.
     pub(crate) fn frontier_path_map(&self, agent: AgentId) -> MapKind {
         self.path_map(agent, JobTarget::Frontier(0))

@@ -119,6 +119,7 @@ pub fn world(
                 steps: 0,
                 tasks: 0,
                 hunted: 0,
+                tally: Default::default(),
             });
         }
         teams.push(Team {

@@ -347,6 +347,7 @@ impl Mission {
         mut observe: impl FnMut(&World),
     ) -> RunOutcome {
         self.start(sink);
+        self.note_idle_reach();
         observe(&self.world);
         if self.checking {
             self.check_invariants()
@@ -386,6 +387,7 @@ impl Mission {
                     self.wake_round(sink, None);
                 }
             }
+            self.note_idle_reach();
             if self.checking {
                 self.check_invariants()
                     .unwrap_or_else(|e| panic!("after event {} at tick {at}: {e}", self.events));
@@ -404,6 +406,24 @@ impl Mission {
             self.area_series.push(self.area());
         }
         self.outcome(end)
+    }
+
+    /// Splits idle time by what the board holds (docs/model.md, "Measures"): after time 0
+    /// and after every event, whether each idle agent's board holds an open job of its
+    /// team's kind. The board is looked at only for teams with an idle agent.
+    fn note_idle_reach(&mut self) {
+        let now = self.world.now;
+        let mut open: [Option<bool>; 3] = [None; 3];
+        for i in 0..self.world.agents.len() {
+            let agent = &self.world.agents[i];
+            let team = agent.team;
+            let out_of_reach = agent.idle_since.is_some()
+                && *open
+                    .get_mut(team)
+                    .expect("at most three teams: hunters, gatherers, generalists")
+                    .get_or_insert_with(|| self.world.has_open_job(&self.world.teams[team]));
+            self.world.agents[i].tally.note(now, out_of_reach);
+        }
     }
 
     fn area(&self) -> f64 {
@@ -425,6 +445,7 @@ impl Mission {
                 let weight = self.world.teams[a.team].spec.weight;
                 cost += weight * a.distance;
                 let idle = a.idle_ticks + a.idle_since.map_or(0, |s| end.saturating_sub(s));
+                let decisions = a.tally.outcome(end, idle);
                 AgentOutcome {
                     id: a.id,
                     team: a.role,
@@ -434,6 +455,7 @@ impl Mission {
                     hunted: a.hunted,
                     eta: (a.distance > 0.0).then(|| a.tasks as f64 / a.distance),
                     idle: idle as f64 / unit,
+                    decisions: Some(decisions),
                 }
             })
             .collect();

@@ -24,7 +24,7 @@ impl Mission {
             }
         }
         let detail = sink.wants_detail();
-        let (plan, candidates) = {
+        let (plan, candidates, weighed) = {
             let mut ctx = DecisionCtx::new(
                 &self.world,
                 &mut self.cache,
@@ -33,8 +33,10 @@ impl Mission {
                 detail,
             );
             let plan = self.strategies[a as usize].plan(&mut ctx);
-            (plan, ctx.take_candidates())
+            (plan, ctx.take_candidates(), ctx.weighed())
         };
+        let acted = !matches!(plan, Plan::Idle);
+        self.world.agents[a as usize].tally.decision(weighed, acted);
         match plan {
             Plan::Job(choice) => self.take_job(a, choice, candidates, sink),
             Plan::Flight(flight) => self.start_flight(a, flight, sink),

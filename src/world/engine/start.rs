@@ -26,6 +26,7 @@ impl Mission {
                     steps: 0,
                     tasks: 0,
                     hunted: 0,
+                    tally: Default::default(),
                 });
             }
         }
