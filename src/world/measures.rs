@@ -230,3 +230,235 @@ impl RunOutcome {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kernel::NullSink;
+    use crate::world::World;
+
+    #[test]
+    fn a_tally_counts_decisions_by_candidates_and_a_rule_that_records_none_is_absent() {
+        let mut t = DecisionTally::default();
+        t.decision(0, false);
+        t.decision(1, true);
+        t.decision(5, true);
+        let d = t.outcome(0, 0);
+        assert_eq!(d.count, 3);
+        let counts = CandidateCounts {
+            none: 1,
+            one: 1,
+            several: 1,
+            total: 6,
+        };
+        assert_eq!(d.candidates, Some(counts));
+        // Idling with nothing recorded is a decision without a candidate, not silence.
+        t.decision(0, false);
+        assert!(t.outcome(0, 0).candidates.is_some());
+        // A job planned with nothing recorded: the rule does not record its candidates.
+        t.decision(0, true);
+        assert_eq!(t.outcome(0, 0).candidates, None);
+        assert_eq!(t.outcome(0, 0).count, 5);
+    }
+
+    #[test]
+    fn idle_time_out_of_reach_runs_from_the_event_that_opened_it_to_the_one_that_closed_it() {
+        let mut t = DecisionTally::default();
+        for (now, out) in [
+            (1000, false),
+            (2000, true),
+            (2500, true),
+            (4000, false),
+            (7000, true),
+        ] {
+            t.note(now, out);
+        }
+        // [2000, 4000) and [7000, 10000) out of reach: 5 units; the rest of 9 idle: 4.
+        let d = t.outcome(10_000, 9000);
+        assert_eq!((d.idle_out_of_reach, d.idle_no_open_job), (5.0, 4.0));
+    }
+
+    fn agent(team: Role, decisions: Option<Decisions>) -> AgentOutcome {
+        AgentOutcome {
+            id: 0,
+            team,
+            index: 0,
+            distance: 1.0,
+            tasks: 0,
+            hunted: 0,
+            eta: Some(0.0),
+            idle: decisions.map_or(0.0, |d| d.idle_no_open_job + d.idle_out_of_reach),
+            decisions,
+        }
+    }
+
+    fn outcome(agents: Vec<AgentOutcome>) -> RunOutcome {
+        RunOutcome {
+            run: 0,
+            seed: 0,
+            eta_total: None,
+            cost_total: 0.0,
+            tasks_gathered: 0,
+            tasks_detected: 0,
+            area_explored: 0.0,
+            area_series: Vec::new(),
+            gather_delay: None,
+            idle_time: 0.0,
+            events: 0,
+            end_time: 0.0,
+            agents,
+        }
+    }
+
+    #[test]
+    fn a_teams_decisions_are_its_agents_summed_and_shared_out() {
+        let g = |none, one, several, total, idle: (f64, f64)| {
+            Some(Decisions {
+                count: none + one + several,
+                candidates: Some(CandidateCounts {
+                    none,
+                    one,
+                    several,
+                    total: total as u64,
+                }),
+                idle_no_open_job: idle.0,
+                idle_out_of_reach: idle.1,
+            })
+        };
+        let o = outcome(vec![
+            agent(Role::Hunters, None),
+            agent(Role::Gatherers, g(3, 4, 1, 7, (10.0, 50.0))),
+            agent(Role::Gatherers, g(1, 0, 1, 3, (0.0, 20.0))),
+        ]);
+        let d = o.team_decisions(Role::Gatherers).unwrap();
+        assert_eq!(d.decisions, 10);
+        assert_eq!(
+            (d.no_candidate, d.one_candidate, d.several_candidates),
+            (Some(0.4), Some(0.4), Some(0.2))
+        );
+        assert_eq!(d.several_of_any, Some(2.0 / 6.0));
+        assert_eq!(d.candidates_per_decision, Some(1.0));
+        assert_eq!((d.idle_no_open_job, d.idle_out_of_reach), (5.0, 35.0));
+        assert_eq!(d.out_of_reach_share, Some(70.0 / 80.0));
+        // A team recorded before the measures existed, and an absent team: no measures.
+        assert_eq!(o.team_decisions(Role::Hunters), None);
+        assert_eq!(o.team_decisions(Role::Generalists), None);
+        // One agent whose rule records nothing makes the team's candidates absent.
+        let silent = Decisions {
+            candidates: None,
+            ..g(0, 2, 0, 2, (0.0, 0.0)).unwrap()
+        };
+        let o = outcome(vec![agent(Role::Gatherers, Some(silent))]);
+        let d = o.team_decisions(Role::Gatherers).unwrap();
+        assert_eq!(
+            (d.decisions, d.no_candidate, d.candidates_per_decision),
+            (2, None, None)
+        );
+        assert_eq!(d.out_of_reach_share, None, "never idle");
+    }
+
+    /// The reference: whether the board holds a job of the agent's team's kind that nobody
+    /// holds, from every task and every cell (not the engine's lists). A task is on the
+    /// board when its cell is in the board's detected set: a task the negotiation credits to
+    /// its hunter is detected but not shown to the gatherers.
+    fn open_job(w: &World, a: usize) -> bool {
+        let team = &w.teams[w.agents[a].team];
+        let on_board = w.tasks.detected_bits();
+        let task = w
+            .tasks
+            .all()
+            .iter()
+            .any(|t| t.is_live() && on_board.get(t.cell) && t.hold.is_none());
+        let frontier =
+            (0..w.grid.len() as u32).any(|c| w.board.is_frontier(c) && w.board.hold(c).is_none());
+        (team.gathers() && task) || (team.hunts() && frontier)
+    }
+
+    /// Idle time split by an integration over the world as it stands after every event, for
+    /// rules of every kind: it must equal the engine's split to the tick.
+    #[test]
+    fn the_idle_split_equals_an_integration_of_the_board_between_events() {
+        // (file, --set flags, whether some agent is idle with open jobs out of reach)
+        let cases: [(&str, &[&str], bool); 5] = [
+            ("scenarios/paper/simple.hgs", &["horizon=300"], true),
+            (
+                "scenarios/paper/confined.hgs",
+                &["horizon=300", "gatherers.margins.uncertain=30"],
+                true,
+            ),
+            (
+                "scenarios/paper/simple.hgs",
+                &[
+                    "horizon=300",
+                    "gatherers.strategy=nearest",
+                    "hunters.strategy=random-walk",
+                ],
+                true,
+            ),
+            (
+                "scenarios/paper/simple.hgs",
+                &[
+                    "horizon=300",
+                    "hunters.strategy=negotiation",
+                    "gatherers.strategy=negotiation",
+                ],
+                false,
+            ),
+            (
+                "scenarios/paper/figures/fig11-generalists-simple.hgs",
+                &["horizon=200"],
+                false,
+            ),
+        ];
+        for (file, sets, expect_out) in cases {
+            let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(file);
+            let mut scenario = crate::lang::check_file(&path).scenario.expect(file);
+            crate::lang::apply_sets(&mut scenario, sets).expect("valid sets");
+            let n = scenario.teams().map(|t| t.count as usize).sum();
+            let (mut idle, mut out) = (vec![0u64; n], vec![0u64; n]);
+            let mut last: Option<(Tick, Vec<(bool, bool)>)> = None;
+            let mut step = |w: &World, now: Tick, last: &mut Option<(Tick, Vec<(bool, bool)>)>| {
+                if let Some((t, states)) = last.as_ref() {
+                    for (a, &(was_idle, was_open)) in states.iter().enumerate() {
+                        idle[a] += if was_idle { now - t } else { 0 };
+                        out[a] += if was_idle && was_open { now - t } else { 0 };
+                    }
+                }
+                let states = (0..w.agents.len())
+                    .map(|a| {
+                        let is_idle = w.agents[a].idle_since.is_some();
+                        (is_idle, is_idle && open_job(w, a))
+                    })
+                    .collect();
+                *last = Some((now, states));
+            };
+            let (outcome, mission) =
+                crate::experiment::runner::run_watched(&scenario, 0, &mut NullSink, |w| {
+                    step(w, w.now, &mut last)
+                })
+                .unwrap();
+            let end = (outcome.end_time * TICKS_PER_UNIT as f64).round() as Tick;
+            step(mission.world(), end, &mut last);
+            let mut any_out = false;
+            for (a, agent) in outcome.agents.iter().enumerate() {
+                let d = agent.decisions.expect("measured");
+                let ticks = |x: f64| (x * TICKS_PER_UNIT as f64).round() as u64;
+                assert_eq!(
+                    ticks(agent.idle),
+                    idle[a],
+                    "{file} {sets:?}: agent {a}'s idle"
+                );
+                assert_eq!(
+                    (ticks(d.idle_no_open_job), ticks(d.idle_out_of_reach)),
+                    (idle[a] - out[a], out[a]),
+                    "{file} {sets:?}: agent {a}"
+                );
+                any_out |= out[a] > 0;
+            }
+            assert_eq!(
+                any_out, expect_out,
+                "{file} {sets:?}: idle time out of reach"
+            );
+        }
+    }
+}

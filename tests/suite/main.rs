@@ -11,6 +11,7 @@ mod corpus;
 
 mod browser_replay;
 mod check_valid;
+mod decision_measures;
 mod engine_props;
 mod extends;
 mod fast_paths;
