@@ -136,6 +136,38 @@ fn a_sweep_writes_rows_summaries_and_plots_that_agree_with_hgsim_run() {
     assert!((p4["eta_total"]["mean"].as_f64().unwrap() - mean).abs() < 1e-15);
     assert_eq!(p4["eta_total"], report["eta_total"]);
     assert_eq!(p4["fairness"], report["fairness"]);
+    // Each team's decision measures: runs.csv's columns are `hgsim run`'s per-run values, and
+    // the summary's are `hgsim run`'s summaries (issue 11).
+    for (t, team) in ["hunters", "gatherers"].iter().enumerate() {
+        let col = |name: &str| {
+            let name = format!("{team}.{name}");
+            header
+                .iter()
+                .position(|h| *h == name)
+                .unwrap_or_else(|| panic!("{name}"))
+        };
+        for (k, row) in point4.iter().enumerate() {
+            let expected = &report["per_run"][k]["teams"][t]["decisions"];
+            assert_eq!(row[col("decisions")], expected["decisions"].to_string());
+            assert_eq!(
+                row[col("decisions_0")],
+                expected["counts"]["none"].to_string()
+            );
+            assert_eq!(
+                row[col("decisions_2plus")],
+                expected["counts"]["several"].to_string()
+            );
+            let idle: f64 = row[col("idle_out_of_reach")].parse().unwrap();
+            assert_eq!(idle, expected["idle_out_of_reach"].as_f64().unwrap());
+        }
+        assert_eq!(p4["teams"][t]["decisions"], report["teams"][t]["decisions"]);
+        assert!(
+            p4["teams"][t]["decisions"]["decisions"]["mean"]
+                .as_f64()
+                .unwrap()
+                > 0.0
+        );
+    }
 
     // Two numeric parameters: a heat map per plotted measure, whose numbers are in the JSON.
     let plots = s["plots"].as_array().unwrap();
