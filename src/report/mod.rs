@@ -468,31 +468,20 @@ impl Report {
             self.version
         );
         let _ = writeln!(s);
-        let _ = writeln!(
-            s,
-            "{:<28}{:>12}{:>12}   95% interval",
-            "mission", "mean", "sd"
+        summary_rows(
+            &mut s,
+            "mission",
+            &[
+                ("η_t   effectiveness", &self.eta_total),
+                ("C_t   weighted distance", &self.cost_total),
+                ("γ_t   tasks gathered", &self.tasks_gathered),
+                ("      tasks detected", &self.tasks_detected),
+                ("      area explored", &self.area_explored),
+                ("      detection → gathering", &self.gather_delay),
+                ("      idle time per agent", &self.idle_time),
+                ("      events", &self.events),
+            ],
         );
-        let rows: [(&str, &Summary); 8] = [
-            ("η_t   effectiveness", &self.eta_total),
-            ("C_t   weighted distance", &self.cost_total),
-            ("γ_t   tasks gathered", &self.tasks_gathered),
-            ("      tasks detected", &self.tasks_detected),
-            ("      area explored", &self.area_explored),
-            ("      detection → gathering", &self.gather_delay),
-            ("      idle time per agent", &self.idle_time),
-            ("      events", &self.events),
-        ];
-        for (name, sm) in rows {
-            let _ = writeln!(
-                s,
-                "  {:<26}{:>12}{:>12}   {}",
-                name,
-                num(sm.mean),
-                num(sm.sd),
-                interval(sm.ci95)
-            );
-        }
         for t in &self.teams {
             let _ = writeln!(s);
             let _ = writeln!(
@@ -542,25 +531,9 @@ impl Report {
     }
 }
 
-/// A team's decision measures in the text report, under its agents (docs/model.md,
-/// "Measures").
-fn decision_rows(s: &mut String, d: &DecisionReport) {
-    let _ = writeln!(
-        s,
-        "  {:<26}{:>12}{:>12}   95% interval",
-        "decisions (team, per run)", "mean", "sd"
-    );
-    let rows: [(&str, &Summary); 9] = [
-        ("  decisions", &d.decisions),
-        ("  no candidate (share)", &d.no_candidate),
-        ("  one candidate (share)", &d.one_candidate),
-        ("  two or more (share)", &d.several_candidates),
-        ("  two or more / any", &d.several_of_any),
-        ("  candidates per decision", &d.candidates_per_decision),
-        ("  idle, no open job", &d.idle_no_open_job),
-        ("  idle, jobs out of reach", &d.idle_out_of_reach),
-        ("  out of reach / idle", &d.out_of_reach_share),
-    ];
+/// A table of summaries in the text report: a heading with the columns, then one row each.
+fn summary_rows(s: &mut String, heading: &str, rows: &[(&str, &Summary)]) {
+    let _ = writeln!(s, "{heading:<28}{:>12}{:>12}   95% interval", "mean", "sd");
     for (name, sm) in rows {
         let _ = writeln!(
             s,
@@ -571,6 +544,26 @@ fn decision_rows(s: &mut String, d: &DecisionReport) {
             interval(sm.ci95)
         );
     }
+}
+
+/// A team's decision measures in the text report, under its agents (docs/model.md,
+/// "Measures").
+fn decision_rows(s: &mut String, d: &DecisionReport) {
+    summary_rows(
+        s,
+        "  decisions (team, per run)",
+        &[
+            ("  decisions", &d.decisions),
+            ("  no candidate (share)", &d.no_candidate),
+            ("  one candidate (share)", &d.one_candidate),
+            ("  two or more (share)", &d.several_candidates),
+            ("  two or more / any", &d.several_of_any),
+            ("  candidates per decision", &d.candidates_per_decision),
+            ("  idle, no open job", &d.idle_no_open_job),
+            ("  idle, jobs out of reach", &d.idle_out_of_reach),
+            ("  out of reach / idle", &d.out_of_reach_share),
+        ],
+    );
     if d.candidates_per_decision.n == 0 && d.decisions.mean.is_some_and(|m| m > 0.0) {
         let _ = writeln!(s, "    (its rule records no candidates)");
     }
