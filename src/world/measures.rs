@@ -36,16 +36,16 @@ pub struct Decisions {
     /// How many times its rule was asked for a plan (MODEL M4.7, M5.1, M5.7: after a job
     /// ended, at a wake, at time 0).
     pub count: u32,
-    /// How many candidates those decisions weighed; absent for a rule that records none (it
-    /// planned a job or a flight without recording a candidate: `nearest`, `partition`,
-    /// `random-walk`, the negotiation's rules).
+    /// How many candidates those decisions weighed (what the rule handed to
+    /// `DecisionCtx::record`); absent for a rule that records none: it planned a job or a
+    /// flight without recording a candidate (docs/model.md says which rules do).
     pub candidates: Option<CandidateCounts>,
     /// Idle time while the board held no open job of its team's kind (no detected task, or
     /// no frontier, that no agent holds), in time units.
     pub idle_no_open_job: f64,
     /// Idle time while the board held an open job of its team's kind that its rule did not
-    /// take (for `eg` and `nearest`: every open one beyond R_u, or without a path), in time
-    /// units. With `idle_no_open_job` it makes up the agent's idle time.
+    /// take (for a rule bounded by the margins: every open one beyond R_u, or without a
+    /// path), in time units. With `idle_no_open_job` it makes up the agent's idle time.
     pub idle_out_of_reach: f64,
 }
 
@@ -359,8 +359,8 @@ mod tests {
 
     /// The reference: whether the board holds a job of the agent's team's kind that nobody
     /// holds, from every task and every cell (not the engine's lists). A task is on the
-    /// board when its cell is in the board's detected set: a task the negotiation credits to
-    /// its hunter is detected but not shown to the gatherers.
+    /// board when its cell is in the board's detected set: a task a team protocol credits to
+    /// its hunter without showing it is detected but not on the board.
     fn open_job(w: &World, a: usize) -> bool {
         let team = &w.teams[w.agents[a].team];
         let on_board = w.tasks.detected_bits();
