@@ -66,6 +66,9 @@ done
 for map in simple sparse confined; do # the benchmark beyond the platform's margins
   experiment "benchmark-margins-$map" "scenarios/paper/readings/benchmark-margins-$map.hgs"
 done
+for map in simple sparse confined; do # the μ tests with the gatherers' R_u = 110 ("Why μ has no effect")
+  experiment "ru110-fig8-$map-mu-test" "scenarios/paper/figures/fig8-$map-mu-test.hgs" --set gatherers.margins.uncertain=110
+done
 # The platform's sensing (hunters d < 3 without line of sight, gatherers their own cell) on
 # the paper's maps: the μ tests at 200 runs, Figure 9 at 100 runs per variant.
 platform=(--set hunters.footprint=platform --set gatherers.sensor=1 --set gatherers.footprint=platform)
