@@ -3,8 +3,9 @@
 //! Besides the [`World`] and the kernel's queue, a [`Mission`] keeps what one run needs
 //! while it runs: each agent's strategy and random stream, the team protocol and its state if
 //! the scenario's rules have one, the pending detections, the running measures (gathered and
-//! detected counts, delays, the area series; each agent's decision tally is on the agent) and the idle wakes of the current event. It
-//! reads and changes the world, asks each agent's [`Strategy`] for plans and the
+//! detected counts, delays, the area series; each agent's decision tally is on the agent) and
+//! the idle wakes of the current event. It reads and changes the world, asks each agent's
+//! [`Strategy`] for plans and the
 //! [`TeamProtocol`] at its hooks, and reports every change through a [`Sink`]. Within one
 //! event (M9.1) it does the event's own work, then the acting agent's decision, then the
 //! wakes of idle agents in agent order. It names no rule: what differs between rules comes
