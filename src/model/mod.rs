@@ -242,6 +242,16 @@ pub enum DistanceKind {
     Euclidean,
 }
 
+impl DistanceKind {
+    /// The word files write.
+    pub fn name(self) -> &'static str {
+        match self {
+            DistanceKind::Path => "path",
+            DistanceKind::Euclidean => "euclidean",
+        }
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct KnowledgeSpec {
     /// D in time units; `None` keeps knowledge for ever (MODEL M3.5).
@@ -267,6 +277,16 @@ pub enum PlanOn {
     Board,
     /// The true map (gatherers' default: they have their own navigation).
     True,
+}
+
+impl PlanOn {
+    /// The word files write.
+    pub fn name(self) -> &'static str {
+        match self {
+            PlanOn::Board => "board",
+            PlanOn::True => "true",
+        }
+    }
 }
 
 /// Certainty and uncertainty radii R_c ≤ R_u (MODEL M4.2).
@@ -343,8 +363,8 @@ pub struct TeamSpec {
     pub coordination: f64,
     pub plan: PlanOn,
     pub strategy: StrategySpec,
-    /// The values given to team settings declared with `TeamParam::Named` paths (settings
-    /// without a field of their own), checked by their rows' kinds; unset ones are absent.
+    /// The values given to team settings whose rows keep them by name (`Field::Named`: no
+    /// field of their own here), checked by their rows' kinds; unset ones are absent.
     pub named: Vec<(&'static str, Value)>,
 }
 
@@ -382,8 +402,19 @@ impl TeamSpec {
         }
     }
 
-    /// The value given to the team setting `name` (one declared with a `TeamParam::Named`
-    /// path); `None` when unset, and the reader applies the row's default.
+    /// Gives the team the strategy `name` (a known one) with its defaults for the team;
+    /// naming the strategy it already has keeps its settings (`--set hunters.strategy=
+    /// negotiation` on a negotiating team changes nothing).
+    pub(crate) fn set_strategy(&mut self, name: &str) {
+        if self.strategy.name() != name {
+            if let Some(strategy) = set::default_strategy(name, self.role) {
+                self.strategy = strategy;
+            }
+        }
+    }
+
+    /// The value given to the team setting `name` (one whose row keeps it by name,
+    /// `Field::Named`); `None` when unset, and the reader applies the row's default.
     pub fn value(&self, name: &str) -> Option<&Value> {
         self.named.iter().find(|(n, _)| *n == name).map(|(_, v)| v)
     }

@@ -7,49 +7,27 @@
 use std::fmt;
 use std::str::FromStr;
 
-use super::settings::{self, Target, SETTINGS};
-use super::Role;
+use super::settings::{self, Block, Target, SETTINGS};
+use super::{Point, Role};
 
 /// A setting of a team, as the last part of a path.
 #[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum TeamParam {
-    Count,
-    Start,
-    Speed,
-    Sensor,
-    /// The sensor's footprint (MODEL M2.4).
-    Footprint,
-    /// The tie-break of path steps and job choice (MODEL M9.5).
-    Ties,
-    /// Both radii at once, `R_c .. R_u`.
-    Margins,
-    MarginsCertain,
-    MarginsUncertain,
-    Weight,
-    Coordination,
-    Plan,
-    Strategy,
+    /// A team setting: the name of its row in the settings table (`count`, `margins.certain`,
+    /// `strategy`). The row says how its value is checked and where it is kept (a typed field
+    /// of `TeamSpec`, or by name in `TeamSpec::named`), so a new team setting needs no variant.
+    Setting(&'static str),
     /// A setting of the team's strategy (`hunters.strategy.flight`).
     StrategySetting(String),
-    /// A team setting without a field of its own in `TeamSpec`: its row's name. Its value is
-    /// checked by the row's kind and kept in `TeamSpec::named` (`TeamSpec::value` reads it).
-    Named(&'static str),
 }
 
 /// A path to one setting (LANGUAGE L2.4, plus `tasks.respawn`, `map.moves`, `map.density` and strategy
 /// settings, which the contract's list does not forbid and sweeps need).
 #[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum ParamPath {
-    Seed,
-    Horizon,
-    Runs,
-    TasksCount,
-    TasksRespawn,
-    TasksPlace,
-    KnowledgeDecay,
-    KnowledgeDistance,
-    MapMoves,
-    MapDensity,
+    /// A setting outside the teams: its row's block and name (`Tasks`, `count` is
+    /// `tasks.count`), so a new setting needs no variant.
+    Setting(Block, &'static str),
     Team(Role, TeamParam),
 }
 
@@ -60,10 +38,10 @@ impl ParamPath {
         let mut v = Vec::new();
         for s in SETTINGS {
             match &s.target {
-                Target::Fixed(p) => v.push(p.clone()),
-                Target::Team(t) => {
+                Target::Fixed => v.push(ParamPath::Setting(s.block, s.name)),
+                Target::Team => {
                     for role in Role::ALL.into_iter().filter(|r| s.teams.contains(r)) {
-                        v.push(ParamPath::Team(role, t.clone()));
+                        v.push(ParamPath::Team(role, TeamParam::Setting(s.name)));
                     }
                 }
                 Target::StrategySetting | Target::None => {}
@@ -140,13 +118,15 @@ impl FromStr for ParamPath {
             (Some(role), [_, rest @ ..]) => {
                 let tail = rest.join(".");
                 SETTINGS.iter().find_map(|st| match &st.target {
-                    Target::Team(t) if st.name == tail => Some(ParamPath::Team(role, t.clone())),
+                    Target::Team if st.name == tail => {
+                        Some(ParamPath::Team(role, TeamParam::Setting(st.name)))
+                    }
                     _ => None,
                 })
             }
             _ => SETTINGS.iter().find_map(|st| match &st.target {
-                Target::Fixed(p) if st.path_text("").as_deref() == Some(joined.as_str()) => {
-                    Some(p.clone())
+                Target::Fixed if st.path_text("").as_deref() == Some(joined.as_str()) => {
+                    Some(ParamPath::Setting(st.block, st.name))
                 }
                 _ => None,
             }),
@@ -239,6 +219,82 @@ impl Value {
     }
 }
 
+/// Readers of values in the canonical form a setting's check gives them (`super::set::check`),
+/// for the rows' setters, and writers of typed fields back into values, for their getters.
+impl Value {
+    /// The number of a checked number, fraction or level (a percentage as its fraction).
+    pub(crate) fn number(&self) -> f64 {
+        match self {
+            Value::Number(n) | Value::Percent(n) => *n,
+            _ => f64::NAN,
+        }
+    }
+
+    /// The numbers of a checked list of numbers (one number alone is a list of one).
+    pub(crate) fn numbers(&self) -> Vec<f64> {
+        match self {
+            Value::List(items) => items.iter().map(Value::number).collect(),
+            one => vec![one.number()],
+        }
+    }
+
+    /// A checked number-or-`off`: `None` for `off`.
+    pub(crate) fn number_or_off(&self) -> Option<f64> {
+        match self {
+            Value::Word(_) => None,
+            other => Some(other.number()),
+        }
+    }
+
+    /// The word of a checked choice or switch; empty for anything else.
+    pub(crate) fn word(&self) -> &str {
+        match self {
+            Value::Word(w) => w,
+            _ => "",
+        }
+    }
+
+    /// The cells of a checked list of points (one point alone is a list of one).
+    pub(crate) fn points(&self) -> Vec<Point> {
+        let point = |v: &Value| match v {
+            Value::Point(x, y) => Some(Point::new(*x, *y)),
+            _ => None,
+        };
+        match self {
+            Value::List(items) => items.iter().filter_map(point).collect(),
+            one => point(one).into_iter().collect(),
+        }
+    }
+
+    /// `on` or `off`.
+    pub(crate) fn switch(on: bool) -> Value {
+        Value::Word(if on { "on" } else { "off" }.into())
+    }
+
+    /// Cells as a list of points.
+    pub(crate) fn points_of(cells: &[Point]) -> Value {
+        Value::List(cells.iter().map(|c| Value::Point(c.x, c.y)).collect())
+    }
+
+    /// Numbers as a list.
+    pub(crate) fn numbers_of(numbers: &[f64]) -> Value {
+        Value::List(numbers.iter().copied().map(Value::Number).collect())
+    }
+
+    /// The value as a block writes it after the setting's name: a list's items one after
+    /// another (`140 140 140`, `(1, 2) (3, 4)`), anything else as it reads back.
+    pub(crate) fn written(&self) -> String {
+        match self {
+            Value::List(items) => items
+                .iter()
+                .map(Value::to_string)
+                .collect::<Vec<_>>()
+                .join(" "),
+            other => other.to_string(),
+        }
+    }
+}
+
 impl fmt::Display for Value {
     /// Writes the value back in `.hgs` syntax.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -326,9 +382,12 @@ mod tests {
         }
         assert_eq!(
             "gatherers.μ".parse::<ParamPath>().unwrap(),
-            ParamPath::Team(Role::Gatherers, TeamParam::Coordination)
+            ParamPath::Team(Role::Gatherers, TeamParam::Setting("coordination"))
         );
-        assert_eq!("τ".parse::<ParamPath>().unwrap(), ParamPath::Horizon);
+        assert_eq!(
+            "τ".parse::<ParamPath>().unwrap(),
+            ParamPath::Setting(Block::Scenario, "horizon")
+        );
         assert_eq!(
             "hunters.strategy.flight".parse::<ParamPath>().unwrap(),
             ParamPath::Team(Role::Hunters, TeamParam::StrategySetting("flight".into()))

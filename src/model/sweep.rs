@@ -15,9 +15,10 @@ use crate::diagnostic::{Diagnostic, Location};
 use super::grid::Grid;
 use super::limits::{MAX_CHECK_WORK, MAX_RUN_UNITS, MAX_SWEEP_POINTS, MAX_VARIANTS};
 use super::param::TeamParam;
-use super::set::{self, SHARED_NEGOTIATION};
+use super::set;
+use super::settings::Block;
 use super::validate::{self, locate, GridFacts};
-use super::{Experiment, MapOp, ParamPath, Role, Scenario, StrategySpec, Subject, Value};
+use super::{Experiment, MapOp, ParamPath, Role, Scenario, Subject, Value};
 
 /// One setting to apply, with where it was written (if anywhere) for diagnostics.
 pub(crate) type SetAt = (ParamPath, Value, Option<Location>);
@@ -95,9 +96,9 @@ fn apply_sets(base: &Scenario, sets: &[SetAt], cache: &mut FactsCache) -> Applie
                 rebuild |= has_scatter
                     && matches!(
                         path,
-                        ParamPath::Seed
-                            | ParamPath::MapDensity
-                            | ParamPath::Team(_, TeamParam::Start)
+                        ParamPath::Setting(Block::Scenario, "seed")
+                            | ParamPath::Setting(Block::Map, "density")
+                            | ParamPath::Team(_, TeamParam::Setting("start"))
                     );
             }
             Err(d) => {
@@ -132,31 +133,28 @@ impl Scenario {
     }
 }
 
-/// Keeps the shared negotiation settings equal after a change (MODEL M8.6): a shared setting
-/// set on one team applies to both; a team that starts to negotiate takes the other's.
+/// Keeps the shared strategy settings (rows marked `shared`, MODEL M8.6) equal after a
+/// change: a shared setting set on one team applies to every team with its strategy; a team
+/// that starts to use a strategy another team already uses takes that team's.
 fn share_after(
     s: &mut Scenario,
     role: Role,
     param: &TeamParam,
     before: &[Option<&'static str>; 3],
 ) {
+    let now = s.team(role).map(|t| t.strategy.name());
     match param {
-        TeamParam::StrategySetting(name) if SHARED_NEGOTIATION.contains(&name.as_str()) => {
-            set::share_negotiation(s, role, Some(name));
+        TeamParam::StrategySetting(name) if now.is_some_and(|st| set::is_shared(st, name)) => {
+            set::share(s, role, Some(name));
         }
-        TeamParam::Strategy => {
+        TeamParam::Setting("strategy") => {
             let idx = Role::ALL.iter().position(|r| *r == role).expect("a role");
-            let now = s.team(role).map(|t| t.strategy.name());
-            if now == Some("negotiation") && before[idx] != Some("negotiation") {
-                let other = match role {
-                    Role::Hunters => Role::Gatherers,
-                    _ => Role::Hunters,
-                };
-                if matches!(
-                    s.team(other).map(|t| &t.strategy),
-                    Some(StrategySpec::Negotiation(_))
-                ) {
-                    set::share_negotiation(s, other, None);
+            if now != before[idx] {
+                let other = Role::ALL
+                    .into_iter()
+                    .find(|r| *r != role && s.team(*r).map(|t| t.strategy.name()) == now);
+                if let Some(other) = other {
+                    set::share(s, other, None);
                 }
             }
         }
@@ -172,7 +170,7 @@ fn record_origin(s: &mut Scenario, path: &ParamPath, value: &Value, location: &L
         Value::List(items) => items.len(),
         _ => 1,
     };
-    if let ParamPath::Team(role, TeamParam::Start) = path {
+    if let ParamPath::Team(role, TeamParam::Setting("start")) = path {
         s.origins
             .spans
             .retain(|k, _| !matches!(k, Subject::StartCell(r, _) if r == role));
@@ -181,7 +179,7 @@ fn record_origin(s: &mut Scenario, path: &ParamPath, value: &Value, location: &L
                 .set(Subject::StartCell(*role, k), location.clone());
         }
     }
-    if *path == ParamPath::TasksPlace {
+    if *path == ParamPath::Setting(Block::Tasks, "place") {
         s.origins
             .spans
             .retain(|k, _| !matches!(k, Subject::TaskCell(_)));
@@ -248,12 +246,17 @@ pub(crate) fn rebuild_work(s: &Scenario, exp: &Experiment) -> u64 {
     let rebuilds = exp.varies.iter().any(|v| {
         matches!(
             v.path,
-            ParamPath::Seed | ParamPath::MapDensity | ParamPath::Team(_, TeamParam::Start)
+            ParamPath::Setting(Block::Scenario, "seed")
+                | ParamPath::Setting(Block::Map, "density")
+                | ParamPath::Team(_, TeamParam::Setting("start"))
         )
     });
     if has_scatter && rebuilds {
-        let density =
-            s.map.density.is_some() || exp.varies.iter().any(|v| v.path == ParamPath::MapDensity);
+        let density = s.map.density.is_some()
+            || exp
+                .varies
+                .iter()
+                .any(|v| v.path == ParamPath::Setting(Block::Map, "density"));
         let counted = if density { s.grid.len() as u64 } else { 0 };
         (s.grid.len() as u64 + counted).saturating_add(scatter)
     } else {
@@ -691,7 +694,7 @@ fn check_sweep(s: &Scenario, exp: &Experiment) -> Vec<Diagnostic> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::{validate::blank_scenario, TeamSpec, Vary};
+    use crate::model::{validate::blank_scenario, StrategySpec, TeamSpec, Vary};
 
     fn base() -> Scenario {
         let mut s = blank_scenario("t");
@@ -743,11 +746,17 @@ mod tests {
         });
         assert!(validate::finish(&mut s).is_empty());
         let other = s
-            .with_sets(&[(ParamPath::Seed, Value::Number(99.0))])
+            .with_sets(&[(
+                ParamPath::Setting(Block::Scenario, "seed"),
+                Value::Number(99.0),
+            )])
             .unwrap();
         assert_ne!(other.grid, s.grid);
         let same = s
-            .with_sets(&[(ParamPath::Seed, Value::Number(s.seed as f64))])
+            .with_sets(&[(
+                ParamPath::Setting(Block::Scenario, "seed"),
+                Value::Number(s.seed as f64),
+            )])
             .unwrap();
         assert_eq!(same.grid, s.grid);
     }
@@ -795,11 +804,11 @@ mod tests {
             runs: None,
             varies: vec![
                 Vary {
-                    path: ParamPath::Seed,
+                    path: ParamPath::Setting(Block::Scenario, "seed"),
                     values: vec![Value::Number(1.0), Value::Number(2.0)],
                 },
                 Vary {
-                    path: ParamPath::Horizon,
+                    path: ParamPath::Setting(Block::Scenario, "horizon"),
                     values: vec![
                         Value::Number(10.0),
                         Value::Number(20.0),

@@ -14,10 +14,10 @@ use crate::diagnostic::{Diagnostic, Location};
 use super::build::{self, MapProblem};
 use super::grid::Grid;
 use super::param::{format_number, TeamParam};
-use super::set::SHARED_NEGOTIATION;
+use super::settings::{self, Block};
 use super::{
     defaults, DistanceKind, KnowledgeSpec, MapOp, MapSpec, Moves, Origins, ParamPath, Point, Role,
-    Scenario, Start, StrategySpec, Subject, TaskSpec,
+    Scenario, Start, Subject, TaskSpec, TeamSpec,
 };
 
 /// A scenario with every default and no team, on a placeholder 1 × 1 grid: the starting point
@@ -143,7 +143,7 @@ pub fn check(s: &Scenario, facts: Option<&GridFacts>) -> Vec<Diagnostic> {
     check_sensors(s, &mut out);
     check_density(s, &mut out);
     check_margins(s, &mut out);
-    check_negotiation(s, &mut out);
+    check_shared_strategies(s, &mut out);
     if let Some(facts) = facts {
         check_starts(s, facts, &mut out);
     }
@@ -159,7 +159,7 @@ fn check_runs(s: &Scenario, out: &mut Vec<Diagnostic>) {
                 "hgs::runs",
                 format!("{} runs are more than the {MAX_RUN_UNITS} one command may do", s.runs),
             )
-            .or_located(locate(&s.origins, &[Subject::Param(ParamPath::Runs), Subject::Scenario]))
+            .or_located(locate(&s.origins, &[Subject::Param(ParamPath::Setting(Block::Scenario, "runs")), Subject::Scenario]))
             .with_label("too many runs")
             .with_help("every run's outcome is kept for the report: use fewer runs, or split them over several seeds (see the limits in docs/language.md)"),
         );
@@ -197,7 +197,7 @@ fn check_teams(s: &Scenario, out: &mut Vec<Diagnostic>) {
         }
         (_, _, Some(0)) => out.push(
             Diagnostic::error("hgs::team", "the generalist team has no agents")
-                .or_located(at(&team_subjects(Role::Generalists, TeamParam::Count)))
+                .or_located(at(&team_subjects(Role::Generalists, TeamParam::Setting("count"))))
                 .with_label("count 0")
                 .with_help("give it at least one agent, e.g. `count 6`"),
         ),
@@ -205,7 +205,7 @@ fn check_teams(s: &Scenario, out: &mut Vec<Diagnostic>) {
         (h, g, None) => {
             if g.unwrap_or(0) > 0 && h.unwrap_or(0) == 0 {
                 let (subjects, label) = match h {
-                    Some(_) => (team_subjects(Role::Hunters, TeamParam::Count), "no hunters"),
+                    Some(_) => (team_subjects(Role::Hunters, TeamParam::Setting("count")), "no hunters"),
                     None => (vec![Subject::Team(Role::Gatherers)], "these gatherers wait for tasks nobody finds"),
                 };
                 out.push(
@@ -217,7 +217,7 @@ fn check_teams(s: &Scenario, out: &mut Vec<Diagnostic>) {
             }
             if h.unwrap_or(0) > 0 && g.unwrap_or(0) == 0 {
                 let (subjects, label) = match g {
-                    Some(_) => (team_subjects(Role::Gatherers, TeamParam::Count), "no gatherers"),
+                    Some(_) => (team_subjects(Role::Gatherers, TeamParam::Setting("count")), "no gatherers"),
                     None => (vec![Subject::Team(Role::Hunters)], "these hunters find tasks nobody gathers"),
                 };
                 out.push(
@@ -230,7 +230,7 @@ fn check_teams(s: &Scenario, out: &mut Vec<Diagnostic>) {
             if h == Some(0) && g == Some(0) {
                 out.push(
                     Diagnostic::error("hgs::team", "both teams have no agents")
-                        .or_located(at(&team_subjects(Role::Hunters, TeamParam::Count)))
+                        .or_located(at(&team_subjects(Role::Hunters, TeamParam::Setting("count"))))
                         .with_label("count 0")
                         .with_help("give the hunters and the gatherers at least one agent each"),
                 );
@@ -242,7 +242,7 @@ fn check_teams(s: &Scenario, out: &mut Vec<Diagnostic>) {
 /// A footprint written for a team without a sensor changes nothing (MODEL M2.4, M2.5).
 fn check_sensors(s: &Scenario, out: &mut Vec<Diagnostic>) {
     for team in s.teams().filter(|t| t.sensor.is_none()) {
-        let path = ParamPath::Team(team.role, TeamParam::Footprint);
+        let path = ParamPath::Team(team.role, TeamParam::Setting("footprint"));
         if let Some(l) = s.origins.get(&Subject::Param(path.clone())) {
             out.push(
                 Diagnostic::warning(
@@ -268,7 +268,10 @@ fn check_density(s: &Scenario, out: &mut Vec<Diagnostic>) {
     if s.map.density.is_none() || scatters {
         return;
     }
-    if let Some(l) = s.origins.get(&Subject::Param(ParamPath::MapDensity)) {
+    if let Some(l) = s
+        .origins
+        .get(&Subject::Param(ParamPath::Setting(Block::Map, "density")))
+    {
         out.push(
             Diagnostic::warning("hgs::scatter", "the map's `density` is given, but the map has no `scatter`")
                 .located(l.clone())
@@ -285,9 +288,15 @@ fn check_margins(s: &Scenario, out: &mut Vec<Diagnostic>) {
             // The single radii first: they are set later than the pair (by `--set` or a
             // sweep), so they are what made the margins cross.
             let subjects = [
-                Subject::Param(ParamPath::Team(team.role, TeamParam::MarginsCertain)),
-                Subject::Param(ParamPath::Team(team.role, TeamParam::MarginsUncertain)),
-                Subject::Param(ParamPath::Team(team.role, TeamParam::Margins)),
+                Subject::Param(ParamPath::Team(
+                    team.role,
+                    TeamParam::Setting("margins.certain"),
+                )),
+                Subject::Param(ParamPath::Team(
+                    team.role,
+                    TeamParam::Setting("margins.uncertain"),
+                )),
+                Subject::Param(ParamPath::Team(team.role, TeamParam::Setting("margins"))),
                 Subject::Team(team.role),
             ];
             out.push(
@@ -308,69 +317,103 @@ fn check_margins(s: &Scenario, out: &mut Vec<Diagnostic>) {
     }
 }
 
-fn check_negotiation(s: &Scenario, out: &mut Vec<Diagnostic>) {
-    let (Some(h), Some(g)) = (&s.hunters, &s.gatherers) else {
+/// Strategies across teams (MODEL M8.6): a strategy that its teams must use together is
+/// used by all of them or none, and teams with the same strategy hold its shared settings
+/// (rows marked `shared`) the same. The rows say which; nothing here names a rule.
+fn check_shared_strategies(s: &Scenario, out: &mut Vec<Diagnostic>) {
+    let teams: Vec<&TeamSpec> = s.teams().collect();
+    for (i, a) in teams.iter().enumerate() {
+        for b in &teams[i + 1..] {
+            let (sa, sb) = (a.strategy.name(), b.strategy.name());
+            if sa == sb {
+                shared_settings_agree(s, a, b, out);
+            } else if let Some(lone) = alone(a, b).or_else(|| alone(b, a)) {
+                out.push(used_alone(s, lone.0, lone.1));
+            }
+        }
+    }
+}
+
+/// `(user, other)` when `user`'s strategy must be used together and `other` may but does not.
+fn alone<'t>(user: &'t TeamSpec, other: &'t TeamSpec) -> Option<(&'t TeamSpec, &'t TeamSpec)> {
+    let info = settings::strategy(user.strategy.name())?;
+    (info.together().is_some() && info.teams.contains(&other.role)).then_some((user, other))
+}
+
+fn used_alone(s: &Scenario, user: &TeamSpec, other: &TeamSpec) -> Diagnostic {
+    let name = user.strategy.name();
+    let together = settings::strategy(name)
+        .and_then(|i| i.together())
+        .expect("`alone` checked it");
+    let strategy_at = |role: Role| {
+        locate(
+            &s.origins,
+            &team_subjects(role, TeamParam::Setting("strategy")),
+        )
+    };
+    let mut d = Diagnostic::error(
+        together.code,
+        format!(
+            "the {} {} but the {} use `{}`",
+            user.role.name(),
+            together.verb,
+            other.role.name(),
+            other.strategy.name()
+        ),
+    )
+    .or_located(strategy_at(user.role))
+    .with_label(together.label)
+    .with_help(format!(
+        "{}: give the {} `strategy {name}` too, or neither",
+        together.why,
+        other.role.name()
+    ));
+    if let Some(l) = s.origins.get(&Subject::Param(ParamPath::Team(
+        other.role,
+        TeamParam::Setting("strategy"),
+    ))) {
+        d = d.with_related(l.clone(), format!("the {}' strategy", other.role.name()));
+    }
+    d
+}
+
+/// The shared settings of the strategy teams `a` and `b` both use, given differently.
+fn shared_settings_agree(s: &Scenario, a: &TeamSpec, b: &TeamSpec, out: &mut Vec<Diagnostic>) {
+    let name = a.strategy.name();
+    let Some(info) = settings::strategy(name) else {
         return;
     };
-    let strategy_at = |role: Role| locate(&s.origins, &team_subjects(role, TeamParam::Strategy));
-    match (&h.strategy, &g.strategy) {
-        (StrategySpec::Negotiation(hn), StrategySpec::Negotiation(gn)) => {
-            for setting in SHARED_NEGOTIATION {
-                let differ = match setting {
-                    "incomes" => hn.incomes != gn.incomes,
-                    "wait" => hn.wait != gn.wait,
-                    _ => hn.queue != gn.queue,
-                };
-                if !differ {
-                    continue;
-                }
-                let subject = |role| {
-                    Subject::Param(ParamPath::Team(
-                        role,
-                        TeamParam::StrategySetting(setting.to_string()),
-                    ))
-                };
-                let mut d = Diagnostic::error(
-                    "hgs::negotiation",
-                    format!("the hunters and the gatherers give different negotiation `{setting}`"),
-                )
-                .or_located(locate(&s.origins, &[subject(Role::Gatherers), subject(Role::Hunters), Subject::Team(Role::Gatherers)]))
-                .with_label("the gatherers' value")
-                .with_help(format!("`{setting}` is shared by both teams (docs/model.md, “Strategies”): give it once, or give both teams the same value"));
-                if let (Some(_), Some(l)) = (
-                    s.origins.get(&subject(Role::Gatherers)),
-                    s.origins.get(&subject(Role::Hunters)),
-                ) {
-                    d = d.with_related(l.clone(), "the hunters' value");
-                }
-                out.push(d);
-            }
+    let code = info.together().map_or("hgs::shared", |t| t.code);
+    for row in info.settings().filter(|row| row.shared) {
+        if row.strategy_value(&a.strategy) == row.strategy_value(&b.strategy) {
+            continue;
         }
-        (StrategySpec::Negotiation(_), other) | (other, StrategySpec::Negotiation(_)) => {
-            let (negotiating, role_other) = if matches!(h.strategy, StrategySpec::Negotiation(_)) {
-                (Role::Hunters, Role::Gatherers)
-            } else {
-                (Role::Gatherers, Role::Hunters)
-            };
-            let mut d = Diagnostic::error(
-                "hgs::negotiation",
-                format!("the {} negotiate but the {} use `{}`", negotiating.name(), role_other.name(), other.name()),
-            )
-            .or_located(strategy_at(negotiating))
-            .with_label("negotiation on one team only")
-            .with_help(format!(
-                "the negotiation benchmark needs both teams (docs/model.md, “Strategies”, M8.6): give the {} `strategy negotiation` too, or neither",
-                role_other.name()
-            ));
-            if let Some(l) = s.origins.get(&Subject::Param(ParamPath::Team(
-                role_other,
-                TeamParam::Strategy,
-            ))) {
-                d = d.with_related(l.clone(), format!("the {}' strategy", role_other.name()));
-            }
-            out.push(d);
+        let setting = row.name;
+        let subject = |role| {
+            Subject::Param(ParamPath::Team(
+                role,
+                TeamParam::StrategySetting(setting.to_string()),
+            ))
+        };
+        let (ra, rb) = (a.role, b.role);
+        let mut d = Diagnostic::error(
+            code,
+            format!(
+                "the {} and the {} give different {name} `{setting}`",
+                ra.name(),
+                rb.name()
+            ),
+        )
+        .or_located(locate(
+            &s.origins,
+            &[subject(rb), subject(ra), Subject::Team(rb)],
+        ))
+        .with_label(format!("the {}' value", rb.name()))
+        .with_help(format!("`{setting}` is shared by both teams (docs/model.md, “Strategies”): give it once, or give both teams the same value"));
+        if let (Some(_), Some(l)) = (s.origins.get(&subject(rb)), s.origins.get(&subject(ra))) {
+            d = d.with_related(l.clone(), format!("the {}' value", ra.name()));
         }
-        _ => {}
+        out.push(d);
     }
 }
 
@@ -382,7 +425,7 @@ fn check_starts(s: &Scenario, facts: &GridFacts, out: &mut Vec<Diagnostic>) {
     let mut fixed: Vec<Point> = Vec::new();
     let mut first_border_team = None;
     for team in s.teams() {
-        let start_subjects = team_subjects(team.role, TeamParam::Start);
+        let start_subjects = team_subjects(team.role, TeamParam::Setting("start"));
         match &team.start {
             Start::Border => {
                 on_border += team.count as u64;
@@ -464,7 +507,7 @@ fn check_starts(s: &Scenario, facts: &GridFacts, out: &mut Vec<Diagnostic>) {
                 "hgs::start",
                 format!("{on_border} agents start on the border, but the map's border has only {border_free} free cells"),
             )
-            .or_located(locate(&s.origins, &team_subjects(role, TeamParam::Start)))
+            .or_located(locate(&s.origins, &team_subjects(role, TeamParam::Setting("start"))))
             .with_label("`start border` (the default)")
             .with_help("border starts take distinct free cells with x ∈ {0, W−1} or y ∈ {0, H−1} (docs/model.md, “Order, ties and edge cases”): free some border cells, or write `start random` or `start (x, y)`"),
         );
@@ -493,7 +536,7 @@ fn check_starts(s: &Scenario, facts: &GridFacts, out: &mut Vec<Diagnostic>) {
                 "hgs::tasks",
                 format!("{} tasks do not fit: the map has {} free cells and the agents' start cells take {taken}", s.tasks.count, facts.free),
             )
-            .or_located(locate(&s.origins, &[Subject::Param(ParamPath::TasksCount), Subject::Map]))
+            .or_located(locate(&s.origins, &[Subject::Param(ParamPath::Setting(Block::Tasks, "count")), Subject::Map]))
             .with_label(format!("at most {room} tasks fit"))
             .with_help("tasks go on distinct free cells that are not start cells (docs/model.md, “Tasks”): use fewer tasks or a larger map"),
         );
@@ -507,7 +550,12 @@ fn check_placed_tasks(s: &Scenario, fixed_starts: &[Point], out: &mut Vec<Diagno
     let grid = &s.grid;
     let (w, h) = (grid.width(), grid.height());
     let place = &s.tasks.place;
-    let subjects = |k: usize| vec![Subject::TaskCell(k), Subject::Param(ParamPath::TasksPlace)];
+    let subjects = |k: usize| {
+        vec![
+            Subject::TaskCell(k),
+            Subject::Param(ParamPath::Setting(Block::Tasks, "place")),
+        ]
+    };
     if place.len() as u64 > s.tasks.count as u64 {
         out.push(
             Diagnostic::error(
@@ -518,7 +566,7 @@ fn check_placed_tasks(s: &Scenario, fixed_starts: &[Point], out: &mut Vec<Diagno
                     s.tasks.count
                 ),
             )
-            .or_located(locate(&s.origins, &[Subject::Param(ParamPath::TasksPlace)]))
+            .or_located(locate(&s.origins, &[Subject::Param(ParamPath::Setting(Block::Tasks, "place"))]))
             .with_label(format!("{} cells", place.len()))
             .with_help(format!(
                 "placed cells are those of the first tasks: raise `count` to at least {}, or place fewer",

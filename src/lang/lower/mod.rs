@@ -105,7 +105,7 @@ pub(crate) fn lower(
     // Cross-setting checks only on a file whose structure was read as written: after a
     // syntax error or a skipped block they would report what recovery left out.
     if syntax_ok && l.structure_ok {
-        l.reconcile_negotiation();
+        l.reconcile_shared();
         let mut cross = if l.map_broken {
             model::validate::check(&l.s, None)
         } else {
@@ -744,14 +744,16 @@ impl<'a> Lowerer<'a> {
                         self.setting(st, &format!("the `{block}` block"), scope, &mut seen)
                     {
                         let path = scope.path(&name);
-                        if path == ParamPath::TasksPlace {
+                        if path == ParamPath::Setting(Block::Tasks, "place") {
                             // A base's task cells are replaced, not pointed at.
                             self.s
                                 .origins
                                 .spans
                                 .retain(|k, _| !matches!(k, Subject::TaskCell(_)));
                         }
-                        if self.apply(path.clone(), &value, span) && path == ParamPath::TasksPlace {
+                        if self.apply(path.clone(), &value, span)
+                            && path == ParamPath::Setting(Block::Tasks, "place")
+                        {
                             for (k, v) in st.values.iter().enumerate() {
                                 if matches!(v.kind, ValueKind::Point(_)) {
                                     self.origin(Subject::TaskCell(k), v.span);
@@ -801,7 +803,7 @@ impl<'a> Lowerer<'a> {
                         continue;
                     };
                     let path = scope.path(&name);
-                    if let ParamPath::Team(_, TeamParam::Strategy) = path {
+                    if let ParamPath::Team(_, TeamParam::Setting("strategy")) = path {
                         // `strategy` with no name parses as a setting.
                         let d = Diagnostic::error("hgs::syntax", "`strategy` needs a name")
                             .at(self.loc(st.name.span), "which strategy?")
@@ -809,7 +811,7 @@ impl<'a> Lowerer<'a> {
                         self.error(d);
                         continue;
                     }
-                    let start = path == ParamPath::Team(role, TeamParam::Start);
+                    let start = path == ParamPath::Team(role, TeamParam::Setting("start"));
                     if start {
                         // A base's start cells are replaced, not pointed at.
                         self.s
@@ -837,7 +839,7 @@ impl<'a> Lowerer<'a> {
                     }
                     seen.insert("strategy".into(), sst.keyword);
                     let name = sst.name.node.clone();
-                    let path = ParamPath::Team(role, TeamParam::Strategy);
+                    let path = ParamPath::Team(role, TeamParam::Setting("strategy"));
                     if !self.apply(path, &Value::Word(name.clone()), sst.name.span) {
                         continue;
                     }
@@ -871,40 +873,50 @@ impl<'a> Lowerer<'a> {
         }
     }
 
-    /// Shared negotiation settings given by one team only apply to both (MODEL M8.6). Where
-    /// both give them, `validate` checks that they agree.
-    fn reconcile_negotiation(&mut self) {
-        for setting in set::SHARED_NEGOTIATION {
-            // Where the team gave it: in this file, or in a base.
-            let given = |role| {
-                self.s
-                    .origins
-                    .get(&Subject::Param(ParamPath::Team(
-                        role,
-                        TeamParam::StrategySetting(setting.to_string()),
-                    )))
-                    .map(|l| Arc::ptr_eq(&l.source, self.source))
-            };
-            // Given by one team, or written here over what a base gave the other team: that
-            // value holds for both (docs/language.md, "Sharing a base").
-            let (from, to) = match (given(Role::Hunters), given(Role::Gatherers)) {
-                (Some(_), None) | (Some(true), Some(false)) => (Role::Hunters, Role::Gatherers),
-                (None, Some(_)) | (Some(false), Some(true)) => (Role::Gatherers, Role::Hunters),
-                _ => continue,
-            };
-            set::share_negotiation(&mut self.s, from, Some(setting));
-            let path = |role| {
-                Subject::Param(ParamPath::Team(
-                    role,
-                    TeamParam::StrategySetting(setting.to_string()),
-                ))
-            };
-            if let (Some(at), Some(_)) = (
-                self.s.origins.get(&path(from)).cloned(),
-                self.s.origins.get(&path(to)),
-            ) {
-                self.s.origins.set(path(to), at);
+    /// Shared strategy settings (rows marked `shared`, MODEL M8.6) given by one team only
+    /// apply to every team with the strategy. Where two teams give them, `validate` checks
+    /// that they agree.
+    fn reconcile_shared(&mut self) {
+        for info in settings::strategies() {
+            let roles: Vec<Role> = info.teams.to_vec();
+            for row in info.settings().filter(|row| row.shared) {
+                for (i, &first) in roles.iter().enumerate() {
+                    for &second in &roles[i + 1..] {
+                        self.share_between(row.name, first, second);
+                    }
+                }
             }
+        }
+    }
+
+    /// [`Self::reconcile_shared`] for the setting `setting` between two teams.
+    fn share_between(&mut self, setting: &str, first: Role, second: Role) {
+        let path = |role| {
+            Subject::Param(ParamPath::Team(
+                role,
+                TeamParam::StrategySetting(setting.to_string()),
+            ))
+        };
+        // Where the team gave it: in this file, or in a base.
+        let given = |role| {
+            self.s
+                .origins
+                .get(&path(role))
+                .map(|l| Arc::ptr_eq(&l.source, self.source))
+        };
+        // Given by one team, or written here over what a base gave the other team: that
+        // value holds for both (docs/language.md, "Sharing a base").
+        let (from, to) = match (given(first), given(second)) {
+            (Some(_), None) | (Some(true), Some(false)) => (first, second),
+            (None, Some(_)) | (Some(false), Some(true)) => (second, first),
+            _ => return,
+        };
+        set::share(&mut self.s, from, Some(setting));
+        if let (Some(at), Some(_)) = (
+            self.s.origins.get(&path(from)).cloned(),
+            self.s.origins.get(&path(to)),
+        ) {
+            self.s.origins.set(path(to), at);
         }
     }
 }
