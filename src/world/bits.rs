@@ -458,8 +458,6 @@ pub struct RowScratch {
     frontier_wide: Vec<u128>,
     /// Low and high words of passability, frontier, next frontier and seen rows.
     halves: [Vec<u64>; 8],
-    /// Distances of [`reach4_rows_dist`] in rows of 128.
-    dist_rows: Vec<u16>,
 }
 
 impl BitRows {
@@ -738,7 +736,105 @@ pub const UNREACHED: u16 = u16::MAX;
 /// Largest radius whose distances [`reach4_rows_dist`] can keep.
 pub const MAX_DIST_RADIUS: u32 = u16::MAX as u32 - 2;
 
-/// [`reach4_rows_set`] that also writes every cell's path distance from `centre` into `dist`
+/// Every cell's path distance from a search's centre, as bit planes: plane p (1 ≤ p < 16)
+/// holds bit p of every cell's distance and plane 0 the cells reached; bit 0 needs no plane,
+/// as a 4-connected step changes the parity of x + y. Word q of row y of plane p is entry
+/// `(p · words + q) · height + y`, so that a plane's half rows are contiguous for the layers
+/// of [`grow_rows_halves`]. A layer of a search costs a few word operations a row, where one
+/// `u16` a cell cost a write a cell; a read costs a word a plane, and only the few cells that
+/// repairs and members look at are read.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct Distances {
+    planes: Vec<u64>,
+    width: u32,
+    height: u32,
+    words: usize,
+    /// Planes 0 .. count (bits of r + 1 at most).
+    count: usize,
+    /// Parity of the centre's x + y.
+    parity: u32,
+}
+
+impl Distances {
+    /// Empty planes for a search within `r` steps of `centre` on a `width` × `height` grid.
+    fn reset(&mut self, width: u32, height: u32, centre: CellIndex, r: u32) {
+        self.width = width;
+        self.height = height;
+        self.words = words_per_row(width);
+        self.count = (32 - (r + 1).leading_zeros()) as usize;
+        self.parity = (centre % width + centre / width) & 1;
+        self.planes.clear();
+        self.planes
+            .resize(self.count * self.words * height as usize, 0);
+    }
+
+    /// Whether no distances are kept (a default value).
+    pub fn is_empty(&self) -> bool {
+        self.planes.is_empty()
+    }
+
+    /// Cells of the grid.
+    pub fn cells(&self) -> usize {
+        self.width as usize * self.height as usize
+    }
+
+    /// Bytes of memory held.
+    pub fn bytes(&self) -> usize {
+        self.planes.capacity() * 8
+    }
+
+    #[inline]
+    fn at(&self, c: CellIndex) -> (usize, u32, u32) {
+        let (x, y) = (c % self.width, c / self.width);
+        let first = (x / 64) as usize * self.height as usize + y as usize;
+        (first, x % 64, (x + y + self.parity) & 1)
+    }
+
+    /// The distance of cell `c`, or [`UNREACHED`].
+    #[inline]
+    pub fn get(&self, c: CellIndex) -> u16 {
+        let (first, bit, parity) = self.at(c);
+        let stride = self.words * self.height as usize;
+        if self.planes[first] >> bit & 1 == 0 {
+            return UNREACHED;
+        }
+        let mut d = parity as u16;
+        for p in 1..self.count {
+            d |= ((self.planes[p * stride + first] >> bit & 1) as u16) << p;
+        }
+        d
+    }
+
+    /// Sets the distance of cell `c` (of the parity of its offset from the centre, as every
+    /// path length is), or [`UNREACHED`].
+    #[inline]
+    pub fn set(&mut self, c: CellIndex, d: u16) {
+        let (first, bit, parity) = self.at(c);
+        let stride = self.words * self.height as usize;
+        let d = if d == UNREACHED {
+            self.planes[first] &= !(1 << bit);
+            0
+        } else {
+            debug_assert_eq!(
+                u32::from(d) & 1,
+                parity,
+                "a path length to cell {c} of the wrong parity"
+            );
+            debug_assert!(
+                (u32::from(d) >> self.count) == 0,
+                "distance {d} past the planes"
+            );
+            self.planes[first] |= 1 << bit;
+            d
+        };
+        for p in 1..self.count {
+            let word = &mut self.planes[p * stride + first];
+            *word = *word & !(1 << bit) | u64::from(d >> p & 1) << bit;
+        }
+    }
+}
+
+/// [`reach4_rows_set`] that also keeps every cell's path distance from `centre` in `dist`
 /// ([`UNREACHED`] past `r` or out of reach), so that [`repair_rows`] can bring the set up to
 /// date after passability changes. `r` is at most [`MAX_DIST_RADIUS`].
 pub fn reach4_rows_dist(
@@ -746,59 +842,86 @@ pub fn reach4_rows_dist(
     centre: CellIndex,
     r: u32,
     out: &mut BitRows,
-    dist: &mut Vec<u16>,
+    dist: &mut Distances,
     scratch: &mut RowScratch,
 ) {
     debug_assert!(r <= MAX_DIST_RADIUS);
-    let w = passable.width as usize;
-    if passable.words != 2 {
-        dist.clear();
-        dist.resize(w * passable.height as usize, UNREACHED);
-        dist[centre as usize] = 0;
-        return reach4_rows(passable, centre, r, out, scratch, |k, y, x0, bits| {
-            let row = y as usize * w + x0 as usize;
-            let mut b = bits;
-            while b != 0 {
-                dist[row + b.trailing_zeros() as usize] = k as u16;
-                b &= b - 1;
+    let (h, words) = (passable.height as usize, passable.words);
+    dist.reset(passable.width, passable.height, centre, r);
+    let stride = words * h;
+    if words != 2 {
+        // A cell's layer k goes into the planes of k's bits (not the hot path).
+        let planes = &mut dist.planes;
+        reach4_rows(passable, centre, r, out, scratch, |k, y, x0, bits| {
+            let first = (x0 as usize / 64) * h + y as usize;
+            let mut mask = k >> 1;
+            while mask != 0 {
+                let p = mask.trailing_zeros() as usize + 1;
+                mask &= mask - 1;
+                planes[p * stride + first] |= bits;
             }
         });
+        for y in 0..h {
+            for q in 0..words {
+                planes[q * h + y] = out.bits[y * words + q];
+            }
+        }
+        return;
     }
-    // Distances go into rows of 128 entries first, so that a bit's column indexes a row
-    // without a bounds test (the hot part of a search with distances); then into rows of w.
-    let h = passable.height as usize;
-    let mut wide = std::mem::take(&mut scratch.dist_rows);
-    wide.clear();
-    wide.resize(h * 128, UNREACHED);
-    wide[centre as usize / w * 128 + centre as usize % w] = 0;
+    // Plane p is the XOR of the sets within k steps at every k where bit p of k differs from
+    // that of k + 1, and of the final set if bit p of (last layer + 1) is 1: a cell first
+    // reached at d is in the sets within k ≥ d steps, and the number of XORs it takes then
+    // has the parity of bit p of d.
+    let planes = &mut dist.planes;
+    let mut last = 0u32;
     grow_rows_halves(
         passable,
         centre,
         r,
         out,
         scratch,
-        |k, lo, low, high, old_low, old_high| {
-            let k = k as u16;
-            let rows = wide[lo * 128..(lo + low.len()) * 128].chunks_exact_mut(128);
-            let news = low.iter().zip(old_low).zip(high.iter().zip(old_high));
-            for (row, ((&l, &ol), (&hw, &oh))) in rows.zip(news) {
-                let (mut nl, mut nh) = (l ^ ol, hw ^ oh);
-                while nl != 0 {
-                    row[(nl.trailing_zeros() & 63) as usize] = k;
-                    nl &= nl - 1;
-                }
-                while nh != 0 {
-                    row[64 + (nh.trailing_zeros() & 63) as usize] = k;
-                    nh &= nh - 1;
-                }
-            }
+        |k, lo, low, high, _, _| {
+            last = k;
+            xor_into_planes(planes, h, lo, (k ^ (k + 1)) >> 1, low, high);
         },
     );
-    dist.clear();
-    for row in wide.chunks_exact(128) {
-        dist.extend_from_slice(&row[..w]);
+    // The final set, rows 1 ..= h of the search's own (padded) rows, is also plane 0.
+    let [_, _, final_low, final_high, ..] = &scratch.halves;
+    xor_into_planes(
+        planes,
+        h,
+        0,
+        (last + 1) >> 1,
+        &final_low[1..=h],
+        &final_high[1..=h],
+    );
+    planes[..h].copy_from_slice(&final_low[1..=h]);
+    planes[h..2 * h].copy_from_slice(&final_high[1..=h]);
+}
+
+/// XORs the rows from `lo` of a set (low and high words) into the planes of [`Distances`]
+/// whose bit is set in `mask` (bit q is plane q + 1).
+#[inline]
+fn xor_into_planes(
+    planes: &mut [u64],
+    h: usize,
+    lo: usize,
+    mut mask: u32,
+    low: &[u64],
+    high: &[u64],
+) {
+    while mask != 0 {
+        let p = mask.trailing_zeros() as usize + 1;
+        mask &= mask - 1;
+        let base = p * 2 * h + lo;
+        for (d, s) in planes[base..base + low.len()].iter_mut().zip(low) {
+            *d ^= s;
+        }
+        let base = base + h;
+        for (d, s) in planes[base..base + high.len()].iter_mut().zip(high) {
+            *d ^= s;
+        }
     }
-    scratch.dist_rows = wide;
 }
 
 /// Scratch memory of [`repair_rows`].
@@ -873,7 +996,7 @@ fn next_in_order(
 #[allow(clippy::too_many_arguments)]
 pub fn repair_rows(
     set: &mut BitRows,
-    dist: &mut [u16],
+    dist: &mut Distances,
     centre: CellIndex,
     r: u32,
     passable: &BitRows,
@@ -932,14 +1055,14 @@ pub fn repair_rows(
         // of the new obstacles.
         seeds.clear();
         for &b in blocked.iter() {
-            let k = dist[b as usize];
+            let k = dist.get(b);
             if k == UNREACHED {
                 continue;
             }
-            dist[b as usize] = UNREACHED;
+            dist.set(b, UNREACHED);
             set.set(b, false);
             for n in neighbours(b) {
-                if n != CellIndex::MAX && dist[n as usize] == k + 1 && queued[n as usize] != epoch {
+                if n != CellIndex::MAX && dist.get(n) == k + 1 && queued[n as usize] != epoch {
                     queued[n as usize] = epoch;
                     seeds.push((k + 1, n));
                 }
@@ -950,11 +1073,11 @@ pub fn repair_rows(
         lost.clear();
         let mut next_seed = 0;
         while let Some((dy, y)) = next_in_order(seeds, &mut next_seed, spread) {
-            if dist[y as usize] != dy {
+            if dist.get(y) != dy {
                 continue; // itself a new obstacle
             }
             let supported = neighbours(y).into_iter().any(|p| {
-                p != CellIndex::MAX && dist[p as usize] == dy - 1 && affected[p as usize] != epoch
+                p != CellIndex::MAX && dist.get(p) == dy - 1 && affected[p as usize] != epoch
             });
             if supported {
                 continue;
@@ -966,8 +1089,7 @@ pub fn repair_rows(
                 return false;
             }
             for s in neighbours(y) {
-                if s != CellIndex::MAX && dist[s as usize] == dy + 1 && queued[s as usize] != epoch
-                {
+                if s != CellIndex::MAX && dist.get(s) == dy + 1 && queued[s as usize] != epoch {
                     queued[s as usize] = epoch;
                     spread.push_back((dy + 1, s));
                 }
@@ -975,18 +1097,18 @@ pub fn repair_rows(
         }
         // Their new distances: from the cells that kept theirs, then among themselves.
         for &a in lost.iter() {
-            dist[a as usize] = UNREACHED;
+            dist.set(a, UNREACHED);
         }
         seeds.clear();
         for &a in lost.iter() {
             let best = neighbours(a)
                 .into_iter()
                 .filter(|&p| p != CellIndex::MAX && affected[p as usize] != epoch)
-                .map(|p| dist[p as usize])
+                .map(|p| dist.get(p))
                 .min()
                 .unwrap_or(UNREACHED);
             if best < r16 {
-                dist[a as usize] = best + 1;
+                dist.set(a, best + 1);
                 seeds.push((best + 1, a));
             }
         }
@@ -994,19 +1116,18 @@ pub fn repair_rows(
         spread.clear();
         let mut next_seed = 0;
         while let Some((d, a)) = next_in_order(seeds, &mut next_seed, spread) {
-            if d != dist[a as usize] || d >= r16 {
+            if d != dist.get(a) || d >= r16 {
                 continue;
             }
             for b in neighbours(a) {
-                if b != CellIndex::MAX && affected[b as usize] == epoch && d + 1 < dist[b as usize]
-                {
-                    dist[b as usize] = d + 1;
+                if b != CellIndex::MAX && affected[b as usize] == epoch && d + 1 < dist.get(b) {
+                    dist.set(b, d + 1);
                     spread.push_back((d + 1, b));
                 }
             }
         }
         for &a in lost.iter() {
-            set.set(a, dist[a as usize] != UNREACHED);
+            set.set(a, dist.get(a) != UNREACHED);
         }
     }
     if !scratch.opened.is_empty() {
@@ -1026,13 +1147,13 @@ pub fn repair_rows(
             let m = neighbours(u)
                 .into_iter()
                 .filter(|&n| n != CellIndex::MAX)
-                .map(|n| dist[n as usize])
+                .map(|n| dist.get(n))
                 .min()
                 .unwrap_or(UNREACHED);
-            if m >= r16 || m + 1 >= dist[u as usize] {
+            if m >= r16 || m + 1 >= dist.get(u) {
                 continue;
             }
-            dist[u as usize] = m + 1;
+            dist.set(u, m + 1);
             set.set(u, true);
             spread.clear();
             spread.push_back((m + 1, u));
@@ -1042,11 +1163,11 @@ pub fn repair_rows(
                 }
                 for y in neighbours(x) {
                     if y != CellIndex::MAX
-                        && d + 1 < dist[y as usize]
+                        && d + 1 < dist.get(y)
                         && passable.get(y)
                         && queued[y as usize] != pending
                     {
-                        dist[y as usize] = d + 1;
+                        dist.set(y, d + 1);
                         set.set(y, true);
                         spread.push_back((d + 1, y));
                         work += 1;
@@ -1500,6 +1621,30 @@ mod tests {
         }
     }
 
+    #[test]
+    fn distance_planes_hold_the_last_layer_at_a_radius_one_below_a_power_of_two() {
+        // The planes' last transition (r to r + 1) reaches plane log2(r + 1): a search that runs
+        // its full radius must have room for it and still read every distance right.
+        let pass = BitRows::new(128, 3, true);
+        let (mut set, mut dist, mut scratch) = (
+            BitRows::new(1, 1, false),
+            Distances::default(),
+            RowScratch::default(),
+        );
+        for r in [1u32, 3, 7, 15, 31, 63, 127] {
+            reach4_rows_dist(&pass, 0, r, &mut set, &mut dist, &mut scratch);
+            for c in 0..3 * 128u32 {
+                let manhattan = c % 128 + c / 128;
+                let want = if manhattan <= r {
+                    manhattan as u16
+                } else {
+                    UNREACHED
+                };
+                assert_eq!(dist.get(c), want, "cell {c} at radius {r}");
+            }
+        }
+    }
+
     proptest! {
         /// The diamond shortcut gives the same set as the search, and when it applies the
         /// path lengths are the Manhattan distances.
@@ -1627,7 +1772,7 @@ mod tests {
             obstacles in proptest::collection::vec((0u32..150, 0u32..40), 0..400),
             walls in proptest::collection::vec((0u32..150, 0u32..40, any::<bool>()), 0..4),
             at in (0u32..150, 0u32..40),
-            r in prop_oneof![0u32..8, 60u32..70, 100u32..300, Just(u32::MAX / 2)],
+            r in prop_oneof![0u32..8, 60u32..70, 100u32..300, Just(127), Just(255), Just(u32::MAX / 2)],
         ) {
             let mut g = crate::model::Grid::new(w as u64, h as u64).unwrap();
             for (x, y) in obstacles {
@@ -1660,13 +1805,13 @@ mod tests {
                 // The search that keeps distances: the same cells, each at its BFS distance
                 // (the centre at 0 even when it is an obstacle, as the set holds it).
                 if r <= MAX_DIST_RADIUS {
-                    let (mut with_dist, mut dist) = (BitRows::new(1, 1, false), Vec::new());
+                    let (mut with_dist, mut dist) = (BitRows::new(1, 1, false), Distances::default());
                     reach4_rows_dist(&pass, centre, r, &mut with_dist, &mut dist, &mut scratch);
                     prop_assert_eq!(&with_dist, &out);
-                    prop_assert_eq!(dist.len(), g.len());
+                    prop_assert_eq!(dist.cells(), g.len());
                     for c in 0..g.len() as u32 {
                         let want = if c == centre { Some(0.0) } else { s.distance(c) };
-                        let got = (dist[c as usize] != UNREACHED).then(|| dist[c as usize] as f64);
+                        let got = (dist.get(c) != UNREACHED).then(|| dist.get(c) as f64);
                         prop_assert_eq!(got, want, "distance of cell {} of {}x{} r {}", c, w, h, r);
                     }
                 }
@@ -1719,7 +1864,7 @@ mod tests {
             g.set_free(centre, true);
             let mut pass = BitRows::from_fn(w, h, |c| g.is_free(c));
             let mut scratch = RowScratch::default();
-            let (mut set, mut dist) = (BitRows::new(1, 1, false), Vec::new());
+            let (mut set, mut dist) = (BitRows::new(1, 1, false), Distances::default());
             reach4_rows_dist(&pass, centre, r, &mut set, &mut dist, &mut scratch);
             let mut repair = RepairScratch::default();
             for batch in batches {
@@ -1734,7 +1879,7 @@ mod tests {
                     }
                 }
                 let ok = repair_rows(&mut set, &mut dist, centre, r, &pass, &changes, &mut repair, budget);
-                let (mut fresh, mut fresh_dist) = (BitRows::new(1, 1, false), Vec::new());
+                let (mut fresh, mut fresh_dist) = (BitRows::new(1, 1, false), Distances::default());
                 reach4_rows_dist(&pass, centre, r, &mut fresh, &mut fresh_dist, &mut scratch);
                 if !ok {
                     prop_assert!(budget < usize::MAX, "only a bounded repair gives up");
@@ -1751,7 +1896,7 @@ mod tests {
                     let mut s = Search::new(&topo);
                     s.run(&now, centre, r as f64, None);
                     for c in 0..w * h {
-                        let d = (dist[c as usize] != UNREACHED).then(|| dist[c as usize] as f64);
+                        let d = (dist.get(c) != UNREACHED).then(|| dist.get(c) as f64);
                         prop_assert_eq!(d, s.distance(c), "cell {}", c);
                     }
                 }

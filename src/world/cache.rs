@@ -269,7 +269,7 @@ type CoverageKey = (MapKind, u32, CellIndex, u32);
 #[derive(Debug, Clone)]
 struct RowEntry {
     set: Rc<Reach>,
-    dist: Vec<u16>,
+    dist: bits::Distances,
     /// The map version the set is valid at.
     version: u64,
     /// When it was last used (for eviction).
@@ -282,11 +282,11 @@ impl RowEntry {
             Reach::Rows(rows) => rows.len_words() * 8,
             Reach::Window(_) => 0,
         };
-        set + self.dist.capacity() * 2 + 64
+        set + self.dist.bytes() + 64
     }
 }
 
-/// Most bytes the whole-row reach sets of one mission may hold (a 100 × 100 map's are 21 KB
+/// Most bytes the whole-row reach sets of one mission may hold (a 100 × 100 map's are 16 KB
 /// each); past it the least recently used half is dropped.
 const ROW_CACHE_BYTES: usize = 24 << 20;
 
@@ -798,7 +798,7 @@ impl PathCache {
                     // with distances ~40 a cell, and a repair that gives up has cost its work
                     // for nothing: only small repairs pay (simple.hgs at R = 136, horizon 150:
                     // a sixteenth of the cells 6.28 G instructions, 1/64 5.55 G, 1/1024 5.27 G).
-                    let budget = e.dist.len() / 1024;
+                    let budget = e.dist.cells() / 1024;
                     let repaired = changes.len() <= MAX_REPAIR_CHANGES
                         && match Rc::make_mut(&mut e.set) {
                             Reach::Rows(set) => bits::repair_rows(
@@ -832,7 +832,7 @@ impl PathCache {
                     };
                     (set, old.dist)
                 }
-                None => (BitRows::new(1, 1, false), Vec::new()),
+                None => (BitRows::new(1, 1, false), bits::Distances::default()),
             };
             if distances {
                 bits::reach4_rows_dist(
@@ -845,7 +845,7 @@ impl PathCache {
                 );
             } else {
                 bits::reach4_rows_set(pass, centre, r, &mut set, &mut self.scratch_rows);
-                dist = Vec::new();
+                dist = bits::Distances::default();
             }
             let entry = RowEntry {
                 set: Rc::new(Reach::Rows(set)),
@@ -920,7 +920,7 @@ impl PathCache {
         if r > bits::MAX_WINDOW_RADIUS {
             if let Some(entry) = self.row_entry(maps, kind, centre, r, true) {
                 if let Reach::Rows(rows) = &*entry.set {
-                    rows.for_each_common(set, |c| out.push((c, entry.dist[c as usize] as f64)));
+                    rows.for_each_common(set, |c| out.push((c, entry.dist.get(c) as f64)));
                     return out;
                 }
             }
@@ -1057,7 +1057,7 @@ mod tests {
         let centre = 50 * 100 + 20;
         let fresh = |board: &Board| {
             let mut out = BitRows::new(1, 1, false);
-            let mut dist = Vec::new();
+            let mut dist = bits::Distances::default();
             bits::reach4_rows_dist(
                 board.pass_bits(),
                 centre,
@@ -1068,7 +1068,7 @@ mod tests {
             );
             let members: Vec<(CellIndex, f64)> = (0..10_000)
                 .filter(|&c| out.get(c) && board.frontier_bits().get(c))
-                .map(|c| (c, dist[c as usize] as f64))
+                .map(|c| (c, dist.get(c) as f64))
                 .collect();
             (Reach::Rows(out), members)
         };
@@ -1102,12 +1102,12 @@ mod tests {
             board: &board,
             grid: &grid,
         };
-        for c in (0..10_000).step_by(7) {
+        for c in (0..10_000).step_by(3) {
             cache.members(&maps, MapKind::Board, c, 100, board.frontier_bits());
             assert!(cache.rows_bytes <= ROW_CACHE_BYTES, "{}", cache.rows_bytes);
         }
         assert!(
-            cache.rows.len() < 10_000 / 7,
+            cache.rows.len() < 10_000 / 3,
             "evicted: {}",
             cache.rows.len()
         );
