@@ -900,9 +900,35 @@ pub fn reach4_rows_dist(
 }
 
 /// XORs the rows from `lo` of a set (low and high words) into the planes of [`Distances`]
-/// whose bit is set in `mask` (bit q is plane q + 1).
+/// whose bit is set in `mask` (bit q is plane q + 1): on 256-bit vectors where the processor
+/// has them, as [`grow_band`].
 #[inline]
-fn xor_into_planes(
+fn xor_into_planes(planes: &mut [u64], h: usize, lo: usize, mask: u32, low: &[u64], high: &[u64]) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the processor supports AVX2, checked just above.
+        return unsafe { xor_into_planes_avx2(planes, h, lo, mask, low, high) };
+    }
+    xor_into_planes_portable(planes, h, lo, mask, low, high)
+}
+
+/// [`xor_into_planes`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn xor_into_planes_avx2(
+    planes: &mut [u64],
+    h: usize,
+    lo: usize,
+    mask: u32,
+    low: &[u64],
+    high: &[u64],
+) {
+    xor_into_planes_portable(planes, h, lo, mask, low, high)
+}
+
+/// [`xor_into_planes`] for any processor (and the body of its AVX2 version).
+#[inline(always)]
+fn xor_into_planes_portable(
     planes: &mut [u64],
     h: usize,
     lo: usize,
@@ -1836,6 +1862,23 @@ mod tests {
             let grew = grow_band(&fl, &fh, &mut xl, &mut xh, &pl, &ph);
             let grew_portable = grow_band_portable(&fl, &fh, &mut yl, &mut yh, &pl, &ph);
             prop_assert_eq!((grew, &xl, &xh), (grew_portable, &yl, &yh));
+        }
+
+        #[test]
+        fn sets_go_into_distance_planes_alike_on_every_instruction_set(
+            planes in proptest::collection::vec(any::<u64>(), 16 * 2 * 40),
+            rows in proptest::collection::vec((any::<u64>(), any::<u64>()), 1..40),
+            lo in 0usize..40,
+            mask in 0u32..1 << 15,
+        ) {
+            // The AVX2 build (taken at run time where the processor has it) against the
+            // portable loop, at every band offset and set of planes.
+            let (low, high): (Vec<u64>, Vec<u64>) = rows.into_iter().unzip();
+            let lo = lo % (41 - low.len());
+            let (mut fast, mut portable) = (planes.clone(), planes);
+            xor_into_planes(&mut fast, 40, lo, mask, &low, &high);
+            xor_into_planes_portable(&mut portable, 40, lo, mask, &low, &high);
+            prop_assert_eq!(fast, portable);
         }
     }
 
