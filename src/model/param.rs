@@ -56,15 +56,22 @@ impl fmt::Display for ParamPath {
         if let ParamPath::Team(role, TeamParam::StrategySetting(name)) = self {
             return write!(f, "{}.strategy.{name}", role.name());
         }
-        let setting = settings::by_path(self).expect("every path has a row in SETTINGS");
         let team = match self {
             ParamPath::Team(role, _) => role.name(),
             _ => "",
         };
-        let text = setting
-            .path_text(team)
-            .expect("a path's setting has a path");
-        f.write_str(&text)
+        let text = settings::by_path(self).and_then(|setting| setting.path_text(team));
+        match (text, self) {
+            (Some(text), _) => f.write_str(&text),
+            // A path built by hand with no row (parsed paths always have one): its words as
+            // given, so that the diagnostic refusing it can name it.
+            (None, ParamPath::Setting(Block::Scenario, name)) => f.write_str(name),
+            (None, ParamPath::Setting(block, name)) => write!(f, "{}.{name}", block.word()),
+            (None, ParamPath::Team(_, TeamParam::Setting(name))) => write!(f, "{team}.{name}"),
+            (None, ParamPath::Team(_, TeamParam::StrategySetting(name))) => {
+                write!(f, "{team}.strategy.{name}")
+            }
+        }
     }
 }
 

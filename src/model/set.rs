@@ -34,6 +34,16 @@ pub(crate) fn default_strategy(name: &str, role: Role) -> Option<StrategySpec> {
     settings::strategy(name).map(|info| info.spec(role))
 }
 
+/// The row of a path. Paths parsed from text always have one; a path a library user built
+/// by hand (`ParamPath::Setting(block, "typo")`) gets a diagnostic, not a panic.
+fn row_of(path: &ParamPath, name: &str) -> Result<&'static settings::Setting, Diagnostic> {
+    settings::by_path(path).ok_or_else(|| {
+        Diagnostic::error("hgs::path", format!("`{name}` is not a setting"))
+            .with_label("unknown setting")
+            .with_help("build paths by parsing them (`\"tasks.count\".parse::<ParamPath>()`)")
+    })
+}
+
 /// Applies `value` to the setting `path` of `s`. On error `s` is unchanged.
 ///
 /// One loop over the table for every setting: the path's row (for a strategy setting, the
@@ -42,7 +52,7 @@ pub(crate) fn default_strategy(name: &str, role: Role) -> Option<StrategySpec> {
 pub fn apply(s: &mut Scenario, path: &ParamPath, value: &Value) -> Result<(), Diagnostic> {
     let name = path.to_string();
     let ParamPath::Team(role, param) = path else {
-        let row = settings::by_path(path).expect("every path has a row in SETTINGS");
+        let row = row_of(path, &name)?;
         let checked = check(row, value, &name, None)?;
         if let Field::Scenario { set, .. } = row.field {
             set(s, &checked);
@@ -66,7 +76,7 @@ pub fn apply(s: &mut Scenario, path: &ParamPath, value: &Value) -> Result<(), Di
     };
     let row = match param {
         TeamParam::StrategySetting(setting) => strategy_row(&team.strategy, setting)?,
-        _ => settings::by_path(path).expect("every team path has a row in SETTINGS"),
+        _ => row_of(path, &name)?,
     };
     let checked = check(row, value, &name, Some(role))?;
     match row.field {
@@ -760,6 +770,24 @@ mod tests {
 
     fn scenario() -> Scenario {
         crate::model::validate::blank_scenario("t")
+    }
+
+    #[test]
+    fn a_hand_built_path_without_a_row_is_a_diagnostic_not_a_panic() {
+        // Regression: `apply` once expected every path to have a row, and `ParamPath` is
+        // public, so a library user's typo panicked.
+        let mut s = scenario();
+        s.hunters = Some(TeamSpec::with_defaults(Role::Hunters));
+        let before = s.clone();
+        for path in [
+            ParamPath::Setting(crate::model::settings::Block::Tasks, "bogus"),
+            team_path(Role::Hunters, TeamParam::Setting("bogus")),
+        ] {
+            let e = apply(&mut s, &path, &Value::Number(1.0)).unwrap_err();
+            assert_eq!(e.code, "hgs::path");
+            assert!(e.message.contains("bogus"), "{}", e.message);
+        }
+        assert!(s == before, "a refused path leaves the scenario unchanged");
     }
 
     #[test]
