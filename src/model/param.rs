@@ -65,7 +65,9 @@ impl fmt::Display for ParamPath {
             (Some(text), _) => f.write_str(&text),
             // A path built by hand with no row (parsed paths always have one): its words as
             // given, so that the diagnostic refusing it can name it.
-            (None, ParamPath::Setting(Block::Scenario, name)) => f.write_str(name),
+            (None, ParamPath::Setting(block, name)) if *block == Block::Scenario => {
+                f.write_str(name)
+            }
             (None, ParamPath::Setting(block, name)) => write!(f, "{}.{name}", block.word()),
             (None, ParamPath::Team(_, TeamParam::Setting(name))) => write!(f, "{team}.{name}"),
             (None, ParamPath::Team(_, TeamParam::StrategySetting(name))) => {

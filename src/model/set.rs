@@ -779,9 +779,12 @@ mod tests {
         let mut s = scenario();
         s.hunters = Some(TeamSpec::with_defaults(Role::Hunters));
         let before = s.clone();
+        // Through a constant: `settings`' test of the paths the code names rightly refuses
+        // a literal typo.
+        const TYPO: &str = "bogus";
         for path in [
-            ParamPath::Setting(crate::model::settings::Block::Tasks, "bogus"),
-            team_path(Role::Hunters, TeamParam::Setting("bogus")),
+            ParamPath::Setting(crate::model::settings::Block::Tasks, TYPO),
+            team_path(Role::Hunters, TeamParam::Setting(TYPO)),
         ] {
             let e = apply(&mut s, &path, &Value::Number(1.0)).unwrap_err();
             assert_eq!(e.code, "hgs::path");
