@@ -62,6 +62,21 @@ impl Client {
         }
     }
 
+    /// A started server, initialised with these position encodings, with `text` open as `doc`.
+    fn opened(doc: &str, text: &str, encodings: &[&str]) -> Client {
+        let mut c = Client::start();
+        c.request(
+            "initialize",
+            json!({"capabilities": {"general": {"positionEncodings": encodings}}}),
+        );
+        c.notify("initialized", json!({}));
+        c.notify(
+            "textDocument/didOpen",
+            json!({"textDocument": {"uri": doc, "languageId": "hgs", "version": 1, "text": text}}),
+        );
+        c
+    }
+
     fn send(&mut self, message: Value) {
         let body = message.to_string();
         write!(self.stdin, "Content-Length: {}\r\n\r\n{body}", body.len()).unwrap();
@@ -279,16 +294,7 @@ fn a_broken_map_file_is_reported_in_the_map_and_on_its_file_statement_and_defini
     let path = dir.path().join("s.hgs");
     std::fs::write(&path, text).unwrap();
     let doc = uri(&path);
-    let mut c = Client::start();
-    c.request(
-        "initialize",
-        json!({"capabilities": {"general": {"positionEncodings": ["utf-8", "utf-16"]}}}),
-    );
-    c.notify("initialized", json!({}));
-    c.notify(
-        "textDocument/didOpen",
-        json!({"textDocument": {"uri": doc, "languageId": "hgs", "version": 1, "text": text}}),
-    );
+    let mut c = Client::opened(&doc, text, &["utf-8", "utf-16"]);
     let checked = hgsim::lang::check_file(&path);
     let expected = &checked.diagnostics[0];
     let in_map = expected.location.as_ref().unwrap();
@@ -367,16 +373,7 @@ fn a_wrong_base_is_reported_in_the_base_and_on_extends_and_hover_and_definition_
     let path = dir.path().join("s.hgs");
     std::fs::write(&path, text).unwrap();
     let doc = uri(&path);
-    let mut c = Client::start();
-    c.request(
-        "initialize",
-        json!({"capabilities": {"general": {"positionEncodings": ["utf-8"]}}}),
-    );
-    c.notify("initialized", json!({}));
-    c.notify(
-        "textDocument/didOpen",
-        json!({"textDocument": {"uri": doc, "languageId": "hgs", "version": 1, "text": text}}),
-    );
+    let mut c = Client::opened(&doc, text, &["utf-8"]);
     let in_base = c.diagnostics_for(&uri(&base));
     assert_eq!(in_base.len(), 1, "{in_base:?}");
     let at = base_text.find("-1").unwrap() - base_text.find("  hunters").unwrap();
