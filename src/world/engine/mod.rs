@@ -7,8 +7,8 @@
 //! the idle wakes of the current event. It reads and changes the world, asks each agent's
 //! [`Strategy`] for plans and the [`TeamProtocol`] at its hooks, and reports every change
 //! through a [`Sink`]. Within one event (M9.1) it does the event's own work, then the acting
-//! agent's decision, then the wakes of idle agents in agent order. It names no rule: what differs between rules comes
-//! through those two hooks.
+//! agent's decision, then the wakes of idle agents in agent order. It names no rule: what
+//! differs between rules comes through those two hooks.
 //!
 //! This file holds the mission's state, the event loop, the invariant checks and the
 //! outcome; `start.rs` is time 0, `events.rs` the kernel's events, `sensing.rs` sensing,
