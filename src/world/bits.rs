@@ -489,6 +489,24 @@ impl BitRows {
         }
     }
 
+    /// Calls `f(cell, in_other)` for every cell in exactly one of self and `other` (a set of
+    /// the same grid), `in_other` saying which, in increasing cell index.
+    pub fn for_each_difference(&self, other: &BitRows, mut f: impl FnMut(CellIndex, bool)) {
+        let words = self.words;
+        for (i, (a, b)) in self.bits.iter().zip(&other.bits).enumerate() {
+            let mut bits = a ^ b;
+            while bits != 0 {
+                let bit = bits.trailing_zeros();
+                let x = (i % words) * 64 + bit as usize;
+                f(
+                    ((i / words) * self.width as usize + x) as CellIndex,
+                    b >> bit & 1 == 1,
+                );
+                bits &= bits - 1;
+            }
+        }
+    }
+
     /// |self ∩ other ∩ window| is computed by [`Window::count_with`]; this is |self ∩ other|.
     pub fn count_and(&self, other: &BitRows) -> u32 {
         self.bits
@@ -1446,97 +1464,6 @@ impl Reach {
     }
 }
 
-/// How many of a collection of sets hold each cell, bit-sliced: plane `b` holds bit `b` of
-/// every cell's count. The sum of the counts over a set's cells is then Σ_b 2^b |set ∩ plane_b|:
-/// a few popcounts per row however many sets were added (the counters CF, CF + UF of MODEL
-/// M4.3 summed over a neighbourhood, M4.5, for large teams).
-#[derive(Debug, Clone, Default)]
-pub struct Coverage {
-    width: u32,
-    height: u32,
-    planes: Vec<BitRows>,
-}
-
-impl Coverage {
-    /// Makes this the coverage of no set on a `width` × `height` grid, reusing its memory.
-    pub fn reset(&mut self, width: u32, height: u32) {
-        self.width = width;
-        self.height = height;
-        for p in &mut self.planes {
-            p.reset(width, height);
-        }
-    }
-
-    /// Adds one to the count of every cell of `set`.
-    pub fn add(&mut self, set: &Reach) {
-        match set {
-            Reach::Rows(rows) => {
-                for (i, &bits) in rows.bits.iter().enumerate() {
-                    self.add_word(i, bits);
-                }
-            }
-            Reach::Window(w) => {
-                let (x0, y0) = (w.cx - w.r as i64, w.cy - w.r as i64);
-                let words = words_per_row(self.width) as i64;
-                for (j, &row) in w.rows.iter().enumerate() {
-                    let y = y0 + j as i64;
-                    if row == 0 || y < 0 || y >= self.height as i64 {
-                        continue;
-                    }
-                    // Bits of the window row at columns x0 .. x0 + 128 span up to three words.
-                    let (w0, b) = (x0.div_euclid(64), x0.rem_euclid(64) as u32);
-                    let parts = if b == 0 {
-                        [row as u64, (row >> 64) as u64, 0]
-                    } else {
-                        [
-                            (row as u64) << b,
-                            (row >> (64 - b)) as u64,
-                            (row >> (128 - b)) as u64,
-                        ]
-                    };
-                    for (q, part) in parts.into_iter().enumerate() {
-                        let word = w0 + q as i64;
-                        if part != 0 && word >= 0 && word < words {
-                            self.add_word((y * words + word) as usize, part);
-                        }
-                    }
-                }
-            }
-        }
-    }
-
-    /// Adds one to the count of the cells of word `i` in `bits` (a ripple-carry over the
-    /// planes, growing a plane when a count needs another bit).
-    #[inline]
-    fn add_word(&mut self, i: usize, mut bits: u64) {
-        let mut b = 0;
-        while bits != 0 {
-            if b == self.planes.len() {
-                self.planes
-                    .push(BitRows::new(self.width, self.height, false));
-            }
-            let plane = &mut self.planes[b].bits[i];
-            let carry = *plane & bits;
-            *plane ^= bits;
-            bits = carry;
-            b += 1;
-        }
-    }
-
-    /// Σ over the cells of `set` of their counts.
-    pub fn sum_over(&self, set: &Reach) -> u32 {
-        let mut n = 0;
-        for (b, plane) in self.planes.iter().enumerate() {
-            let k = match set {
-                Reach::Window(w) => w.count_with(plane),
-                Reach::Rows(r) => r.count_and(plane),
-            };
-            n += k << b;
-        }
-        n
-    }
-}
-
 /// Calls `f(x)` for each set bit of `bits`, bit `i` meaning column `x0 + i`.
 #[inline]
 pub fn for_each_bit(mut bits: u128, x0: i64, mut f: impl FnMut(i64)) {
@@ -1943,40 +1870,6 @@ mod tests {
                         prop_assert_eq!(d, s.distance(c), "cell {}", c);
                     }
                 }
-            }
-        }
-    }
-
-    proptest! {
-        /// A bit-sliced coverage sums exactly what one intersection per set sums: windows of
-        /// every radius at every offset (off the left and right edges, across words on grids
-        /// of one, two and three words a row), whole-row sets, and many sets (several planes).
-        #[test]
-        fn coverage_sums_equal_the_sum_of_intersections(
-            (w, h) in prop_oneof![(1u32..64, 1u32..30), (64u32..=128, 1u32..30), (129u32..200, 1u32..12)],
-            obstacles in proptest::collection::vec((0u32..200, 0u32..30), 0..200),
-            sets in proptest::collection::vec((0u32..200, 0u32..30, prop_oneof![0u32..12, 40u32..=MAX_WINDOW_RADIUS, 64u32..300]), 0..40),
-            nz_at in (0u32..200, 0u32..30), nz_r in prop_oneof![0u32..12, 64u32..200],
-        ) {
-            let mut g = crate::model::Grid::new(w as u64, h as u64).unwrap();
-            for (x, y) in obstacles {
-                g.set_free_at(Point::new((x % w) as i64, (y % h) as i64), false);
-            }
-            let pass = BitRows::from_fn(w, h, |c| g.is_free(c));
-            let (mut scr, mut rows) = (Scratch::default(), RowScratch::default());
-            let cell = |x: u32, y: u32| (y % h) * w + x % w;
-            let nz = Reach::compute_set(&pass, cell(nz_at.0, nz_at.1), nz_r, &mut scr, &mut rows);
-            let mut coverage = Coverage::default();
-            // Twice with one coverage: a reset must forget the first round.
-            for round in 0..2 {
-                coverage.reset(w, h);
-                let mut expected = 0;
-                for &(x, y, r) in &sets[..sets.len() / (round + 1)] {
-                    let set = Reach::compute_set(&pass, cell(x, y), r, &mut scr, &mut rows);
-                    expected += nz.count_and(&set);
-                    coverage.add(&set);
-                }
-                prop_assert_eq!(coverage.sum_over(&nz), expected);
             }
         }
     }

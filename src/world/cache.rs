@@ -19,6 +19,7 @@ use crate::model::{CellIndex, DistanceKind, Grid, Moves};
 
 use super::bits::{self, BitRows, Reach};
 use super::board::Board;
+use super::counts::Counts;
 /// rustc's Fx hash: event keys and cache keys are tiny integers, for which SipHash (the
 /// std default) costs more than the lookup itself; hash flooding is no concern here.
 type FxBuildHasher = std::hash::BuildHasherDefault<rustc_hash::FxHasher>;
@@ -258,10 +259,6 @@ type ReachSlot = (MapKind, u32, Vec<Option<(Rc<Reach>, u64)>>);
 /// A cached reach set: its map, centre and radius.
 type ReachKey = (MapKind, CellIndex, u32);
 
-/// What a coverage counts: the map, the sets' radius, and the square (centre, Chebyshev radius)
-/// that the agents added stand in.
-type CoverageKey = (MapKind, u32, CellIndex, u32);
-
 /// A whole-row reach set (a radius past a window) with every cell's distance from its centre
 /// ([`bits::reach4_rows_dist`]), so that passability changes are repaired in it
 /// ([`bits::repair_rows`]) instead of searched again: at such radii nearly every change lies
@@ -330,14 +327,15 @@ pub struct PathCache {
     rows_bytes: usize,
     rows_clock: u64,
     repair: bits::RepairScratch,
-    /// The coverages of the current decision (by the memo's epoch), at most two.
-    coverages: Vec<(u32, CoverageKey, bits::Coverage)>,
     /// Per agent: the reach sets fetched in the current decision (by the memo's epoch).
     decision_sets: Vec<Vec<(u32, ReachKey, Rc<Reach>)>>,
     /// Whether the bit-parallel fast path may be used (tests compare it with the plain one).
     pub(crate) bit_parallel: bool,
     /// Counters of the current decision, by (cell, kind of counter); see [`CounterMemo`].
     pub(crate) memo: CounterMemo,
+    /// Per (team, map, radius), how many agents' reach sets hold each cell, kept up to date
+    /// as agents move (see [`super::counts`]).
+    pub(crate) counts: Counts,
 }
 
 /// Per-decision memory of counters (MODEL M4.3), valid for one decision only: positions do not
@@ -366,6 +364,11 @@ impl CounterMemo {
             self.stamp.fill(0);
             self.epoch = 1;
         }
+    }
+
+    /// The current decision's number (it changes with every decision).
+    pub(crate) fn epoch(&self) -> u32 {
+        self.epoch
     }
 
     #[inline]
@@ -402,10 +405,10 @@ impl PathCache {
             rows_clock: 0,
             repair: bits::RepairScratch::default(),
             decision_sets: vec![Vec::new(); agents],
-            coverages: Vec::new(),
             balls: HashMap::new(),
             scratch: Search::new(&topology),
             memo: CounterMemo::new(grid.len()),
+            counts: Counts::default(),
             windows: HashMap::default(),
             reach_slots: Vec::new(),
             bit_parallel: true,
@@ -692,50 +695,6 @@ impl PathCache {
         }
         seen.push((epoch, key, Rc::clone(&set)));
         set
-    }
-
-    /// Σ over `agents` (id, position) of |`nz` ∩ B_a(r)|, B_a(r) being the cells within `r`
-    /// steps of agent a on `kind` ([`PathCache::agent_set`]). Only agents within Chebyshev
-    /// distance `within` of `around` count: the caller makes sure that no other shares a cell
-    /// with `nz`. The sets are added once per decision into a bit-sliced [`bits::Coverage`],
-    /// so that each neighbourhood then costs a few popcounts per row, not one intersection per
-    /// agent (large teams).
-    #[allow(clippy::too_many_arguments)]
-    pub(crate) fn coverage_sum(
-        &mut self,
-        maps: &Maps,
-        kind: MapKind,
-        agents: &[(u32, CellIndex)],
-        around: CellIndex,
-        within: u32,
-        r: u32,
-        nz: &Reach,
-    ) -> u32 {
-        let key = (kind, r, around, within);
-        let epoch = self.memo.epoch;
-        if let Some((_, _, c)) = self.coverages.iter().find(|e| e.0 == epoch && e.1 == key) {
-            return c.sum_over(nz);
-        }
-        let mut coverage = match self.coverages.iter().position(|e| e.0 != epoch) {
-            Some(i) => self.coverages.swap_remove(i).2,
-            None if self.coverages.len() >= 2 => self.coverages.remove(0).2,
-            None => bits::Coverage::default(),
-        };
-        coverage.reset(maps.grid.width(), maps.grid.height());
-        let w = self.width as i64;
-        let (ax, ay) = (around as i64 % w, around as i64 / w);
-        for &(a, pos) in agents {
-            let cheb = ((pos as i64 % w) - ax)
-                .abs()
-                .max(((pos as i64 / w) - ay).abs());
-            if cheb <= within as i64 {
-                let set = self.agent_set(maps, kind, a, pos, r);
-                coverage.add(&set);
-            }
-        }
-        let n = coverage.sum_over(nz);
-        self.coverages.push((epoch, key, coverage));
-        n
     }
 
     /// [`PathCache::reach`] past a window's radius: kept with distances, repaired after

@@ -492,7 +492,6 @@ impl<'a> DecisionCtx<'a> {
         both: bool,
         frontiers: bool,
     ) -> Neighbourhood {
-        let maps = self.world.maps();
         let (_, ru) = self.margins();
         let mut n = Neighbourhood {
             jobs: nz.len(),
@@ -501,77 +500,60 @@ impl<'a> DecisionCtx<'a> {
         if n.jobs == 0 {
             return n;
         }
-        // Wide R_u (the paper's 110) reach sets are whole rows, one layer-free bit-parallel
-        // search per agent (kept while the agent stands still), a fraction of a plain search.
-        let r_both = if both {
-            self.cache.fast_radius(ru)
-        } else {
-            None
-        };
-        let w = self.world.grid.width() as i64;
-        let (zx, zy) = (z as i64 % w, z as i64 / w);
-        // Candidates lie within R_u of the deciding agent: an agent farther than R_u + r + the
-        // set's radius (Chebyshev, a lower bound of path length) shares no cell with N(z). The
-        // others' sets are added once per decision into bit-sliced counts (large teams).
-        let me = self.agent().pos;
-        let reach_u = self.cache.fast_radius(ru).unwrap_or(u32::MAX);
-        let me_z = ((me as i64 % w) - zx)
-            .abs()
-            .max(((me as i64 / w) - zy).abs());
-        let within = (reach_u as u64 + 2 * r as u64).min(u32::MAX as u64) as u32;
-        let agents: Vec<(u32, CellIndex)> = self
-            .team()
-            .members()
-            .map(|a| (a, self.world.agents[a as usize].pos))
-            .collect();
-        // With a few agents, one intersection each is cheaper than a coverage's planes.
-        let near = agents
-            .iter()
-            .filter(|&&(_, p)| {
-                let (dx, dy) = (
-                    (p as i64 % w) - (me as i64 % w),
-                    (p as i64 / w) - (me as i64 / w),
-                );
-                dx.abs().max(dy.abs()) <= within as i64
-            })
-            .count();
-        if near >= COVERAGE_MIN_AGENTS
-            && me_z <= reach_u as i64
-            && reach_u < u32::MAX / 4
-            && (r_both.is_some() || !both)
-        {
-            n.certain = self
-                .cache
-                .coverage_sum(&maps, kind, &agents, me, within, r, nz);
-            if let Some(rb) = r_both {
-                let within = (reach_u as u64 + r as u64 + rb as u64).min(u32::MAX as u64) as u32;
-                n.both = self
-                    .cache
-                    .coverage_sum(&maps, kind, &agents, me, within, rb, nz);
-            }
-            return n;
-        }
-        for a in self.team().members() {
-            let pos = self.world.agents[a as usize].pos;
-            let cheb = ((pos as i64 % w) - zx)
-                .abs()
-                .max(((pos as i64 / w) - zy).abs());
-            if cheb <= 2 * r as i64 {
-                n.certain += nz.count_and(&self.cache.agent_set(&maps, kind, a, pos, r));
-            }
-            if let Some(rb) = r_both {
-                if cheb <= r as i64 + rb as i64 {
-                    n.both += nz.count_and(&self.cache.agent_set(&maps, kind, a, pos, rb));
+        n.certain = self.counted_sum(kind, z, r, r, nz);
+        if both {
+            // Wide R_u (the paper's 110) sets are whole rows, one layer-free bit-parallel
+            // search per agent position, a fraction of a plain search.
+            match self.cache.fast_radius(ru) {
+                Some(rb) => n.both = self.counted_sum(kind, z, r, rb, nz),
+                None => {
+                    let mut cells = Vec::new();
+                    nz.for_each_cell(self.world.grid.width(), |c| cells.push(c));
+                    for p in cells {
+                        n.both += self.counters(p, frontiers, true).1;
+                    }
                 }
             }
         }
-        if both && r_both.is_none() {
-            let mut cells = Vec::new();
-            nz.for_each_cell(self.world.grid.width(), |c| cells.push(c));
-            for p in cells {
-                n.both += self.counters(p, frontiers, true).1;
-            }
-        }
+        n
+    }
+
+    /// Σ over the team's agents a of |`nz` ∩ B_a(`set_r`)|, `nz` lying within `nz_r` steps of
+    /// `z` on `kind`: read from the team's kept counts ([`super::counts::SetCounts::sum_near`]).
+    fn counted_sum(
+        &mut self,
+        kind: MapKind,
+        z: CellIndex,
+        nz_r: u32,
+        set_r: u32,
+        nz: &super::bits::Reach,
+    ) -> u32 {
+        let maps = self.world.maps();
+        let team = self.team();
+        let (first, members) = (team.first, team.members());
+        let grid = &self.world.grid;
+        let epoch = self.cache.memo.epoch();
+        // Out of the cache while its sets are fetched into it (both live in the cache).
+        let mut counts = std::mem::take(&mut self.cache.counts);
+        let agents = &self.world.agents;
+        let cache = &mut *self.cache;
+        let n = counts
+            .of(
+                (first, kind, set_r),
+                grid.width(),
+                grid.len(),
+                members.len(),
+            )
+            .sum_near(
+                members.map(|a| ((a - first) as usize, agents[a as usize].pos)),
+                z,
+                nz_r,
+                set_r,
+                nz,
+                epoch,
+                |i, pos| cache.agent_set(&maps, kind, first + i as u32, pos, set_r),
+            );
+        self.cache.counts = counts;
         n
     }
 
@@ -615,10 +597,6 @@ impl<'a> DecisionCtx<'a> {
         n
     }
 }
-
-/// Fewest agents near a decision for which neighbourhood counters are summed with a bit-sliced
-/// coverage rather than one intersection per agent (both exact; see `DecisionCtx::sum_over`).
-const COVERAGE_MIN_AGENTS: usize = 8;
 
 /// The entries of smallest length (lengths within the tolerance are equal), in increasing
 /// cell index.

@@ -11,6 +11,7 @@ pub mod agents;
 pub mod bits;
 pub mod board;
 pub mod cache;
+pub(crate) mod counts;
 pub mod decision;
 pub mod engine;
 pub mod measures;

@@ -1,0 +1,421 @@
+//! Counters kept up to date as agents move: per (team, map, radius), how many of the team's
+//! agents have each cell within that radius (the CF and CF + UF of MODEL M4.3, per cell).
+//!
+//! A neighbourhood's counter sum Σ_{p∈N(z)} CF(p) (M4.5, M4.6) is Σ_a |N(z) ∩ B_a(R_c)|. Rather
+//! than intersecting N(z) with every agent's reach set at every decision, [`SetCounts`] holds,
+//! per cell, the number of agents whose counted set holds it, and the sum is then a lookup per
+//! job of N(z). An agent's counted set is swapped for its current one only when it differs (the
+//! agent moved, or a passability change reached its set) and only when a decision reads cells
+//! it could cover; the swap touches the cells that enter or leave, not the whole set. So the
+//! counts are exact for whatever they are read at, never a stale snapshot (see
+//! [`SetCounts::sum_near`]).
+
+use std::rc::Rc;
+
+use crate::model::CellIndex;
+
+use super::bits::{self, Reach, Window};
+use super::cache::MapKind;
+
+/// What one [`SetCounts`] counts: a team (by its first agent), the map, the sets' radius.
+pub(crate) type CountsKey = (u32, MapKind, u32);
+
+/// Per cell, the number of a team's agents whose counted reach set holds it.
+#[derive(Debug, Clone)]
+pub(crate) struct SetCounts {
+    key: CountsKey,
+    width: u32,
+    per_cell: Vec<u32>,
+    /// Per agent of the team (by index from the team's first): the set whose cells are
+    /// counted, with its centre.
+    counted: Vec<Option<(CellIndex, Rc<Reach>)>>,
+    /// Per agent: the decision (the counter memo's epoch) in which its counted set was last
+    /// made its current one.
+    checked: Vec<u32>,
+}
+
+impl SetCounts {
+    fn new(key: CountsKey, width: u32, cells: usize, agents: usize) -> SetCounts {
+        SetCounts {
+            key,
+            width,
+            per_cell: vec![0; cells],
+            counted: vec![None; agents],
+            checked: vec![0; agents],
+        }
+    }
+
+    /// The centre of agent `i`'s counted set, if one is counted.
+    fn counted_centre(&self, i: usize) -> Option<CellIndex> {
+        self.counted[i].as_ref().map(|(c, _)| *c)
+    }
+
+    /// Makes `set` (centred on `centre`) agent `i`'s counted set, in decision `epoch`: the
+    /// cells that leave lose one, the cells that enter gain one.
+    fn swap_in(&mut self, i: usize, centre: CellIndex, set: Rc<Reach>, epoch: u32) {
+        self.checked[i] = epoch;
+        if let Some((_, old)) = &self.counted[i] {
+            if Rc::ptr_eq(old, &set) {
+                return;
+            }
+        }
+        let old = self.counted[i].take();
+        self.apply(old.as_ref().map(|(_, s)| &**s), Some(&set));
+        self.counted[i] = Some((centre, set));
+    }
+
+    /// Stops counting agent `i`'s set (its cells lose one).
+    fn remove(&mut self, i: usize) {
+        if let Some((_, old)) = self.counted[i].take() {
+            self.apply(Some(&old), None);
+        }
+        self.checked[i] = 0;
+    }
+
+    /// Σ over the agents a of |`nz` ∩ B_a|, B_a being `current(i, pos)`, agent `i`'s set of
+    /// radius `set_r` at its position (`agents`: index and position), `nz` lying within
+    /// `nz_r` steps of `z` (so within Chebyshev distance `nz_r`). The counts are brought up
+    /// to date for exactly the agents whose sets can share a cell with `nz`: those within
+    /// Chebyshev distance `nz_r + set_r` of `z` get their current set counted (once in decision
+    /// `epoch`: positions and the board do not change during one), and a counted set centred
+    /// that near but no longer current is dropped. Every other counted set lies wholly
+    /// outside `nz`'s square, so the sum is exact.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn sum_near(
+        &mut self,
+        agents: impl Iterator<Item = (usize, CellIndex)>,
+        z: CellIndex,
+        nz_r: u32,
+        set_r: u32,
+        nz: &Reach,
+        epoch: u32,
+        mut current: impl FnMut(usize, CellIndex) -> Rc<Reach>,
+    ) -> u32 {
+        let w = self.width as i64;
+        let (zx, zy) = (z as i64 % w, z as i64 / w);
+        let cheb = |c: CellIndex| ((c as i64 % w) - zx).abs().max(((c as i64 / w) - zy).abs());
+        let reach = nz_r as i64 + set_r as i64;
+        for (i, pos) in agents {
+            if cheb(pos) <= reach {
+                if self.checked[i] != epoch {
+                    self.swap_in(i, pos, current(i, pos), epoch);
+                }
+            } else if self.counted_centre(i).is_some_and(|c| cheb(c) <= reach) {
+                self.remove(i);
+            }
+        }
+        self.sum_over(nz)
+    }
+
+    /// Σ over the cells of `set` of their counts.
+    fn sum_over(&self, set: &Reach) -> u32 {
+        let mut n = 0;
+        set.for_each_cell(self.width, |c| n += self.per_cell[c as usize]);
+        n
+    }
+
+    /// Replaces `old`'s cells by `new`'s in the counts, touching only the cells in one of them
+    /// when both are sets of one shape (whole rows, or windows of one radius near each other).
+    fn apply(&mut self, old: Option<&Reach>, new: Option<&Reach>) {
+        let (per_cell, width) = (&mut self.per_cell, self.width);
+        let mut change = |c: CellIndex, gained: bool| {
+            let n = &mut per_cell[c as usize];
+            if gained {
+                *n += 1;
+            } else {
+                debug_assert!(*n > 0, "a cell leaves a set it was not counted in");
+                *n -= 1;
+            }
+        };
+        match (old, new) {
+            (Some(Reach::Rows(a)), Some(Reach::Rows(b))) => a.for_each_difference(b, change),
+            (Some(Reach::Window(a)), Some(Reach::Window(b))) if windows_align(a, b) => {
+                for_each_window_difference(a, b, width, change)
+            }
+            (old, new) => {
+                if let Some(old) = old {
+                    old.for_each_cell(width, |c| change(c, false));
+                }
+                if let Some(new) = new {
+                    new.for_each_cell(width, |c| change(c, true));
+                }
+            }
+        }
+    }
+}
+
+/// Whether two windows of one radius fit one 128-bit frame row by row.
+fn windows_align(a: &Window, b: &Window) -> bool {
+    let ((ax, _), (bx, _)) = (a.centre(), b.centre());
+    a.radius() == b.radius() && 2 * a.radius() as i64 + 1 + (ax - bx).abs() <= 128
+}
+
+/// Calls `f(cell, in_b)` for every cell in exactly one of windows `a` and `b` (see
+/// [`windows_align`]), `width` being the grid's.
+fn for_each_window_difference(
+    a: &Window,
+    b: &Window,
+    width: u32,
+    mut f: impl FnMut(CellIndex, bool),
+) {
+    let r = a.radius() as i64;
+    let ((ax, ay), (bx, by)) = (a.centre(), b.centre());
+    let x0 = ax.min(bx) - r;
+    let (shift_a, shift_b) = ((ax - r - x0) as u32, (bx - r - x0) as u32);
+    let row = |w: &Window, cy: i64, shift: u32, y: i64| -> u128 {
+        let j = y - (cy - r);
+        if j < 0 || j > 2 * r {
+            0
+        } else {
+            w.rows()[j as usize] << shift
+        }
+    };
+    for y in ay.min(by) - r..=ay.max(by) + r {
+        let (ra, rb) = (row(a, ay, shift_a, y), row(b, by, shift_b, y));
+        let in_b = rb;
+        bits::for_each_bit(ra ^ rb, x0, |x| {
+            f(
+                (y * width as i64 + x) as CellIndex,
+                in_b >> (x - x0) & 1 == 1,
+            )
+        });
+    }
+}
+
+/// Every [`SetCounts`] of a mission, a few at most (teams × maps × radii a rule asks for).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Counts {
+    all: Vec<SetCounts>,
+}
+
+impl Counts {
+    /// The counts of `key`, made empty on first use (`agents` in the team, `cells` in the grid).
+    pub(crate) fn of(
+        &mut self,
+        key: CountsKey,
+        width: u32,
+        cells: usize,
+        agents: usize,
+    ) -> &mut SetCounts {
+        let i = match self.all.iter().position(|c| c.key == key) {
+            Some(i) => i,
+            None => {
+                self.all.push(SetCounts::new(key, width, cells, agents));
+                self.all.len() - 1
+            }
+        };
+        &mut self.all[i]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! The counts against the plain way: after any sequence of moves and passability changes,
+    //! each cell's count is the number of counted sets holding it, and a sum over a set is the
+    //! sum of its intersections with the agents' sets.
+    use super::*;
+    use crate::world::bits::{BitRows, RowScratch, Scratch};
+    use proptest::prelude::*;
+
+    fn set_of(pass: &BitRows, centre: CellIndex, r: u32) -> Rc<Reach> {
+        Rc::new(Reach::compute_set(
+            pass,
+            centre,
+            r,
+            &mut Scratch::default(),
+            &mut RowScratch::default(),
+        ))
+    }
+
+    fn brute(width: u32, cells: usize, sets: &[Option<Rc<Reach>>]) -> Vec<u32> {
+        let mut n = vec![0; cells];
+        for s in sets.iter().flatten() {
+            s.for_each_cell(width, |c| n[c as usize] += 1);
+        }
+        n
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(200))]
+        /// Agents move (one step or a jump), obstacles appear and go, agents are removed and
+        /// come back; windows (radii to 63) and whole rows (past 63) alike.
+        #[test]
+        fn counts_equal_the_sum_of_the_agents_sets(
+            (width, height) in (3u32..140, 3u32..40),
+            r in prop::sample::select(vec![0u32, 1, 3, 10, 31, 62, 63, 64, 70, 136]),
+            agents in 1usize..6,
+            seed in any::<u64>(),
+            steps in 1usize..40,
+        ) {
+            let cells = (width * height) as usize;
+            let mut rng = seed;
+            let mut next = move |n: u64| {
+                rng ^= rng << 13;
+                rng ^= rng >> 7;
+                rng ^= rng << 17;
+                rng % n.max(1)
+            };
+            let mut pass = BitRows::new(width, height, false);
+            for c in 0..width * height {
+                pass.set(c, next(5) != 0);
+            }
+            let mut counts = Counts::default();
+            let key = (0, MapKind::Board, r);
+            let mut pos: Vec<CellIndex> =
+                (0..agents).map(|_| next(cells as u64) as CellIndex).collect();
+            let mut current: Vec<Option<Rc<Reach>>> = vec![None; agents];
+            let mut centre: Vec<CellIndex> = vec![CellIndex::MAX; agents];
+            for step in 0..steps {
+                let epoch = step as u32 + 1;
+                match next(4) {
+                    0 => {
+                        let c = next(cells as u64) as CellIndex;
+                        pass.set(c, !pass.get(c));
+                    }
+                    1 => {
+                        let a = next(agents as u64) as usize;
+                        let (x, y) = (pos[a] % width, pos[a] / width);
+                        pos[a] = match next(4) {
+                            0 if x + 1 < width => pos[a] + 1,
+                            1 if x > 0 => pos[a] - 1,
+                            2 if y + 1 < height => pos[a] + width,
+                            3 if y > 0 => pos[a] - width,
+                            _ => next(cells as u64) as CellIndex,
+                        };
+                    }
+                    _ => {}
+                }
+                let c = counts.of(key, width, cells, agents);
+                for a in 0..agents {
+                    if next(6) == 0 {
+                        c.remove(a);
+                        current[a] = None;
+                        prop_assert!(c.counted_centre(a).is_none());
+                    } else if !pass.get(pos[a]) {
+                        // Keep the old set now and then (a stale one is still exact for it).
+                        if next(2) == 0 {
+                            c.remove(a);
+                            current[a] = None;
+                        }
+                    } else {
+                        // Now and then the same set again (the cache handing back its Rc).
+                        let s = match (&current[a], centre[a]) {
+                            (Some(s), c) if c == pos[a] && next(3) == 0 => Rc::clone(s),
+                            _ => set_of(&pass, pos[a], r),
+                        };
+                        centre[a] = pos[a];
+                        c.swap_in(a, pos[a], Rc::clone(&s), epoch);
+                        prop_assert_eq!(c.checked[a], epoch);
+                        prop_assert_eq!(c.counted_centre(a), Some(pos[a]));
+                        current[a] = Some(s);
+                    }
+                }
+                prop_assert_eq!(&c.per_cell, &brute(width, cells, &current));
+                // A sum over a set (a neighbourhood's jobs) is Σ_a |set ∩ B_a|.
+                let probe_centre = next(cells as u64) as CellIndex;
+                if pass.get(probe_centre) {
+                    let mut jobs = BitRows::new(width, height, false);
+                    for c in 0..width * height {
+                        jobs.set(c, next(3) == 0);
+                    }
+                    let probe = set_of(&pass, probe_centre, r.min(20)).masked(&jobs);
+                    let plain: u32 = current.iter().flatten().map(|s| probe.count_and(s)).sum();
+                    prop_assert_eq!(c.sum_over(&probe), plain);
+                }
+            }
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(300))]
+        /// The sums a decision reads equal the plain Σ_a |N(z) ∩ B_a| however the agents moved
+        /// since (steps and jumps, so that counted sets are left behind near z while their
+        /// agents are far) and however many decisions read them, at several z each.
+        #[test]
+        fn sums_near_a_job_equal_the_plain_sums_after_any_moves(
+            (width, height) in (3u32..140, 3u32..40),
+            (nz_r, set_r) in prop::sample::select(vec![(0u32, 0u32), (2, 3), (3, 3), (10, 10), (10, 70), (63, 63), (70, 70), (5, 136)]),
+            agents in 1usize..8,
+            seed in any::<u64>(),
+            decisions in 1u32..30,
+        ) {
+            let cells = (width * height) as usize;
+            let mut rng = seed;
+            let mut next = move |n: u64| {
+                rng ^= rng << 13;
+                rng ^= rng >> 7;
+                rng ^= rng << 17;
+                rng % n.max(1)
+            };
+            let mut pass = BitRows::new(width, height, true);
+            for _ in 0..cells / 6 {
+                pass.set(next(cells as u64) as CellIndex, false);
+            }
+            let mut counts = Counts::default();
+            let c = counts.of((0, MapKind::Board, set_r), width, cells, agents);
+            let free = |c: CellIndex, pass: &BitRows| pass.get(c);
+            let mut pos: Vec<CellIndex> = Vec::new();
+            while pos.len() < agents {
+                let p = next(cells as u64) as CellIndex;
+                if free(p, &pass) {
+                    pos.push(p);
+                }
+            }
+            for epoch in 1..=decisions {
+                // A passability change now and then: sets are then searched anew.
+                if next(3) == 0 {
+                    let c = next(cells as u64) as CellIndex;
+                    if !pos.contains(&c) {
+                        pass.set(c, !pass.get(c));
+                    }
+                }
+                for p in pos.iter_mut() {
+                    let (x, y) = (*p % width, *p / width);
+                    let to = match next(6) {
+                        0 if x + 1 < width => *p + 1,
+                        1 if x > 0 => *p - 1,
+                        2 if y + 1 < height => *p + width,
+                        3 if y > 0 => *p - width,
+                        4 => next(cells as u64) as CellIndex,
+                        _ => *p,
+                    };
+                    if free(to, &pass) {
+                        *p = to;
+                    }
+                }
+                let jobs = {
+                    let mut j = BitRows::new(width, height, false);
+                    for c in 0..width * height {
+                        j.set(c, next(3) == 0);
+                    }
+                    j
+                };
+                for _ in 0..3 {
+                    let z = next(cells as u64) as CellIndex;
+                    if !free(z, &pass) {
+                        continue;
+                    }
+                    let nz = set_of(&pass, z, nz_r).masked(&jobs);
+                    let plain: u32 = pos.iter().map(|&p| nz.count_and(&set_of(&pass, p, set_r))).sum();
+                    let agents = pos.iter().copied().enumerate();
+                    let summed = c.sum_near(agents, z, nz_r, set_r, &nz, epoch, |_, p| set_of(&pass, p, set_r));
+                    prop_assert_eq!(summed, plain, "decision {} at z = {}", epoch, z);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_window_moved_one_step_changes_only_the_cells_at_its_edges() {
+        let pass = BitRows::new(30, 30, true);
+        let mut counts = Counts::default();
+        let c = counts.of((0, MapKind::Board, 3), 30, 900, 1);
+        c.swap_in(0, 15 * 30 + 15, set_of(&pass, 15 * 30 + 15, 3), 1);
+        let before = c.per_cell.clone();
+        c.swap_in(0, 15 * 30 + 16, set_of(&pass, 15 * 30 + 16, 3), 2);
+        let changed = (0..900).filter(|&i| c.per_cell[i] != before[i]).count();
+        // A diamond of radius 3 moved one column: 7 cells enter on one side, 7 leave.
+        assert_eq!(changed, 14);
+        assert_eq!(c.per_cell.iter().sum::<u32>(), 25);
+    }
+}
