@@ -327,8 +327,6 @@ pub struct PathCache {
     rows_bytes: usize,
     rows_clock: u64,
     repair: bits::RepairScratch,
-    /// Per agent: the reach sets fetched in the current decision (by the memo's epoch).
-    decision_sets: Vec<Vec<(u32, ReachKey, Rc<Reach>)>>,
     /// Whether the bit-parallel fast path may be used (tests compare it with the plain one).
     pub(crate) bit_parallel: bool,
     /// Counters of the current decision, by (cell, kind of counter); see [`CounterMemo`].
@@ -366,11 +364,6 @@ impl CounterMemo {
         }
     }
 
-    /// The current decision's number (it changes with every decision).
-    pub(crate) fn epoch(&self) -> u32 {
-        self.epoch
-    }
-
     #[inline]
     fn slot(cell: CellIndex, frontier: bool, both: bool) -> usize {
         cell as usize * 4 + (frontier as usize) * 2 + both as usize
@@ -404,7 +397,6 @@ impl PathCache {
             rows_bytes: 0,
             rows_clock: 0,
             repair: bits::RepairScratch::default(),
-            decision_sets: vec![Vec::new(); agents],
             balls: HashMap::new(),
             scratch: Search::new(&topology),
             memo: CounterMemo::new(grid.len()),
@@ -668,33 +660,6 @@ impl PathCache {
             }
         }
         reach
-    }
-
-    /// The cells within `r` steps of agent `agent` standing on `from`, on `kind`:
-    /// [`PathCache::reach`], remembered for the rest of the decision.
-    pub(crate) fn agent_set(
-        &mut self,
-        maps: &Maps,
-        kind: MapKind,
-        agent: u32,
-        from: CellIndex,
-        r: u32,
-    ) -> Rc<Reach> {
-        let key = (kind, from, r);
-        // The board does not change during a decision: a set fetched in this one is valid.
-        let epoch = self.memo.epoch;
-        let seen = &self.decision_sets[agent as usize];
-        if let Some((_, _, set)) = seen.iter().find(|e| e.0 == epoch && e.1 == key) {
-            return Rc::clone(set);
-        }
-        let set = self.reach(maps, kind, from, r);
-        let seen = &mut self.decision_sets[agent as usize];
-        seen.retain(|e| e.0 == epoch);
-        if seen.len() >= 2 {
-            seen.remove(0);
-        }
-        seen.push((epoch, key, Rc::clone(&set)));
-        set
     }
 
     /// [`PathCache::reach`] past a window's radius: kept with distances, repaired after

@@ -29,9 +29,52 @@ pub(crate) struct SetCounts {
     /// Per agent of the team (by index from the team's first): the set whose cells are
     /// counted, with its centre.
     counted: Vec<Option<(CellIndex, Rc<Reach>)>>,
-    /// Per agent: the decision (the counter memo's epoch) in which its counted set was last
-    /// made its current one.
-    checked: Vec<u32>,
+    /// Per agent: the decision (see [`Counts::new_decision`]) in which its counted set was
+    /// last made its current one.
+    checked: Vec<u64>,
+    /// The cells around which the counts are exact in the current decision (see
+    /// [`SetCounts::sum_near`]).
+    synced: SyncedBox,
+}
+
+/// A box of cells (inclusive bounds, possibly past the grid) in one decision; empty in any
+/// other decision.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+struct SyncedBox {
+    epoch: u64,
+    x0: i64,
+    y0: i64,
+    x1: i64,
+    y1: i64,
+}
+
+impl SyncedBox {
+    /// Whether `other` (of the same decision) lies inside this box.
+    fn holds(&self, other: &SyncedBox) -> bool {
+        self.epoch == other.epoch
+            && self.x0 <= other.x0
+            && self.y0 <= other.y0
+            && other.x1 <= self.x1
+            && other.y1 <= self.y1
+    }
+
+    /// The smallest box holding both (`other` alone if this one is of another decision).
+    fn union(&self, other: SyncedBox) -> SyncedBox {
+        if self.epoch != other.epoch {
+            return other;
+        }
+        SyncedBox {
+            epoch: other.epoch,
+            x0: self.x0.min(other.x0),
+            y0: self.y0.min(other.y0),
+            x1: self.x1.max(other.x1),
+            y1: self.y1.max(other.y1),
+        }
+    }
+
+    fn contains(&self, x: i64, y: i64) -> bool {
+        self.x0 <= x && x <= self.x1 && self.y0 <= y && y <= self.y1
+    }
 }
 
 impl SetCounts {
@@ -42,6 +85,7 @@ impl SetCounts {
             per_cell: vec![0; cells],
             counted: vec![None; agents],
             checked: vec![0; agents],
+            synced: SyncedBox::default(),
         }
     }
 
@@ -52,7 +96,7 @@ impl SetCounts {
 
     /// Makes `set` (centred on `centre`) agent `i`'s counted set, in decision `epoch`: the
     /// cells that leave lose one, the cells that enter gain one.
-    fn swap_in(&mut self, i: usize, centre: CellIndex, set: Rc<Reach>, epoch: u32) {
+    fn swap_in(&mut self, i: usize, centre: CellIndex, set: Rc<Reach>, epoch: u64) {
         self.checked[i] = epoch;
         if let Some((_, old)) = &self.counted[i] {
             if Rc::ptr_eq(old, &set) {
@@ -74,12 +118,16 @@ impl SetCounts {
 
     /// Σ over the agents a of |`nz` ∩ B_a|, B_a being `current(i, pos)`, agent `i`'s set of
     /// radius `set_r` at its position (`agents`: index and position), `nz` lying within
-    /// `nz_r` steps of `z` (so within Chebyshev distance `nz_r`). The counts are brought up
-    /// to date for exactly the agents whose sets can share a cell with `nz`: those within
-    /// Chebyshev distance `nz_r + set_r` of `z` get their current set counted (once in decision
-    /// `epoch`: positions and the board do not change during one), and a counted set centred
-    /// that near but no longer current is dropped. Every other counted set lies wholly
-    /// outside `nz`'s square, so the sum is exact.
+    /// `nz_r` steps of `z` (so within Chebyshev distance `nz_r`).
+    ///
+    /// Exact because of what the counts keep true in decision `epoch` (positions and the board
+    /// do not change during one) for a box of cells, the *synced* box: every agent standing in
+    /// it has its current set counted, and every counted set centred in it is current. A set
+    /// of radius `set_r` that shares a cell with `nz` is centred within Chebyshev distance
+    /// `nz_r + set_r` of `z`; when that square lies in the synced box, every counted set that
+    /// can touch `nz` is current and every current one that can is counted. Otherwise the box
+    /// grows to hold the square first (the agents in the grown box brought up to date, stale
+    /// sets centred in it dropped): a few times a decision, as its jobs lie near the agent.
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn sum_near(
         &mut self,
@@ -88,21 +136,32 @@ impl SetCounts {
         nz_r: u32,
         set_r: u32,
         nz: &Reach,
-        epoch: u32,
+        epoch: u64,
         mut current: impl FnMut(usize, CellIndex) -> Rc<Reach>,
     ) -> u32 {
         let w = self.width as i64;
         let (zx, zy) = (z as i64 % w, z as i64 / w);
-        let cheb = |c: CellIndex| ((c as i64 % w) - zx).abs().max(((c as i64 / w) - zy).abs());
         let reach = nz_r as i64 + set_r as i64;
-        for (i, pos) in agents {
-            if cheb(pos) <= reach {
-                if self.checked[i] != epoch {
-                    self.swap_in(i, pos, current(i, pos), epoch);
+        let need = SyncedBox {
+            epoch,
+            x0: zx - reach,
+            y0: zy - reach,
+            x1: zx + reach,
+            y1: zy + reach,
+        };
+        if !self.synced.holds(&need) {
+            let grown = self.synced.union(need);
+            let inside = |c: CellIndex| grown.contains(c as i64 % w, c as i64 / w);
+            for (i, pos) in agents {
+                if inside(pos) {
+                    if self.checked[i] != epoch {
+                        self.swap_in(i, pos, current(i, pos), epoch);
+                    }
+                } else if self.counted_centre(i).is_some_and(inside) {
+                    self.remove(i);
                 }
-            } else if self.counted_centre(i).is_some_and(|c| cheb(c) <= reach) {
-                self.remove(i);
             }
+            self.synced = grown;
         }
         self.sum_over(nz)
     }
@@ -186,9 +245,22 @@ fn for_each_window_difference(
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Counts {
     all: Vec<SetCounts>,
+    /// The current decision's number, from 1 (positions and the board change only between
+    /// decisions).
+    decision: u64,
 }
 
 impl Counts {
+    /// Starts a new decision: what was brought up to date in the last one may be stale.
+    pub(crate) fn new_decision(&mut self) {
+        self.decision += 1;
+    }
+
+    /// The current decision's number.
+    pub(crate) fn decision(&self) -> u64 {
+        self.decision
+    }
+
     /// The counts of `key`, made empty on first use (`agents` in the team, `cells` in the grid).
     pub(crate) fn of(
         &mut self,
@@ -266,7 +338,7 @@ mod tests {
             let mut current: Vec<Option<Rc<Reach>>> = vec![None; agents];
             let mut centre: Vec<CellIndex> = vec![CellIndex::MAX; agents];
             for step in 0..steps {
-                let epoch = step as u32 + 1;
+                let epoch = step as u64 + 1;
                 match next(4) {
                     0 => {
                         let c = next(cells as u64) as CellIndex;
@@ -337,7 +409,7 @@ mod tests {
             (nz_r, set_r) in prop::sample::select(vec![(0u32, 0u32), (2, 3), (3, 3), (10, 10), (10, 70), (63, 63), (70, 70), (5, 136)]),
             agents in 1usize..8,
             seed in any::<u64>(),
-            decisions in 1u32..30,
+            decisions in 1u64..30,
         ) {
             let cells = (width * height) as usize;
             let mut rng = seed;
@@ -403,6 +475,49 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn an_agent_just_inside_the_square_a_second_job_needs_is_counted() {
+        // Radii 2 (jobs) and 3 (sets): a set touches a job's cells from at most 5 cells away.
+        let (width, nz_r, set_r) = (30, 2, 3);
+        let pass = BitRows::new(width, width, true);
+        let jobs = BitRows::new(width, width, true);
+        let at = |x: u32, y: u32| y * width + x;
+        let mut counts = Counts::default();
+        let c = counts.of((0, MapKind::Board, set_r), width, 900, 1);
+        let current = |_: usize, p: CellIndex| set_of(&pass, p, set_r);
+        // The agent stands 6 rows below the first job: too far to count for it.
+        let agent = [(0, at(10, 16))];
+        let first = set_of(&pass, at(10, 10), nz_r).masked(&jobs);
+        assert_eq!(
+            c.sum_near(
+                agent.into_iter(),
+                at(10, 10),
+                nz_r,
+                set_r,
+                &first,
+                1,
+                current
+            ),
+            0
+        );
+        // The second job, one row down, is 5 rows from the agent: its cell (10, 13) is in both.
+        let second = set_of(&pass, at(10, 11), nz_r).masked(&jobs);
+        let plain = second.count_and(&set_of(&pass, at(10, 16), set_r));
+        assert_eq!(plain, 1);
+        assert_eq!(
+            c.sum_near(
+                agent.into_iter(),
+                at(10, 11),
+                nz_r,
+                set_r,
+                &second,
+                1,
+                current
+            ),
+            plain
+        );
     }
 
     #[test]

@@ -133,6 +133,7 @@ impl<'a> DecisionCtx<'a> {
         detail: bool,
     ) -> Self {
         cache.memo.clear();
+        cache.counts.new_decision();
         DecisionCtx {
             world,
             cache,
@@ -532,7 +533,7 @@ impl<'a> DecisionCtx<'a> {
         let team = self.team();
         let (first, members) = (team.first, team.members());
         let grid = &self.world.grid;
-        let epoch = self.cache.memo.epoch();
+        let epoch = self.cache.counts.decision();
         // Out of the cache while its sets are fetched into it (both live in the cache).
         let mut counts = std::mem::take(&mut self.cache.counts);
         let agents = &self.world.agents;
@@ -551,7 +552,7 @@ impl<'a> DecisionCtx<'a> {
                 set_r,
                 nz,
                 epoch,
-                |i, pos| cache.agent_set(&maps, kind, first + i as u32, pos, set_r),
+                |_, pos| cache.reach(&maps, kind, pos, set_r),
             );
         self.cache.counts = counts;
         n
