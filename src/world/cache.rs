@@ -72,6 +72,14 @@ impl Maps<'_> {
         }
     }
 
+    /// [`Search::run_toward`] on `kind`.
+    fn run_toward(&self, kind: MapKind, search: &mut Search, source: CellIndex, target: CellIndex) {
+        match kind {
+            MapKind::Board => search.run_toward(self.board, source, target),
+            MapKind::True => search.run_toward(self.grid, source, target),
+        }
+    }
+
     pub(crate) fn passable(&self, kind: MapKind, cell: CellIndex) -> bool {
         match kind {
             MapKind::Board => self.board.passable(cell),
@@ -168,9 +176,10 @@ impl CachedSearch {
             self.version = maps.version(kind);
         } else {
             let search = self.search.get_or_insert_with(|| Search::new(topology));
-            maps.run(kind, search, source, f64::INFINITY, Some(target));
+            maps.run_toward(kind, search, source, target);
             self.valid = true;
-            let far = search.reached().last().map_or(0.0, |r| r.1);
+            // Settled in order of length plus the bound to the target, not of length.
+            let far = search.reached().iter().fold(0.0, |m: f64, r| m.max(r.1));
             self.kind = kind;
             self.source = source;
             self.limit = f64::INFINITY;

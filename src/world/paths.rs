@@ -227,6 +227,8 @@ pub struct Search {
     epoch: u32,
     reached: Vec<(CellIndex, f64)>,
     heap: BinaryHeap<Reverse<(OrdLen, CellIndex)>>,
+    /// The cells of the current and the next level of [`Search::run_toward`].
+    levels: [Vec<CellIndex>; 2],
     source: Option<CellIndex>,
     limit: f64,
 }
@@ -264,6 +266,7 @@ impl Search {
             epoch: 0,
             reached: Vec::new(),
             heap: BinaryHeap::new(),
+            levels: [Vec::new(), Vec::new()],
             source: None,
             limit: 0.0,
         }
@@ -387,6 +390,86 @@ impl Search {
                 }
             }
         }
+    }
+
+    /// A search from `source` aimed at `target`, for stepping along a shortest path (MODEL
+    /// M9.5): it settles, with their exact lengths, every cell `c` with
+    /// `d(source, c) + h(c) ≤ d(source, target)`, `h` being a lower bound of the length from `c`
+    /// to `target` — so every cell on a shortest path from `source` to `target`, and from any
+    /// settled cell every step on a shortest path back to `source` (`h` drops by at most one a
+    /// step). That is all [`next_step`] and [`shortest_steps`] read, for `target` and for any
+    /// settled cell, so they answer as after [`Search::run`] to `target`, from far fewer cells.
+    /// If `target` is unreachable every cell reachable from `source` is settled, as by a full
+    /// search.
+    ///
+    /// On a 4-connected grid this is A* with the Manhattan distance as `h`, level by level in
+    /// `f = length + h` (a step changes `f` by 0 or 2, so a level needs no priority queue);
+    /// with diagonal moves it is [`Search::run`] with `stop_at`.
+    pub fn run_toward<M: PassMap + ?Sized>(
+        &mut self,
+        map: &M,
+        source: CellIndex,
+        target: CellIndex,
+    ) {
+        let topology = Arc::clone(&self.topology);
+        if topology.moves() != Moves::Four {
+            return self.run(map, source, f64::INFINITY, Some(target));
+        }
+        self.next_epoch();
+        self.reached.clear();
+        self.source = Some(source);
+        self.limit = f64::INFINITY;
+        let e = self.epoch;
+        let w = map.width() as i64;
+        let (tx, ty) = (target as i64 % w, target as i64 / w);
+        let h = |c: CellIndex| {
+            ((c as i64 % w) - tx).unsigned_abs() + ((c as i64 / w) - ty).unsigned_abs()
+        };
+        self.stamp[source as usize] = e;
+        self.counts[source as usize] = (0, 0);
+        let [mut level, mut next] = std::mem::take(&mut self.levels);
+        level.clear();
+        next.clear();
+        level.push(source);
+        let mut f = h(source);
+        let neighbours = &topology.neighbours;
+        loop {
+            let mut found = false;
+            while let Some(c) = level.pop() {
+                if self.settled_stamp[c as usize] == e {
+                    continue;
+                }
+                self.settled_stamp[c as usize] = e;
+                let g = self.counts[c as usize].0;
+                self.reached.push((c, g as f64));
+                found |= c == target;
+                let row: &[CellIndex; 4] = neighbours[c as usize * 4..c as usize * 4 + 4]
+                    .try_into()
+                    .expect("four neighbours");
+                for &t in row {
+                    if t == NONE || self.settled_stamp[t as usize] == e || !map.passable(t) {
+                        continue;
+                    }
+                    if self.stamp[t as usize] != e || g + 1 < self.counts[t as usize].0 {
+                        self.stamp[t as usize] = e;
+                        self.counts[t as usize] = (g + 1, 0);
+                        // h changes by one a step: f stays (towards the target) or grows by 2.
+                        if (g + 1) as u64 + h(t) == f {
+                            level.push(t);
+                        } else {
+                            next.push(t);
+                        }
+                    }
+                }
+            }
+            // The target's level is finished: every cell with f ≤ d(source, target) is settled.
+            if found || next.is_empty() {
+                break;
+            }
+            std::mem::swap(&mut level, &mut next);
+            f += 2;
+        }
+        self.levels = [level, next];
     }
 
     /// A search from several sources at once, in non-decreasing length, that calls
@@ -752,5 +835,51 @@ mod tests {
         let s = next_step(&g, &field, idx(&g, 0, 0)).unwrap();
         assert_eq!(s.to, 1);
         assert!(next_step(&g, &field, idx(&g, 1, 1)).is_none());
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(400))]
+        /// A search aimed at the agent steps it as a full search would (MODEL M9.5): at every
+        /// cell of its walk to the goal the same next step and the same set of shortest steps,
+        /// with the field reused along the walk as `PathCache` reuses it (while the walker's
+        /// cell is settled); and when the agent is cut off from the goal, the same distances
+        /// everywhere. Both move models, grids up to three words wide, a fifth of cells blocked.
+        #[test]
+        fn a_search_aimed_at_the_agent_steps_it_as_a_full_search(
+            (w, h) in (1u32..140, 1u32..30),
+            moves in proptest::sample::select(vec![Moves::Four, Moves::Eight]),
+            blocked in proptest::collection::vec(proptest::bool::weighted(0.2), 4200),
+            (goal, from) in (0u32..4200, 0u32..4200),
+        ) {
+            let cells = (w * h) as usize;
+            let g = Grid::from_cells(w, h, blocked[..cells].iter().map(|b| !b).collect()).unwrap();
+            let (goal, mut from) = (goal % cells as u32, from % cells as u32);
+            let topology = Arc::new(Topology::of(&g, moves));
+            let mut full = Search::new(&topology);
+            let mut aimed = Search::new(&topology);
+            full.run(&g, goal, f64::INFINITY, Some(from));
+            aimed.run_toward(&g, goal, from);
+            proptest::prop_assert_eq!(aimed.distance(from), full.distance(from));
+            if full.distance(from).is_none() {
+                for c in 0..cells as u32 {
+                    proptest::prop_assert_eq!(aimed.distance(c), full.distance(c), "cell {}", c);
+                }
+            }
+            for _ in 0..cells {
+                if aimed.distance(from).is_none() {
+                    aimed.run_toward(&g, goal, from);
+                }
+                full.run(&g, goal, f64::INFINITY, Some(from));
+                let (mut a, mut b) = ([Step { to: 0, diagonal: false }; 8], [Step { to: 0, diagonal: false }; 8]);
+                let (na, nb) = (shortest_steps(&g, &aimed, from, &mut a), shortest_steps(&g, &full, from, &mut b));
+                proptest::prop_assert_eq!(&a[..na], &b[..nb], "from {}", from);
+                let step = next_step(&g, &aimed, from);
+                proptest::prop_assert_eq!(step, next_step(&g, &full, from));
+                match step {
+                    Some(s) => from = s.to,
+                    None => break,
+                }
+            }
+        }
     }
 }
