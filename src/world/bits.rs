@@ -507,6 +507,39 @@ impl BitRows {
         }
     }
 
+    /// Makes this `a ∩ b` (two sets of one grid), reusing its memory.
+    pub fn assign_and(&mut self, a: &BitRows, b: &BitRows) {
+        self.width = a.width;
+        self.height = a.height;
+        self.words = a.words;
+        self.bits.clear();
+        self.bits
+            .extend(a.bits.iter().zip(&b.bits).map(|(x, y)| x & y));
+    }
+
+    /// Number of cells.
+    pub fn count(&self) -> u32 {
+        self.bits.iter().map(|b| b.count_ones()).sum()
+    }
+
+    /// The cell of rank `n` (from 0) in increasing cell index, if the set has more than `n`.
+    pub fn nth(&self, mut n: u32) -> Option<CellIndex> {
+        for (i, &word) in self.bits.iter().enumerate() {
+            let ones = word.count_ones();
+            if n >= ones {
+                n -= ones;
+                continue;
+            }
+            let mut bits = word;
+            for _ in 0..n {
+                bits &= bits - 1;
+            }
+            let x = (i % self.words) * 64 + bits.trailing_zeros() as usize;
+            return Some(((i / self.words) * self.width as usize + x) as CellIndex);
+        }
+        None
+    }
+
     /// |self ∩ other ∩ window| is computed by [`Window::count_with`]; this is |self ∩ other|.
     pub fn count_and(&self, other: &BitRows) -> u32 {
         self.bits

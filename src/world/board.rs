@@ -77,6 +77,8 @@ pub struct Board {
     /// Bit sets mirroring `known != Obstacle` and the frontier set, for bit-parallel searches.
     pass_bits: BitRows,
     frontier_bits: BitRows,
+    /// The unknown cells, as bits (where tasks respawn, MODEL M3.4).
+    unknown_bits: BitRows,
     /// Every passability change in order: the cell and whether it became an obstacle. Change
     /// number `v` (1-based, as `pass_version` counts) is `pass_log[v - 1]`.
     pass_log: Vec<(CellIndex, bool)>,
@@ -103,6 +105,7 @@ impl Board {
             blocks_wide,
             pass_bits: BitRows::new(width, height, true),
             frontier_bits: BitRows::new(width, height, false),
+            unknown_bits: BitRows::new(width, height, true),
             pass_log: Vec::new(),
         }
     }
@@ -205,6 +208,9 @@ impl Board {
             return change;
         }
         self.known[c as usize] = state;
+        if (old == Known::Unknown) != (state == Known::Unknown) {
+            self.unknown_bits.set(c, state == Known::Unknown);
+        }
         if (old == Known::Obstacle) != (state == Known::Obstacle) {
             change.passability = true;
             self.pass_bits.set(c, state != Known::Obstacle);
@@ -246,6 +252,11 @@ impl Board {
     /// The board's planning map as bits: set where not known to be an obstacle.
     pub(crate) fn pass_bits(&self) -> &BitRows {
         &self.pass_bits
+    }
+
+    /// The unknown cells as bits.
+    pub(crate) fn unknown_bits(&self) -> &BitRows {
+        &self.unknown_bits
     }
 
     /// The frontier set as bits.

@@ -130,6 +130,11 @@ impl Tasks {
         self.live -= 1;
     }
 
+    /// The cells of the live tasks (placed, not gathered), in task order.
+    pub(crate) fn live_cells(&self) -> impl Iterator<Item = CellIndex> + '_ {
+        self.all.iter().filter(|t| t.is_live()).map(|t| t.cell)
+    }
+
     /// The detected, not yet gathered tasks, in increasing id.
     #[inline]
     pub fn detected(&self) -> &[TaskId] {

@@ -25,6 +25,7 @@ use crate::model::{
 use crate::rng::{self, RngExt, Stream, StreamRng};
 
 use super::agents::{step_ticks, Agent, AgentId, Job, JobTarget, Team};
+use super::bits::BitRows;
 use super::board::{Board, Hold, HoldStatus, Known};
 use super::cache::{MapKind, PathCache};
 use super::decision::{Choice, DecisionCtx, Flight, Plan, Strategy};
@@ -94,6 +95,9 @@ pub struct Mission {
     wake_gatherers: bool,
     area_series: Vec<f64>,
     free_cells: usize,
+    /// The free cells of the true grid as bits, and a scratch set: where a task may respawn.
+    free_bits: BitRows,
+    spawn_pool: BitRows,
     observed: Vec<CellIndex>,
     /// Check the world's invariants after every event (for tests; slow).
     checking: bool,
@@ -182,6 +186,8 @@ impl Mission {
                 .collect(),
             task_rng: rng::stream(seed, Stream::Tasks),
             free_cells: grid.free_count(),
+            free_bits: BitRows::from_fn(grid.width(), grid.height(), |c| grid.is_free(c)),
+            spawn_pool: BitRows::new(1, 1, false),
             world,
             sched,
             decay_lane,

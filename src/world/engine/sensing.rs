@@ -87,29 +87,26 @@ impl Mission {
     /// A new task uniformly on a free cell that is unknown on the board and holds no task
     /// and no agent; any free cell without task or agent if none is unknown; none if neither.
     pub(super) fn respawn(&mut self, sink: &mut dyn Sink<Event>) {
-        let grid = &self.world.grid;
-        let mut occupied: Vec<CellIndex> = self.world.agents.iter().map(|a| a.pos).collect();
-        occupied.sort_unstable();
-        // Agents are few: test them last, on the cells that pass the cheap tests.
-        let allowed = |c: CellIndex| {
-            grid.is_free(c)
-                && self.world.tasks.at(c).is_none()
-                && occupied.binary_search(&c).is_err()
-        };
-        let unknown: Vec<CellIndex> = (0..grid.len() as CellIndex)
-            .filter(|&c| self.world.board.known(c) == Known::Unknown && allowed(c))
+        let mut pool = std::mem::replace(&mut self.spawn_pool, BitRows::new(1, 1, false));
+        let taken: Vec<CellIndex> = (self.world.agents.iter().map(|a| a.pos))
+            .chain(self.world.tasks.live_cells())
             .collect();
-        let pool = if unknown.is_empty() {
-            (0..grid.len() as CellIndex)
-                .filter(|&c| allowed(c))
-                .collect()
-        } else {
-            unknown
-        };
-        if pool.is_empty() {
+        let n = spawn_pool(
+            &mut pool,
+            self.world.board.unknown_bits(),
+            &self.free_bits,
+            &taken,
+        );
+        // The draw is over the pool's size and picks by rank in cell order, as M3.4 and the
+        // golden traces fix it.
+        let cell = (n > 0).then(|| {
+            let k = self.task_rng.random_range(0..n as usize);
+            pool.nth(k as u32).expect("a rank below the pool's size")
+        });
+        self.spawn_pool = pool;
+        let Some(cell) = cell else {
             return;
-        }
-        let cell = pool[self.task_rng.random_range(0..pool.len())];
+        };
         let id = self.world.tasks.place(cell, self.world.now);
         sink.record(
             self.world.now,
@@ -118,5 +115,59 @@ impl Mission {
                 cell: self.xy(cell),
             },
         );
+    }
+}
+
+/// Fills `pool` with the cells a task may respawn on (MODEL M3.4): the free cells that are
+/// unknown on the board, or every free cell if none is, without the `taken` cells (agents and
+/// live tasks); returns its size.
+fn spawn_pool(pool: &mut BitRows, unknown: &BitRows, free: &BitRows, taken: &[CellIndex]) -> u32 {
+    pool.assign_and(unknown, free);
+    for &c in taken {
+        pool.set(c, false);
+    }
+    let n = pool.count();
+    if n > 0 {
+        return n;
+    }
+    pool.assign_and(free, free);
+    for &c in taken {
+        pool.set(c, false);
+    }
+    pool.count()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// The pool holds, rank by rank, the cells the list of allowed cells in increasing
+        /// index held (the draw picks `pool[k]`), with its fallback to every free cell.
+        #[test]
+        fn the_spawn_pool_ranks_the_allowed_cells_in_cell_order(
+            (w, h) in (1u32..150, 1u32..20),
+            cells in proptest::collection::vec((any::<bool>(), proptest::bool::weighted(0.3)), 3000),
+            taken in proptest::collection::vec(0u32..3000, 0..40),
+        ) {
+            let n = (w * h) as usize;
+            let free = BitRows::from_fn(w, h, |c| cells[c as usize].0);
+            let unknown = BitRows::from_fn(w, h, |c| cells[c as usize].1);
+            let taken: Vec<CellIndex> = taken.into_iter().map(|c| c % n as u32).collect();
+            let allowed = |c: CellIndex| free.get(c) && !taken.contains(&c);
+            let mut plain: Vec<CellIndex> =
+                (0..n as u32).filter(|&c| unknown.get(c) && allowed(c)).collect();
+            if plain.is_empty() {
+                plain = (0..n as u32).filter(|&c| allowed(c)).collect();
+            }
+            let mut pool = BitRows::new(1, 1, false);
+            let size = spawn_pool(&mut pool, &unknown, &free, &taken);
+            prop_assert_eq!(size as usize, plain.len());
+            for (k, &c) in plain.iter().enumerate() {
+                prop_assert_eq!(pool.nth(k as u32), Some(c));
+            }
+            prop_assert_eq!(pool.nth(size), None);
+        }
     }
 }
