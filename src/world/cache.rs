@@ -253,7 +253,9 @@ fn still_valid(
                     (c % width).abs_diff(centre % width),
                     (c / width).abs_diff(centre / width),
                 );
-                dx.max(dy) > r + 1 || !w.affected_by(c, blocked, width, height)
+                // Farther than r in Manhattan distance, a cell lies on no path of at most r
+                // steps (4-connected: a step changes x + y by one).
+                dx + dy > r || !w.affected_by(c, blocked, width, height)
             });
     if still {
         *version = current;
@@ -978,6 +980,35 @@ mod tests {
         assert!(!Rc::ptr_eq(&a, &c));
         // (0,0); (0,1); (0,2), (1,1); (0,3), (1,2), (2,1): the obstacle at (1,0) cuts the rest.
         assert_eq!(c.len(), 7, "{c:?}");
+    }
+
+    #[test]
+    fn a_window_set_is_kept_when_a_cell_opens_beyond_its_radius_in_manhattan_distance() {
+        // Radius 3 around (10, 10) on an open board: (13, 11) is 4 steps away but next to the
+        // reached (13, 10) and (12, 11). Blocked and then unknown again, it changes nothing
+        // within 3 steps, and the set is kept; (11, 11), 2 steps away, changes the set.
+        let grid = Grid::new(30, 30).unwrap();
+        let mut board = Board::new(30, 30);
+        let mut cache = PathCache::new(&grid, Moves::Four, DistanceKind::Path, 1);
+        let at = |x: u32, y: u32| y * 30 + x;
+        let set = |cache: &mut PathCache, board: &Board| {
+            let maps = Maps { board, grid: &grid };
+            cache.reach(&maps, MapKind::Board, at(10, 10), 3)
+        };
+        let a = set(&mut cache, &board);
+        assert_eq!(a.len(), 25);
+        board.set_known(at(13, 11), Known::Obstacle);
+        board.set_known(at(13, 11), Known::Unknown);
+        let b = set(&mut cache, &board);
+        assert!(Rc::ptr_eq(&a, &b), "kept: the opened cell is 4 steps away");
+        board.set_known(at(11, 11), Known::Obstacle);
+        let c = set(&mut cache, &board);
+        assert!(!Rc::ptr_eq(&a, &c));
+        assert_eq!(
+            c.len(),
+            24,
+            "the obstacle leaves the set; every other cell goes round it"
+        );
     }
 
     #[test]
