@@ -37,8 +37,8 @@ pub(crate) struct SetCounts {
     synced: SyncedBox,
 }
 
-/// A box of cells (inclusive bounds, possibly past the grid) in one decision; empty in any
-/// other decision.
+/// A box of cells in diagonal coordinates (u = x + y, v = x − y; inclusive bounds, possibly
+/// past the grid) in one decision; empty in any other decision.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 struct SyncedBox {
     epoch: u64,
@@ -118,16 +118,19 @@ impl SetCounts {
 
     /// Σ over the agents a of |`nz` ∩ B_a|, B_a being `current(i, pos)`, agent `i`'s set of
     /// radius `set_r` at its position (`agents`: index and position), `nz` lying within
-    /// `nz_r` steps of `z` (so within Chebyshev distance `nz_r`).
+    /// `nz_r` steps of `z`, all on a 4-connected grid (so a set of radius r lies within
+    /// Manhattan distance r of its centre).
     ///
     /// Exact because of what the counts keep true in decision `epoch` (positions and the board
-    /// do not change during one) for a box of cells, the *synced* box: every agent standing in
-    /// it has its current set counted, and every counted set centred in it is current. A set
-    /// of radius `set_r` that shares a cell with `nz` is centred within Chebyshev distance
-    /// `nz_r + set_r` of `z`; when that square lies in the synced box, every counted set that
-    /// can touch `nz` is current and every current one that can is counted. Otherwise the box
-    /// grows to hold the square first (the agents in the grown box brought up to date, stale
-    /// sets centred in it dropped): a few times a decision, as its jobs lie near the agent.
+    /// do not change during one) for a box of cells, the *synced* box, taken in the diagonal
+    /// coordinates u = x + y, v = x − y (where a Manhattan ball is a square): every agent
+    /// standing in it has its current set counted, and every counted set centred in it is
+    /// current. A set of radius `set_r` that shares a cell with `nz` is centred within
+    /// Manhattan distance `nz_r + set_r` of `z`; when that square lies in the synced box,
+    /// every counted set that can touch `nz` is current and every current one that can is
+    /// counted. Otherwise the box grows to hold the square first (the agents in the grown box
+    /// brought up to date, stale sets centred in it dropped): a few times a decision, as its
+    /// jobs lie near the agent.
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn sum_near(
         &mut self,
@@ -140,18 +143,25 @@ impl SetCounts {
         mut current: impl FnMut(usize, CellIndex) -> Rc<Reach>,
     ) -> u32 {
         let w = self.width as i64;
-        let (zx, zy) = (z as i64 % w, z as i64 / w);
+        let diagonal = |c: CellIndex| {
+            let (x, y) = (c as i64 % w, c as i64 / w);
+            (x + y, x - y)
+        };
+        let (zu, zv) = diagonal(z);
         let reach = nz_r as i64 + set_r as i64;
         let need = SyncedBox {
             epoch,
-            x0: zx - reach,
-            y0: zy - reach,
-            x1: zx + reach,
-            y1: zy + reach,
+            x0: zu - reach,
+            y0: zv - reach,
+            x1: zu + reach,
+            y1: zv + reach,
         };
         if !self.synced.holds(&need) {
             let grown = self.synced.union(need);
-            let inside = |c: CellIndex| grown.contains(c as i64 % w, c as i64 / w);
+            let inside = |c: CellIndex| {
+                let (u, v) = diagonal(c);
+                grown.contains(u, v)
+            };
             for (i, pos) in agents {
                 if inside(pos) {
                     if self.checked[i] != epoch {
@@ -478,46 +488,42 @@ mod tests {
     }
 
     #[test]
-    fn an_agent_just_inside_the_square_a_second_job_needs_is_counted() {
-        // Radii 2 (jobs) and 3 (sets): a set touches a job's cells from at most 5 cells away.
-        let (width, nz_r, set_r) = (30, 2, 3);
+    fn an_agent_one_past_the_synced_box_is_counted_for_the_job_that_needs_it() {
+        // Radii 2 (jobs) and 3 (sets): a set touches a job's cells from at most 5 steps away.
+        // Two first jobs next to the last one grow the synced box to all but one diagonal of
+        // the square the last job needs (u = x + y or v = x − y one short on one side), and the
+        // agent stands on that diagonal, 5 steps from the last job: it must be brought in.
+        let (width, nz_r, set_r) = (30u32, 2, 3);
         let pass = BitRows::new(width, width, true);
         let jobs = BitRows::new(width, width, true);
-        let at = |x: u32, y: u32| y * width + x;
-        let mut counts = Counts::default();
-        let c = counts.of((0, MapKind::Board, set_r), width, 900, 1);
-        let current = |_: usize, p: CellIndex| set_of(&pass, p, set_r);
-        // The agent stands 6 rows below the first job: too far to count for it.
-        let agent = [(0, at(10, 16))];
-        let first = set_of(&pass, at(10, 10), nz_r).masked(&jobs);
-        assert_eq!(
-            c.sum_near(
-                agent.into_iter(),
-                at(10, 10),
-                nz_r,
-                set_r,
-                &first,
-                1,
-                current
-            ),
-            0
-        );
-        // The second job, one row down, is 5 rows from the agent: its cell (10, 13) is in both.
-        let second = set_of(&pass, at(10, 11), nz_r).masked(&jobs);
-        let plain = second.count_and(&set_of(&pass, at(10, 16), set_r));
-        assert_eq!(plain, 1);
-        assert_eq!(
-            c.sum_near(
-                agent.into_iter(),
-                at(10, 11),
-                nz_r,
-                set_r,
-                &second,
-                1,
-                current
-            ),
-            plain
-        );
+        let at = |x: i64, y: i64| (y * width as i64 + x) as CellIndex;
+        let (zx, zy) = (15, 15);
+        // (agent's offset from the last job, the first two jobs' offsets)
+        let cases = [
+            ((3, 2), [(-1, 0), (0, -1)]), // u one short above
+            ((-3, -2), [(1, 0), (0, 1)]), // u one short below
+            ((3, -2), [(-1, 0), (0, 1)]), // v one short above
+            ((-3, 2), [(1, 0), (0, -1)]), // v one short below
+        ];
+        for ((ax, ay), firsts) in cases {
+            let agent = [(0, at(zx + ax, zy + ay))];
+            let mut counts = Counts::default();
+            let c = counts.of((0, MapKind::Board, set_r), width, 900, 1);
+            let current = |_: usize, p: CellIndex| set_of(&pass, p, set_r);
+            for (fx, fy) in firsts {
+                let z = at(zx + fx, zy + fy);
+                let nz = set_of(&pass, z, nz_r).masked(&jobs);
+                assert_eq!(
+                    c.sum_near(agent.into_iter(), z, nz_r, set_r, &nz, 1, current),
+                    0
+                );
+            }
+            let nz = set_of(&pass, at(zx, zy), nz_r).masked(&jobs);
+            let plain = nz.count_and(&set_of(&pass, agent[0].1, set_r));
+            assert!(plain > 0, "agent at ({ax}, {ay})");
+            let summed = c.sum_near(agent.into_iter(), at(zx, zy), nz_r, set_r, &nz, 1, current);
+            assert_eq!(summed, plain, "agent at ({ax}, {ay})");
+        }
     }
 
     #[test]
