@@ -90,6 +90,39 @@ mod tests {
     }
 
     #[test]
+    fn a_frontier_no_path_reaches_is_never_the_nearest_with_euclidean_distances() {
+        // Regression (engine_props found it): with `distance euclidean` a frontier walled off
+        // on the board has an infinite distance, and the fallback to every frontier at an
+        // unbounded radius took it (∞ ≤ ∞), so the hunter chose it, found no path, released
+        // it and chose it again (M5.5, M9.10). Here the only frontiers lie behind a known wall.
+        let (mut w, _) = world(
+            grid(&["......."; 3]),
+            &[p(1, 1), p(2, 1)],
+            (3.0, 6.0),
+            &[],
+            (3.0, 6.0),
+        );
+        let left: Vec<Point> = (0..4).flat_map(|x| (0..3).map(move |y| p(x, y))).collect();
+        reveal(&mut w, &left);
+        for y in 0..3 {
+            let cell = w.grid.index(p(4, y)).unwrap();
+            w.board.set_known(cell, Known::Obstacle);
+        }
+        reveal(&mut w, &[p(5, 1)]);
+        assert!(!w.board.frontiers().is_empty(), "frontiers beyond the wall");
+        w.metric = crate::model::DistanceKind::Euclidean;
+        let mut c = crate::world::cache::PathCache::new(
+            &w.grid,
+            w.moves,
+            crate::model::DistanceKind::Euclidean,
+            w.agents.len(),
+        );
+        let mut rng = stream(1, Stream::Agent(0));
+        let mut ctx = DecisionCtx::new(&w, &mut c, 0, &mut rng, false);
+        assert_eq!(Partition.choose(&mut ctx), None);
+    }
+
+    #[test]
     fn m8_3_a_hunter_keeps_to_its_own_part() {
         let (w, mut c) = corridor();
         // A's own part holds (1,1) only; the nearer (7,1) is B's.

@@ -265,7 +265,7 @@ impl<'a> DecisionCtx<'a> {
                 let d = self
                     .cache
                     .agent_distance(&maps, MapKind::Board, id, pos, f, radius);
-                if length_le(d, radius) {
+                if d.is_finite() && length_le(d, radius) {
                     out.push((f, d));
                 }
             }
@@ -380,7 +380,7 @@ impl<'a> DecisionCtx<'a> {
             let d = self
                 .cache
                 .agent_distance(&maps, kind, id, pos, cell, radius);
-            if length_le(d, radius) {
+            if d.is_finite() && length_le(d, radius) {
                 out.push((t, d));
             }
         }
