@@ -266,6 +266,9 @@ pub struct Scratch {
     pass: Vec<u128>,
     /// The diamond |dx| + |dy| ≤ r of the last radius, as window rows.
     diamond: Vec<u128>,
+    /// Low and high words of passability and of the sets within k − 1 and k steps, for
+    /// windows wider than 64 columns ([`grow_window_halves`]).
+    halves: [Vec<u64>; 6],
 }
 
 /// Fills `out` with the cells within 4-connected path distance `r` of `centre` through cells
@@ -381,8 +384,82 @@ fn search_window(
     if side <= 64 {
         grow_window_u64(&scratch.pass, r, &mut out.rows, y0, x0, layer);
     } else {
-        grow_window_u128(&scratch.pass, r, &mut out.rows, y0, x0, layer);
+        grow_window_halves(
+            &scratch.pass,
+            r,
+            &mut out.rows,
+            y0,
+            x0,
+            &mut scratch.halves,
+            layer,
+        );
     }
+}
+
+/// The layered growth of [`search_window`] for windows wider than 64 columns: each `u128` row
+/// as its low and high words in separate arrays, so that a layer is one [`grow_band`] (on
+/// 256-bit vectors where the processor has them; the same bits as shifting `u128` rows, which
+/// [`grow_window_u128`] does, one row at a time). The band of a layer is cut to the rows of the
+/// window inside the grid, `rows_in_grid`: the others have no passable cell and stay empty.
+fn grow_window_halves(
+    pass: &[u128],
+    r: u32,
+    rows: &mut Vec<u128>,
+    y0: i64,
+    x0: i64,
+    halves: &mut [Vec<u64>; 6],
+    mut layer: impl FnMut(u32, i64, i64, u128),
+) {
+    let side = 2 * r as usize + 1;
+    debug_assert!(pass.len() == side && r <= MAX_WINDOW_RADIUS);
+    let [pl, ph, sl, sh, tl, th] = halves;
+    pl.clear();
+    pl.extend(pass.iter().map(|&v| v as u64));
+    ph.clear();
+    ph.extend(pass.iter().map(|&v| (v >> 64) as u64));
+    // The sets within k − 1 and k steps, each with a zero row above and below the window:
+    // row j's neighbours are entries j and j + 2, without bounds tests.
+    for v in [&mut *sl, &mut *sh, &mut *tl, &mut *th] {
+        v.clear();
+        v.resize(side + 2, 0);
+    }
+    // Window rows j with a passable cell lie in first ..= last (rows off the grid have none).
+    let first = pass.iter().position(|&v| v != 0).unwrap_or(side);
+    let last = pass.iter().rposition(|&v| v != 0).unwrap_or(0);
+    let c = r as usize;
+    sl[c + 1] = 1 << r;
+    layer(0, y0 + c as i64, x0, 1u128 << r);
+    for k in 1..=c {
+        // Rows c ± k, within the rows that have passable cells (the others stay empty; the
+        // centre's row always counts, as the centre is in the set even when an obstacle).
+        let lo = (c - k).max(first.min(c));
+        let hi = (c + k).min(last.max(c));
+        let n = hi + 1 - lo;
+        let (fl, fh) = (&sl[lo..lo + n + 2], &sh[lo..lo + n + 2]);
+        let (xl, xh) = (&mut tl[lo + 1..lo + n + 1], &mut th[lo + 1..lo + n + 1]);
+        if grow_band(fl, fh, xl, xh, &pl[lo..lo + n], &ph[lo..lo + n]) == 0 {
+            break; // Nothing new: the set is saturated (and t is stale).
+        }
+        for i in 0..n {
+            let (g, cur) = (
+                xl[i] as u128 | (xh[i] as u128) << 64,
+                fl[i + 1] as u128 | (fh[i + 1] as u128) << 64,
+            );
+            let new = g & !cur;
+            if new != 0 {
+                layer(k as u32, y0 + (lo + i) as i64, x0, new);
+            }
+        }
+        std::mem::swap(sl, tl);
+        std::mem::swap(sh, th);
+    }
+    rows.clear();
+    rows.extend(
+        sl[1..=side]
+            .iter()
+            .zip(&sh[1..=side])
+            .map(|(&l, &h)| l as u128 | (h as u128) << 64),
+    );
 }
 
 macro_rules! grow_window {
@@ -447,6 +524,8 @@ macro_rules! grow_window {
 }
 
 grow_window!(grow_window_u64, u64, 66);
+// The one-row-at-a-time build of wide windows, kept as the reference of [`grow_window_halves`].
+#[cfg(test)]
 grow_window!(grow_window_u128, u128, 130);
 
 /// Scratch rows for [`reach4_rows`] and [`reach4_rows_set`].
@@ -1738,6 +1817,53 @@ mod tests {
                 prop_assert_eq!(short.contains_xy(p.x, p.y), s.distance(c).is_some(), "cell {}", c);
                 prop_assert_eq!(layers.get(&c).map(|&k| k as f64), s.distance(c), "layer of {}", c);
             }
+        }
+    }
+
+    proptest! {
+        /// Windows wider than 64 columns grow on low and high words ([`grow_window_halves`],
+        /// one [`grow_band`] a layer, its band cut to the rows inside the grid): the same rows
+        /// and the same layers, in the same order, as the `u128` rows grown one at a time, with
+        /// windows past every edge of the grid, walls with gaps and centres on obstacles.
+        #[test]
+        fn a_wide_window_grows_alike_on_halves_and_u128_rows(
+            (w, h) in prop_oneof![(1u32..40, 1u32..40), (40u32..140, 40u32..140)],
+            obstacles in proptest::collection::vec((0u32..140, 0u32..140), 0..400),
+            walls in proptest::collection::vec((0u32..140, 0u32..140, any::<bool>()), 0..4),
+            at in (0u32..140, 0u32..140),
+            r in 32u32..=MAX_WINDOW_RADIUS,
+        ) {
+            let mut g = crate::model::Grid::new(w as u64, h as u64).unwrap();
+            for (x, y) in obstacles {
+                g.set_free_at(Point::new((x % w) as i64, (y % h) as i64), false);
+            }
+            for (x, y, across) in walls {
+                let (x, y) = (x % w, y % h);
+                if across {
+                    (0..w).filter(|&i| i != x).for_each(|i| g.set_free_at(Point::new(i as i64, y as i64), false));
+                } else {
+                    (0..h).filter(|&j| j != y).for_each(|j| g.set_free_at(Point::new(x as i64, j as i64), false));
+                }
+            }
+            let pass = BitRows::from_fn(w, h, |c| g.is_free(c));
+            let centre = g.index(Point::new((at.0 % w) as i64, (at.1 % h) as i64)).unwrap();
+            let (cx, cy) = ((centre % w) as i64, (centre / w) as i64);
+            let (x0, y0, side) = (cx - r as i64, cy - r as i64, 2 * r + 1);
+            let mut rows = Vec::new();
+            pass.window_rows(y0, x0, side, side as usize, &mut rows);
+            let (mut halves, mut wide) = (Vec::new(), Vec::new());
+            let (mut layers_halves, mut layers_wide) = (Vec::new(), Vec::new());
+            let mut scratch = Scratch::default();
+            // Twice with one scratch: what a search leaves behind must not leak into the next.
+            for _ in 0..2 {
+                layers_halves.clear();
+                grow_window_halves(&rows, r, &mut halves, y0, x0, &mut scratch.halves, |k, y, x, b| {
+                    layers_halves.push((k, y, x, b))
+                });
+            }
+            grow_window_u128(&rows, r, &mut wide, y0, x0, |k, y, x, b| layers_wide.push((k, y, x, b)));
+            prop_assert_eq!(&halves, &wide);
+            prop_assert_eq!(&layers_halves, &layers_wide);
         }
     }
 

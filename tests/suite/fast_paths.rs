@@ -33,7 +33,7 @@ fn case() -> impl Strategy<Value = Case> {
         0u32..25,
         (1u32..16, 1u32..6),
         (
-            prop::sample::select(vec![3.0, 10.0, 40.0, 64.0, 70.0, 136.0]),
+            prop::sample::select(vec![3.0, 10.0, 40.0, 61.0, 64.0, 70.0, 136.0]),
             prop::sample::select(vec![0.0, 30.0, 100.0, 200.0]),
         ),
         proptest::option::weighted(0.8, 3.0f64..40.0),
@@ -131,18 +131,21 @@ proptest! {
     }
 }
 
-/// The paper's confined map with the large cases: 16 hunters and 8 gatherers, and
-/// margins 70 .. 136 (whole-row reach sets for both counters), with a short decay so that
-/// obstacles decay and are seen again inside cached reach sets.
+/// The paper's confined map with the large cases: 16 hunters and 8 gatherers, margins
+/// 70 .. 136 (whole-row reach sets for both counters) and a mid point of the Figure 6a grid,
+/// 61 .. 106 (windows wider than 64 columns), with a short decay so that obstacles decay and
+/// are seen again inside cached reach sets.
 #[test]
 fn the_confined_map_at_paper_scale_is_unchanged_by_the_fast_paths() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/paper/confined.hgs");
     let base = hgsim::lang::check_file(std::path::Path::new(path))
         .scenario
         .expect("the confined scenario checks");
-    for (hunters, gatherers, rc, ru, decay) in
-        [(16, 8, 10.0, 110.0, 30.0), (4, 2, 70.0, 136.0, 20.0)]
-    {
+    for (hunters, gatherers, rc, ru, decay) in [
+        (16, 8, 10.0, 110.0, 30.0),
+        (4, 2, 70.0, 136.0, 20.0),
+        (4, 2, 61.0, 106.0, 20.0),
+    ] {
         let mut s = base.clone();
         s.horizon = 50.0;
         s.knowledge.decay = Some(decay);
