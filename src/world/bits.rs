@@ -568,6 +568,16 @@ impl BitRows {
         }
     }
 
+    /// self ∩ `other` (a set of the same grid) into `out`, reusing its memory.
+    pub fn intersect_into(&self, other: &BitRows, out: &mut BitRows) {
+        out.width = self.width;
+        out.height = self.height;
+        out.words = self.words;
+        out.bits.clear();
+        out.bits
+            .extend(self.bits.iter().zip(&other.bits).map(|(a, b)| a & b));
+    }
+
     /// |self ∩ other ∩ window| is computed by [`Window::count_with`]; this is |self ∩ other|.
     pub fn count_and(&self, other: &BitRows) -> u32 {
         self.bits
@@ -2150,6 +2160,13 @@ mod tests {
                 Reach::Rows(o)
             };
             let rb_win = Reach::compute(&pass, g.index(Point::new(b.0, b.1)).unwrap(), rb, &mut scr, &mut rows);
+            // Intersected into reused memory (first with another set): what `masked` gives.
+            if let Reach::Rows(rows) = &ra_rows {
+                let mut into = BitRows::new(0, 0, false);
+                rows.intersect_into(&pass, &mut into);
+                rows.intersect_into(&set, &mut into);
+                prop_assert_eq!(&Reach::Rows(into), &ra_rows.masked(&set));
+            }
             prop_assert_eq!(ra_rows.masked(&set).count_and(&rb_win), n2);
             prop_assert_eq!(rb_win.count_and(&ra_rows.masked(&set)), n2);
             prop_assert_eq!(ra_rows.masked(&set).len(), n1);

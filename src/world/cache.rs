@@ -325,6 +325,8 @@ pub struct PathCache {
     scratch_bits: bits::Scratch,
     scratch_rows: bits::RowScratch,
     spare: Reach,
+    /// The same for whole-row sets.
+    spare_rows: BitRows,
     /// Whole-row reach sets by map, centre and radius, with their distances (bounded).
     rows: HashMap<ReachKey, RowEntry, FxBuildHasher>,
     rows_bytes: usize,
@@ -412,6 +414,7 @@ impl PathCache {
             scratch_bits: bits::Scratch::default(),
             scratch_rows: bits::RowScratch::default(),
             spare: Reach::Window(bits::Window::empty()),
+            spare_rows: BitRows::new(0, 0, false),
             true_pass: BitRows::from_fn(grid.width(), grid.height(), |c| grid.is_free(c)),
             components: [Components::default(), Components::default()],
             topology,
@@ -885,22 +888,32 @@ impl PathCache {
         set: &BitRows,
     ) -> Reach {
         let reach = self.reach(maps, kind, centre, r);
-        match (
-            &*reach,
-            std::mem::replace(&mut self.spare, Reach::Window(bits::Window::empty())),
-        ) {
-            (Reach::Window(w), Reach::Window(mut out)) => {
+        match &*reach {
+            Reach::Window(w) => {
+                let mut out = match std::mem::replace(
+                    &mut self.spare,
+                    Reach::Window(bits::Window::empty()),
+                ) {
+                    Reach::Window(out) => out,
+                    Reach::Rows(_) => bits::Window::empty(),
+                };
                 w.intersect_into(set, &mut out);
                 Reach::Window(out)
             }
-            (other, _) => other.masked(set),
+            Reach::Rows(rows) => {
+                // Whole rows (large margins): one such set a candidate, so not allocated anew.
+                let mut out = std::mem::replace(&mut self.spare_rows, BitRows::new(0, 0, false));
+                rows.intersect_into(set, &mut out);
+                Reach::Rows(out)
+            }
         }
     }
 
     /// Returns a set from [`PathCache::masked_reach`] for reuse.
     pub(crate) fn recycle(&mut self, set: Reach) {
-        if matches!(set, Reach::Window(_)) {
-            self.spare = set;
+        match set {
+            Reach::Window(_) => self.spare = set,
+            Reach::Rows(rows) => self.spare_rows = rows,
         }
     }
 
