@@ -217,6 +217,24 @@ impl Window {
     pub fn count_with(&self, set: &BitRows) -> u32 {
         let side = 2 * self.r + 1;
         let (x0, y0) = (self.cx - self.r as i64, self.cy - self.r as i64);
+        if set.words == 2 && x0.abs() < 128 {
+            // Grids up to 128 columns: a grid row is one u128, shifted to the window's columns
+            // in a loop over the rows both hold, without bounds tests.
+            let first = (-y0).max(0);
+            let end = (self.rows.len() as i64).min(set.height as i64 - y0);
+            if first >= end {
+                return 0;
+            }
+            let ours = &self.rows[first as usize..end as usize];
+            let grid = &set.bits[2 * (first + y0) as usize..2 * (end + y0) as usize];
+            let pairs = ours.iter().zip(grid.chunks_exact(2));
+            let row = |p: &[u64]| p[0] as u128 | (p[1] as u128) << 64;
+            return if x0 >= 0 {
+                pairs.map(|(&a, p)| (a & row(p) >> x0).count_ones()).sum()
+            } else {
+                pairs.map(|(&a, p)| (a & row(p) << -x0).count_ones()).sum()
+            };
+        }
         // Row by row, skipping empty rows (a neighbourhood's jobs are usually few).
         let mut n = 0;
         for (j, &row) in self.rows.iter().enumerate() {
@@ -1668,24 +1686,23 @@ impl Window {
         if shift.abs() >= 128 {
             return 0;
         }
-        let mut n = 0;
-        for (j, &row) in self.rows.iter().enumerate() {
-            if row == 0 {
-                continue;
-            }
-            let oj = y0 + j as i64 - (other.cy - other.r as i64);
-            if oj < 0 || oj >= other.rows.len() as i64 {
-                continue;
-            }
-            let orow = other.rows[oj as usize];
-            let aligned = if shift >= 0 {
-                orow >> shift
-            } else {
-                orow << (-shift)
-            };
-            n += (row & aligned).count_ones();
+        // Our row j is row j + dy of `other`: only the rows both hold count, as slices of one
+        // length (no bounds tests), with the shift's direction chosen once (the hot loop of
+        // neighbourhood sums at margins of a few dozen cells).
+        let dy = y0 - (other.cy - other.r as i64);
+        let first = (-dy).max(0);
+        let end = (self.rows.len() as i64).min(other.rows.len() as i64 - dy);
+        if first >= end {
+            return 0;
         }
-        n
+        let ours = &self.rows[first as usize..end as usize];
+        let theirs = &other.rows[(first + dy) as usize..(end + dy) as usize];
+        let pairs = ours.iter().zip(theirs);
+        if shift >= 0 {
+            pairs.map(|(&a, &b)| (a & b >> shift).count_ones()).sum()
+        } else {
+            pairs.map(|(&a, &b)| (a & b << -shift).count_ones()).sum()
+        }
     }
 
     /// Calls `f(x, y)` for every cell of the window.
@@ -2130,12 +2147,15 @@ mod tests {
     }
 
     proptest! {
-        /// Intersections counted with shifted windows equal the counts over explicit cells.
+        /// Intersections counted with shifted windows equal the counts over explicit cells, for
+        /// small windows and windows wider than the grid (shifts up to 126 columns).
         #[test]
         fn window_counts_equal_explicit_counts(
             obstacles in proptest::collection::vec((0i64..30, 0i64..20), 0..80),
             marks in proptest::collection::vec((0i64..30, 0i64..20), 0..80),
-            a in (0i64..30, 0i64..20), b in (0i64..30, 0i64..20), ra in 0u32..9, rb in 0u32..9,
+            a in (0i64..30, 0i64..20), b in (0i64..30, 0i64..20),
+            ra in prop_oneof![0u32..9, 20u32..=MAX_WINDOW_RADIUS],
+            rb in prop_oneof![0u32..9, 20u32..=MAX_WINDOW_RADIUS],
         ) {
             let mut g = crate::model::Grid::new(30, 20).unwrap();
             for (x, y) in obstacles { g.set_free_at(Point::new(x, y), false); }
