@@ -597,13 +597,30 @@ impl BitRows {
     }
 
     /// |self ∩ other ∩ window| is computed by [`Window::count_with`]; this is |self ∩ other|.
+    ///
+    /// The intersections of neighbourhood sums at large margins, whole grids each: on 256-bit
+    /// vectors where the processor has them (detected once at run time, as [`grow_band`]).
     pub fn count_and(&self, other: &BitRows) -> u32 {
-        self.bits
-            .iter()
-            .zip(&other.bits)
-            .map(|(a, b)| (a & b).count_ones())
-            .sum()
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor supports AVX2, checked just above.
+            return unsafe { count_and_avx2(&self.bits, &other.bits) };
+        }
+        count_and_portable(&self.bits, &other.bits)
     }
+}
+
+/// [`BitRows::count_and`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn count_and_avx2(a: &[u64], b: &[u64]) -> u32 {
+    count_and_portable(a, b)
+}
+
+/// [`BitRows::count_and`] for any processor (and the body of its AVX2 version).
+#[inline(always)]
+fn count_and_portable(a: &[u64], b: &[u64]) -> u32 {
+    a.iter().zip(b).map(|(a, b)| (a & b).count_ones()).sum()
 }
 
 /// [`reach4_layers`] for any radius, over whole rows of the grid: fills `out` with the cells
@@ -2015,6 +2032,23 @@ mod tests {
             let grew = grow_band(&fl, &fh, &mut xl, &mut xh, &pl, &ph);
             let grew_portable = grow_band_portable(&fl, &fh, &mut yl, &mut yh, &pl, &ph);
             prop_assert_eq!((grew, &xl, &xh), (grew_portable, &yl, &yh));
+        }
+
+        #[test]
+        fn intersections_count_alike_on_every_instruction_set(
+            words in proptest::collection::vec((any::<u64>(), any::<u64>()), 0..300),
+        ) {
+            // Any length (vectors of four words and the tail), against the plain sum of
+            // popcounts and the portable loop.
+            let (a, b): (Vec<u64>, Vec<u64>) = words.into_iter().unzip();
+            let plain: u32 = a.iter().zip(&b).map(|(x, y)| (x & y).count_ones()).sum();
+            let n = a.len() as u32;
+            let (sa, sb) = (
+                BitRows { width: 64, height: n, words: 1, bits: a.clone() },
+                BitRows { width: 64, height: n, words: 1, bits: b.clone() },
+            );
+            prop_assert_eq!(sa.count_and(&sb), plain);
+            prop_assert_eq!(count_and_portable(&a, &b), plain);
         }
 
         #[test]
