@@ -1509,7 +1509,7 @@ impl Reach {
     pub fn len(&self) -> u32 {
         match self {
             Reach::Window(w) => w.len(),
-            Reach::Rows(r) => r.bits.iter().map(|b| b.count_ones()).sum(),
+            Reach::Rows(r) => r.count_and(r),
         }
     }
 
