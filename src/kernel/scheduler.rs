@@ -172,6 +172,7 @@ impl<K: Hash + Eq + Clone> Scheduler<K> {
 
     /// Schedules (or moves) lane slot `index` to tick `at`. Times must not decrease from one
     /// lane call to the next; that is what makes a lane a FIFO.
+    #[inline]
     pub(crate) fn schedule_lane(
         &mut self,
         lane: LaneId,
