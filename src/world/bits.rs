@@ -1649,6 +1649,29 @@ impl Window {
         out.r = self.r;
         out.diamond = self.diamond;
         out.rows.clear();
+        if set.words == 2 && x0.abs() < 128 {
+            // Grids up to 128 columns (a candidate's jobs at every decision): each grid row is
+            // one u128, shifted to the window's columns and masked by our row in one pass over
+            // the rows inside the grid (our rows hold no column past the side).
+            out.rows.resize(self.rows.len(), 0);
+            let first = (-y0).max(0);
+            let end = (self.rows.len() as i64).min(set.height as i64 - y0);
+            if first < end {
+                let (first, end) = (first as usize, end as usize);
+                let grid =
+                    &set.bits[2 * (first as i64 + y0) as usize..2 * (end as i64 + y0) as usize];
+                let rows = out.rows[first..end]
+                    .iter_mut()
+                    .zip(self.rows[first..end].iter().zip(grid.chunks_exact(2)));
+                let row = |p: &[u64]| p[0] as u128 | (p[1] as u128) << 64;
+                if x0 >= 0 {
+                    rows.for_each(|(o, (&a, p))| *o = a & row(p) >> x0);
+                } else {
+                    rows.for_each(|(o, (&a, p))| *o = a & row(p) << -x0);
+                }
+            }
+            return;
+        }
         set.window_rows(y0, x0, side, self.rows.len(), &mut out.rows);
         for (o, &row) in out.rows.iter_mut().zip(&self.rows) {
             *o &= row;
