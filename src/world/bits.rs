@@ -217,6 +217,24 @@ impl Window {
     pub fn count_with(&self, set: &BitRows) -> u32 {
         let side = 2 * self.r + 1;
         let (x0, y0) = (self.cx - self.r as i64, self.cy - self.r as i64);
+        if set.words == 2 && x0.abs() < 128 {
+            // Grids up to 128 columns: a grid row is one u128, shifted to the window's columns
+            // in a loop over the rows both hold, without bounds tests.
+            let first = (-y0).max(0);
+            let end = (self.rows.len() as i64).min(set.height as i64 - y0);
+            if first >= end {
+                return 0;
+            }
+            let ours = &self.rows[first as usize..end as usize];
+            let grid = &set.bits[2 * (first + y0) as usize..2 * (end + y0) as usize];
+            let pairs = ours.iter().zip(grid.chunks_exact(2));
+            let row = |p: &[u64]| p[0] as u128 | (p[1] as u128) << 64;
+            return if x0 >= 0 {
+                pairs.map(|(&a, p)| (a & row(p) >> x0).count_ones()).sum()
+            } else {
+                pairs.map(|(&a, p)| (a & row(p) << -x0).count_ones()).sum()
+            };
+        }
         // Row by row, skipping empty rows (a neighbourhood's jobs are usually few).
         let mut n = 0;
         for (j, &row) in self.rows.iter().enumerate() {
@@ -266,6 +284,9 @@ pub struct Scratch {
     pass: Vec<u128>,
     /// The diamond |dx| + |dy| ≤ r of the last radius, as window rows.
     diamond: Vec<u128>,
+    /// Low and high words of passability and of the sets within k − 1 and k steps, for
+    /// windows wider than 64 columns ([`grow_window_halves`]).
+    halves: [Vec<u64>; 6],
 }
 
 /// Fills `out` with the cells within 4-connected path distance `r` of `centre` through cells
@@ -381,8 +402,82 @@ fn search_window(
     if side <= 64 {
         grow_window_u64(&scratch.pass, r, &mut out.rows, y0, x0, layer);
     } else {
-        grow_window_u128(&scratch.pass, r, &mut out.rows, y0, x0, layer);
+        grow_window_halves(
+            &scratch.pass,
+            r,
+            &mut out.rows,
+            y0,
+            x0,
+            &mut scratch.halves,
+            layer,
+        );
     }
+}
+
+/// The layered growth of [`search_window`] for windows wider than 64 columns: each `u128` row
+/// as its low and high words in separate arrays, so that a layer is one [`grow_band`] (on
+/// 256-bit vectors where the processor has them; the same bits as shifting `u128` rows, which
+/// [`grow_window_u128`] does, one row at a time). The band of a layer is cut to the rows of the
+/// window inside the grid, `rows_in_grid`: the others have no passable cell and stay empty.
+fn grow_window_halves(
+    pass: &[u128],
+    r: u32,
+    rows: &mut Vec<u128>,
+    y0: i64,
+    x0: i64,
+    halves: &mut [Vec<u64>; 6],
+    mut layer: impl FnMut(u32, i64, i64, u128),
+) {
+    let side = 2 * r as usize + 1;
+    debug_assert!(pass.len() == side && r <= MAX_WINDOW_RADIUS);
+    let [pl, ph, sl, sh, tl, th] = halves;
+    pl.clear();
+    pl.extend(pass.iter().map(|&v| v as u64));
+    ph.clear();
+    ph.extend(pass.iter().map(|&v| (v >> 64) as u64));
+    // The sets within k − 1 and k steps, each with a zero row above and below the window:
+    // row j's neighbours are entries j and j + 2, without bounds tests.
+    for v in [&mut *sl, &mut *sh, &mut *tl, &mut *th] {
+        v.clear();
+        v.resize(side + 2, 0);
+    }
+    // Window rows j with a passable cell lie in first ..= last (rows off the grid have none).
+    let first = pass.iter().position(|&v| v != 0).unwrap_or(side);
+    let last = pass.iter().rposition(|&v| v != 0).unwrap_or(0);
+    let c = r as usize;
+    sl[c + 1] = 1 << r;
+    layer(0, y0 + c as i64, x0, 1u128 << r);
+    for k in 1..=c {
+        // Rows c ± k, within the rows that have passable cells (the others stay empty; the
+        // centre's row always counts, as the centre is in the set even when an obstacle).
+        let lo = (c - k).max(first.min(c));
+        let hi = (c + k).min(last.max(c));
+        let n = hi + 1 - lo;
+        let (fl, fh) = (&sl[lo..lo + n + 2], &sh[lo..lo + n + 2]);
+        let (xl, xh) = (&mut tl[lo + 1..lo + n + 1], &mut th[lo + 1..lo + n + 1]);
+        if grow_band(fl, fh, xl, xh, &pl[lo..lo + n], &ph[lo..lo + n]) == 0 {
+            break; // Nothing new: the set is saturated (and t is stale).
+        }
+        for i in 0..n {
+            let (g, cur) = (
+                xl[i] as u128 | (xh[i] as u128) << 64,
+                fl[i + 1] as u128 | (fh[i + 1] as u128) << 64,
+            );
+            let new = g & !cur;
+            if new != 0 {
+                layer(k as u32, y0 + (lo + i) as i64, x0, new);
+            }
+        }
+        std::mem::swap(sl, tl);
+        std::mem::swap(sh, th);
+    }
+    rows.clear();
+    rows.extend(
+        sl[1..=side]
+            .iter()
+            .zip(&sh[1..=side])
+            .map(|(&l, &h)| l as u128 | (h as u128) << 64),
+    );
 }
 
 macro_rules! grow_window {
@@ -447,6 +542,8 @@ macro_rules! grow_window {
 }
 
 grow_window!(grow_window_u64, u64, 66);
+// The one-row-at-a-time build of wide windows, kept as the reference of [`grow_window_halves`].
+#[cfg(test)]
 grow_window!(grow_window_u128, u128, 130);
 
 /// Scratch rows for [`reach4_rows`] and [`reach4_rows_set`].
@@ -487,6 +584,16 @@ impl BitRows {
                 bits &= bits - 1;
             }
         }
+    }
+
+    /// self ∩ `other` (a set of the same grid) into `out`, reusing its memory.
+    pub fn intersect_into(&self, other: &BitRows, out: &mut BitRows) {
+        out.width = self.width;
+        out.height = self.height;
+        out.words = self.words;
+        out.bits.clear();
+        out.bits
+            .extend(self.bits.iter().zip(&other.bits).map(|(a, b)| a & b));
     }
 
     /// Calls `f(cell, in_other)` for every cell in exactly one of self and `other` (a set of
@@ -541,13 +648,30 @@ impl BitRows {
     }
 
     /// |self ∩ other ∩ window| is computed by [`Window::count_with`]; this is |self ∩ other|.
+    ///
+    /// The intersections of neighbourhood sums at large margins, whole grids each: on 256-bit
+    /// vectors where the processor has them (detected once at run time, as [`grow_band`]).
     pub fn count_and(&self, other: &BitRows) -> u32 {
-        self.bits
-            .iter()
-            .zip(&other.bits)
-            .map(|(a, b)| (a & b).count_ones())
-            .sum()
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor supports AVX2, checked just above.
+            return unsafe { count_and_avx2(&self.bits, &other.bits) };
+        }
+        count_and_portable(&self.bits, &other.bits)
     }
+}
+
+/// [`BitRows::count_and`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn count_and_avx2(a: &[u64], b: &[u64]) -> u32 {
+    count_and_portable(a, b)
+}
+
+/// [`BitRows::count_and`] for any processor (and the body of its AVX2 version).
+#[inline(always)]
+fn count_and_portable(a: &[u64], b: &[u64]) -> u32 {
+    a.iter().zip(b).map(|(a, b)| (a & b).count_ones()).sum()
 }
 
 /// [`reach4_layers`] for any radius, over whole rows of the grid: fills `out` with the cells
@@ -1436,7 +1560,7 @@ impl Reach {
     pub fn len(&self) -> u32 {
         match self {
             Reach::Window(w) => w.len(),
-            Reach::Rows(r) => r.bits.iter().map(|b| b.count_ones()).sum(),
+            Reach::Rows(r) => r.count_and(r),
         }
     }
 
@@ -1525,6 +1649,29 @@ impl Window {
         out.r = self.r;
         out.diamond = self.diamond;
         out.rows.clear();
+        if set.words == 2 && x0.abs() < 128 {
+            // Grids up to 128 columns (a candidate's jobs at every decision): each grid row is
+            // one u128, shifted to the window's columns and masked by our row in one pass over
+            // the rows inside the grid (our rows hold no column past the side).
+            out.rows.resize(self.rows.len(), 0);
+            let first = (-y0).max(0);
+            let end = (self.rows.len() as i64).min(set.height as i64 - y0);
+            if first < end {
+                let (first, end) = (first as usize, end as usize);
+                let grid =
+                    &set.bits[2 * (first as i64 + y0) as usize..2 * (end as i64 + y0) as usize];
+                let rows = out.rows[first..end]
+                    .iter_mut()
+                    .zip(self.rows[first..end].iter().zip(grid.chunks_exact(2)));
+                let row = |p: &[u64]| p[0] as u128 | (p[1] as u128) << 64;
+                if x0 >= 0 {
+                    rows.for_each(|(o, (&a, p))| *o = a & row(p) >> x0);
+                } else {
+                    rows.for_each(|(o, (&a, p))| *o = a & row(p) << -x0);
+                }
+            }
+            return;
+        }
         set.window_rows(y0, x0, side, self.rows.len(), &mut out.rows);
         for (o, &row) in out.rows.iter_mut().zip(&self.rows) {
             *o &= row;
@@ -1539,24 +1686,23 @@ impl Window {
         if shift.abs() >= 128 {
             return 0;
         }
-        let mut n = 0;
-        for (j, &row) in self.rows.iter().enumerate() {
-            if row == 0 {
-                continue;
-            }
-            let oj = y0 + j as i64 - (other.cy - other.r as i64);
-            if oj < 0 || oj >= other.rows.len() as i64 {
-                continue;
-            }
-            let orow = other.rows[oj as usize];
-            let aligned = if shift >= 0 {
-                orow >> shift
-            } else {
-                orow << (-shift)
-            };
-            n += (row & aligned).count_ones();
+        // Our row j is row j + dy of `other`: only the rows both hold count, as slices of one
+        // length (no bounds tests), with the shift's direction chosen once (the hot loop of
+        // neighbourhood sums at margins of a few dozen cells).
+        let dy = y0 - (other.cy - other.r as i64);
+        let first = (-dy).max(0);
+        let end = (self.rows.len() as i64).min(other.rows.len() as i64 - dy);
+        if first >= end {
+            return 0;
         }
-        n
+        let ours = &self.rows[first as usize..end as usize];
+        let theirs = &other.rows[(first + dy) as usize..(end + dy) as usize];
+        let pairs = ours.iter().zip(theirs);
+        if shift >= 0 {
+            pairs.map(|(&a, &b)| (a & b >> shift).count_ones()).sum()
+        } else {
+            pairs.map(|(&a, &b)| (a & b << -shift).count_ones()).sum()
+        }
     }
 
     /// Calls `f(x, y)` for every cell of the window.
@@ -1701,6 +1847,53 @@ mod tests {
         }
     }
 
+    proptest! {
+        /// Windows wider than 64 columns grow on low and high words ([`grow_window_halves`],
+        /// one [`grow_band`] a layer, its band cut to the rows inside the grid): the same rows
+        /// and the same layers, in the same order, as the `u128` rows grown one at a time, with
+        /// windows past every edge of the grid, walls with gaps and centres on obstacles.
+        #[test]
+        fn a_wide_window_grows_alike_on_halves_and_u128_rows(
+            (w, h) in prop_oneof![(1u32..40, 1u32..40), (40u32..140, 40u32..140)],
+            obstacles in proptest::collection::vec((0u32..140, 0u32..140), 0..400),
+            walls in proptest::collection::vec((0u32..140, 0u32..140, any::<bool>()), 0..4),
+            at in (0u32..140, 0u32..140),
+            r in 32u32..=MAX_WINDOW_RADIUS,
+        ) {
+            let mut g = crate::model::Grid::new(w as u64, h as u64).unwrap();
+            for (x, y) in obstacles {
+                g.set_free_at(Point::new((x % w) as i64, (y % h) as i64), false);
+            }
+            for (x, y, across) in walls {
+                let (x, y) = (x % w, y % h);
+                if across {
+                    (0..w).filter(|&i| i != x).for_each(|i| g.set_free_at(Point::new(i as i64, y as i64), false));
+                } else {
+                    (0..h).filter(|&j| j != y).for_each(|j| g.set_free_at(Point::new(x as i64, j as i64), false));
+                }
+            }
+            let pass = BitRows::from_fn(w, h, |c| g.is_free(c));
+            let centre = g.index(Point::new((at.0 % w) as i64, (at.1 % h) as i64)).unwrap();
+            let (cx, cy) = ((centre % w) as i64, (centre / w) as i64);
+            let (x0, y0, side) = (cx - r as i64, cy - r as i64, 2 * r + 1);
+            let mut rows = Vec::new();
+            pass.window_rows(y0, x0, side, side as usize, &mut rows);
+            let (mut halves, mut wide) = (Vec::new(), Vec::new());
+            let (mut layers_halves, mut layers_wide) = (Vec::new(), Vec::new());
+            let mut scratch = Scratch::default();
+            // Twice with one scratch: what a search leaves behind must not leak into the next.
+            for _ in 0..2 {
+                layers_halves.clear();
+                grow_window_halves(&rows, r, &mut halves, y0, x0, &mut scratch.halves, |k, y, x, b| {
+                    layers_halves.push((k, y, x, b))
+                });
+            }
+            grow_window_u128(&rows, r, &mut wide, y0, x0, |k, y, x, b| layers_wide.push((k, y, x, b)));
+            prop_assert_eq!(&halves, &wide);
+            prop_assert_eq!(&layers_halves, &layers_wide);
+        }
+    }
+
     #[test]
     fn whole_row_reach_matches_a_plain_bfs_on_wide_maps() {
         // 150 columns: three words a row, with walls across word boundaries.
@@ -1825,6 +2018,23 @@ mod tests {
         }
 
         #[test]
+        fn intersections_count_alike_on_every_instruction_set(
+            words in proptest::collection::vec((any::<u64>(), any::<u64>()), 0..300),
+        ) {
+            // Any length (vectors of four words and the tail), against the plain sum of
+            // popcounts and the portable loop.
+            let (a, b): (Vec<u64>, Vec<u64>) = words.into_iter().unzip();
+            let plain: u32 = a.iter().zip(&b).map(|(x, y)| (x & y).count_ones()).sum();
+            let n = a.len() as u32;
+            let (sa, sb) = (
+                BitRows { width: 64, height: n, words: 1, bits: a.clone() },
+                BitRows { width: 64, height: n, words: 1, bits: b.clone() },
+            );
+            prop_assert_eq!(sa.count_and(&sb), plain);
+            prop_assert_eq!(count_and_portable(&a, &b), plain);
+        }
+
+        #[test]
         fn sets_go_into_distance_planes_alike_on_every_instruction_set(
             planes in proptest::collection::vec(any::<u64>(), 16 * 2 * 40),
             rows in proptest::collection::vec((any::<u64>(), any::<u64>()), 1..40),
@@ -1920,12 +2130,15 @@ mod tests {
     }
 
     proptest! {
-        /// Intersections counted with shifted windows equal the counts over explicit cells.
+        /// Intersections counted with shifted windows equal the counts over explicit cells, for
+        /// small windows and windows wider than the grid (shifts up to 126 columns).
         #[test]
         fn window_counts_equal_explicit_counts(
             obstacles in proptest::collection::vec((0i64..30, 0i64..20), 0..80),
             marks in proptest::collection::vec((0i64..30, 0i64..20), 0..80),
-            a in (0i64..30, 0i64..20), b in (0i64..30, 0i64..20), ra in 0u32..9, rb in 0u32..9,
+            a in (0i64..30, 0i64..20), b in (0i64..30, 0i64..20),
+            ra in prop_oneof![0u32..9, 20u32..=MAX_WINDOW_RADIUS],
+            rb in prop_oneof![0u32..9, 20u32..=MAX_WINDOW_RADIUS],
         ) {
             let mut g = crate::model::Grid::new(30, 20).unwrap();
             for (x, y) in obstacles { g.set_free_at(Point::new(x, y), false); }
@@ -1950,6 +2163,13 @@ mod tests {
                 Reach::Rows(o)
             };
             let rb_win = Reach::compute(&pass, g.index(Point::new(b.0, b.1)).unwrap(), rb, &mut scr, &mut rows);
+            // Intersected into reused memory (first with another set): what `masked` gives.
+            if let Reach::Rows(rows) = &ra_rows {
+                let mut into = BitRows::new(0, 0, false);
+                rows.intersect_into(&pass, &mut into);
+                rows.intersect_into(&set, &mut into);
+                prop_assert_eq!(&Reach::Rows(into), &ra_rows.masked(&set));
+            }
             prop_assert_eq!(ra_rows.masked(&set).count_and(&rb_win), n2);
             prop_assert_eq!(rb_win.count_and(&ra_rows.masked(&set)), n2);
             prop_assert_eq!(ra_rows.masked(&set).len(), n1);
