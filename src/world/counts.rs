@@ -17,6 +17,10 @@ use crate::model::CellIndex;
 use super::bits::{self, Reach, Window};
 use super::cache::MapKind;
 
+/// Most agents in a team for which a whole-row set's sum is taken as one intersection per
+/// agent rather than a lookup per cell (both exact; see [`SetCounts::sum_near`]).
+const ROWS_INTERSECTED_UP_TO: usize = 8;
+
 /// What one [`SetCounts`] counts: a team (by its first agent), the map, the sets' radius.
 pub(crate) type CountsKey = (u32, MapKind, u32);
 
@@ -173,7 +177,18 @@ impl SetCounts {
             }
             self.synced = grown;
         }
-        self.sum_over(nz)
+        match nz {
+            // Σ_c∈nz per_cell[c] is Σ_i |nz ∩ counted_i| by definition; for a set of whole rows
+            // (large margins: hundreds of jobs) a few agents' intersections, a popcount a word,
+            // cost less than a lookup a job.
+            Reach::Rows(_) if self.counted.len() <= ROWS_INTERSECTED_UP_TO => self
+                .counted
+                .iter()
+                .flatten()
+                .map(|(_, set)| nz.count_and(set))
+                .sum(),
+            _ => self.sum_over(nz),
+        }
     }
 
     /// Σ over the cells of `set` of their counts.
@@ -417,7 +432,7 @@ mod tests {
         fn sums_near_a_job_equal_the_plain_sums_after_any_moves(
             (width, height) in (3u32..140, 3u32..40),
             (nz_r, set_r) in prop::sample::select(vec![(0u32, 0u32), (2, 3), (3, 3), (10, 10), (10, 70), (63, 63), (70, 70), (5, 136)]),
-            agents in 1usize..8,
+            agents in 1usize..12,
             seed in any::<u64>(),
             decisions in 1u64..30,
         ) {
