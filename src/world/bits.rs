@@ -1777,6 +1777,33 @@ mod tests {
         }
     }
 
+    /// A `w` × `h` grid with `obstacles` and long walls with one gap each (a row if `across`,
+    /// else a column, through the gap), coordinates taken modulo the grid's size.
+    fn walled_grid(
+        w: u32,
+        h: u32,
+        obstacles: &[(u32, u32)],
+        walls: &[(u32, u32, bool)],
+    ) -> crate::model::Grid {
+        let mut g = crate::model::Grid::new(w as u64, h as u64).unwrap();
+        for &(x, y) in obstacles {
+            g.set_free_at(Point::new((x % w) as i64, (y % h) as i64), false);
+        }
+        for &(x, y, across) in walls {
+            let (x, y) = (x % w, y % h);
+            if across {
+                (0..w)
+                    .filter(|&i| i != x)
+                    .for_each(|i| g.set_free_at(Point::new(i as i64, y as i64), false));
+            } else {
+                (0..h)
+                    .filter(|&j| j != y)
+                    .for_each(|j| g.set_free_at(Point::new(x as i64, j as i64), false));
+            }
+        }
+        g
+    }
+
     proptest! {
         /// The diamond shortcut gives the same set as the search, and when it applies the
         /// path lengths are the Manhattan distances.
@@ -1860,18 +1887,8 @@ mod tests {
             at in (0u32..140, 0u32..140),
             r in 32u32..=MAX_WINDOW_RADIUS,
         ) {
-            let mut g = crate::model::Grid::new(w as u64, h as u64).unwrap();
-            for (x, y) in obstacles {
-                g.set_free_at(Point::new((x % w) as i64, (y % h) as i64), false);
-            }
-            for (x, y, across) in walls {
-                let (x, y) = (x % w, y % h);
-                if across {
-                    (0..w).filter(|&i| i != x).for_each(|i| g.set_free_at(Point::new(i as i64, y as i64), false));
-                } else {
-                    (0..h).filter(|&j| j != y).for_each(|j| g.set_free_at(Point::new(x as i64, j as i64), false));
-                }
-            }
+            // Long walls with one gap make detours longer than the Manhattan distance.
+            let g = walled_grid(w, h, &obstacles, &walls);
             let pass = BitRows::from_fn(w, h, |c| g.is_free(c));
             let centre = g.index(Point::new((at.0 % w) as i64, (at.1 % h) as i64)).unwrap();
             let (cx, cy) = ((centre % w) as i64, (centre / w) as i64);
@@ -1953,19 +1970,8 @@ mod tests {
             at in (0u32..150, 0u32..40),
             r in prop_oneof![0u32..8, 60u32..70, 100u32..300, Just(127), Just(255), Just(u32::MAX / 2)],
         ) {
-            let mut g = crate::model::Grid::new(w as u64, h as u64).unwrap();
-            for (x, y) in obstacles {
-                g.set_free_at(Point::new((x % w) as i64, (y % h) as i64), false);
-            }
             // Long walls with one gap make detours longer than the Manhattan distance.
-            for (x, y, across) in walls {
-                let (x, y) = (x % w, y % h);
-                if across {
-                    (0..w).filter(|&i| i != x).for_each(|i| g.set_free_at(Point::new(i as i64, y as i64), false));
-                } else {
-                    (0..h).filter(|&j| j != y).for_each(|j| g.set_free_at(Point::new(x as i64, j as i64), false));
-                }
-            }
+            let g = walled_grid(w, h, &obstacles, &walls);
             let centre = g.index(Point::new((at.0 % w) as i64, (at.1 % h) as i64)).unwrap();
             let pass = BitRows::from_fn(w, h, |c| g.is_free(c));
             let (mut out, mut scratch) = (BitRows::new(1, 1, false), RowScratch::default());

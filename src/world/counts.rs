@@ -324,6 +324,17 @@ mod tests {
         ))
     }
 
+    /// A cheap deterministic stream of draws below `n` (xorshift), for long random scripts.
+    fn draws(seed: u64) -> impl FnMut(u64) -> u64 {
+        let mut rng = seed | 1;
+        move |n: u64| {
+            rng ^= rng << 13;
+            rng ^= rng >> 7;
+            rng ^= rng << 17;
+            rng % n.max(1)
+        }
+    }
+
     fn brute(width: u32, cells: usize, sets: &[Option<Rc<Reach>>]) -> Vec<u32> {
         let mut n = vec![0; cells];
         for s in sets.iter().flatten() {
@@ -345,13 +356,7 @@ mod tests {
             steps in 1usize..40,
         ) {
             let cells = (width * height) as usize;
-            let mut rng = seed;
-            let mut next = move |n: u64| {
-                rng ^= rng << 13;
-                rng ^= rng >> 7;
-                rng ^= rng << 17;
-                rng % n.max(1)
-            };
+            let mut next = draws(seed);
             let mut pass = BitRows::new(width, height, false);
             for c in 0..width * height {
                 pass.set(c, next(5) != 0);
@@ -437,13 +442,7 @@ mod tests {
             decisions in 1u64..30,
         ) {
             let cells = (width * height) as usize;
-            let mut rng = seed;
-            let mut next = move |n: u64| {
-                rng ^= rng << 13;
-                rng ^= rng >> 7;
-                rng ^= rng << 17;
-                rng % n.max(1)
-            };
+            let mut next = draws(seed);
             let mut pass = BitRows::new(width, height, true);
             for _ in 0..cells / 6 {
                 pass.set(next(cells as u64) as CellIndex, false);
