@@ -46,20 +46,20 @@ pub(crate) struct SetCounts {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 struct SyncedBox {
     epoch: u64,
-    x0: i64,
-    y0: i64,
-    x1: i64,
-    y1: i64,
+    u0: i64,
+    v0: i64,
+    u1: i64,
+    v1: i64,
 }
 
 impl SyncedBox {
     /// Whether `other` (of the same decision) lies inside this box.
     fn holds(&self, other: &SyncedBox) -> bool {
         self.epoch == other.epoch
-            && self.x0 <= other.x0
-            && self.y0 <= other.y0
-            && other.x1 <= self.x1
-            && other.y1 <= self.y1
+            && self.u0 <= other.u0
+            && self.v0 <= other.v0
+            && other.u1 <= self.u1
+            && other.v1 <= self.v1
     }
 
     /// The smallest box holding both (`other` alone if this one is of another decision).
@@ -69,15 +69,15 @@ impl SyncedBox {
         }
         SyncedBox {
             epoch: other.epoch,
-            x0: self.x0.min(other.x0),
-            y0: self.y0.min(other.y0),
-            x1: self.x1.max(other.x1),
-            y1: self.y1.max(other.y1),
+            u0: self.u0.min(other.u0),
+            v0: self.v0.min(other.v0),
+            u1: self.u1.max(other.u1),
+            v1: self.v1.max(other.v1),
         }
     }
 
-    fn contains(&self, x: i64, y: i64) -> bool {
-        self.x0 <= x && x <= self.x1 && self.y0 <= y && y <= self.y1
+    fn contains(&self, u: i64, v: i64) -> bool {
+        self.u0 <= u && u <= self.u1 && self.v0 <= v && v <= self.v1
     }
 }
 
@@ -155,10 +155,10 @@ impl SetCounts {
         let reach = nz_r as i64 + set_r as i64;
         let need = SyncedBox {
             epoch,
-            x0: zu - reach,
-            y0: zv - reach,
-            x1: zu + reach,
-            y1: zv + reach,
+            u0: zu - reach,
+            v0: zv - reach,
+            u1: zu + reach,
+            v1: zv + reach,
         };
         if !self.synced.holds(&need) {
             let grown = self.synced.union(need);
