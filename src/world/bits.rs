@@ -18,6 +18,32 @@ fn words_per_row(width: u32) -> usize {
     (width as usize).div_ceil(64).max(2)
 }
 
+/// Defines `$name`, which runs `$portable` compiled for AVX2 when the processor has it
+/// (detected at run time; the build stays portable), else `$portable` as it is, and that AVX2
+/// copy `$avx2`. Only for loops of integer operations, whose result is the same either way; the
+/// crate's only `unsafe` is here.
+macro_rules! avx2_or_portable {
+    ($(#[$doc:meta])* fn $name:ident, $avx2:ident = $portable:ident($($arg:ident: $ty:ty),*) -> $ret:ty) => {
+        $(#[$doc])*
+        #[inline]
+        fn $name($($arg: $ty),*) -> $ret {
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: the processor supports AVX2, checked just above.
+                return unsafe { $avx2($($arg),*) };
+            }
+            $portable($($arg),*)
+        }
+
+        #[doc = concat!("[`", stringify!($name), "`] compiled for AVX2.")]
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx2")]
+        fn $avx2($($arg: $ty),*) -> $ret {
+            $portable($($arg),*)
+        }
+    };
+}
+
 /// A set of cells as one bit per cell, row by row.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct BitRows {
@@ -652,20 +678,13 @@ impl BitRows {
     /// The intersections of neighbourhood sums at large margins, whole grids each: on 256-bit
     /// vectors where the processor has them (detected once at run time, as [`grow_band`]).
     pub fn count_and(&self, other: &BitRows) -> u32 {
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the processor supports AVX2, checked just above.
-            return unsafe { count_and_avx2(&self.bits, &other.bits) };
-        }
-        count_and_portable(&self.bits, &other.bits)
+        count_words_and(&self.bits, &other.bits)
     }
 }
 
-/// [`BitRows::count_and`] compiled for AVX2.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn count_and_avx2(a: &[u64], b: &[u64]) -> u32 {
-    count_and_portable(a, b)
+avx2_or_portable! {
+    /// Σ |a_i ∩ b_i| over two sets' words ([`BitRows::count_and`]).
+    fn count_words_and, count_and_avx2 = count_and_portable(a: &[u64], b: &[u64]) -> u32
 }
 
 /// [`BitRows::count_and`] for any processor (and the body of its AVX2 version).
@@ -842,41 +861,20 @@ fn grow_rows_halves(
     }
 }
 
-/// One layer of [`grow_rows_halves`] over a band of `n` rows: `xl`, `xh` (low and high words)
-/// become the rows within one step of `fl`, `fh` (the band with a row above and below it)
-/// through `pl`, `ph`; returns the bits that grew (zero when the set is saturated).
-///
-/// The hot loop at large margins: it runs on 256-bit vectors where the processor has them
-/// (detected once at run time; integer operations, so the result is the same either way).
-#[inline]
-fn grow_band(
-    fl: &[u64],
-    fh: &[u64],
-    xl: &mut [u64],
-    xh: &mut [u64],
-    pl: &[u64],
-    ph: &[u64],
-) -> u64 {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the processor supports AVX2, checked just above.
-        return unsafe { grow_band_avx2(fl, fh, xl, xh, pl, ph) };
-    }
-    grow_band_portable(fl, fh, xl, xh, pl, ph)
-}
-
-/// [`grow_band`] compiled for AVX2.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn grow_band_avx2(
-    fl: &[u64],
-    fh: &[u64],
-    xl: &mut [u64],
-    xh: &mut [u64],
-    pl: &[u64],
-    ph: &[u64],
-) -> u64 {
-    grow_band_portable(fl, fh, xl, xh, pl, ph)
+avx2_or_portable! {
+    /// One layer of [`grow_rows_halves`] over a band of `n` rows: `xl`, `xh` (low and high
+    /// words) become the rows within one step of `fl`, `fh` (the band with a row above and
+    /// below it) through `pl`, `ph`; returns the bits that grew (zero when the set is
+    /// saturated). The hot loop at large margins, on 256-bit vectors where the processor has
+    /// them.
+    fn grow_band, grow_band_avx2 = grow_band_portable(
+        fl: &[u64],
+        fh: &[u64],
+        xl: &mut [u64],
+        xh: &mut [u64],
+        pl: &[u64],
+        ph: &[u64]
+    ) -> u64
 }
 
 /// [`grow_band`] for any processor (and the body of its AVX2 version).
@@ -1074,31 +1072,18 @@ pub fn reach4_rows_dist(
     planes[h..2 * h].copy_from_slice(&final_high[1..=h]);
 }
 
-/// XORs the rows from `lo` of a set (low and high words) into the planes of [`Distances`]
-/// whose bit is set in `mask` (bit q is plane q + 1): on 256-bit vectors where the processor
-/// has them, as [`grow_band`].
-#[inline]
-fn xor_into_planes(planes: &mut [u64], h: usize, lo: usize, mask: u32, low: &[u64], high: &[u64]) {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the processor supports AVX2, checked just above.
-        return unsafe { xor_into_planes_avx2(planes, h, lo, mask, low, high) };
-    }
-    xor_into_planes_portable(planes, h, lo, mask, low, high)
-}
-
-/// [`xor_into_planes`] compiled for AVX2.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn xor_into_planes_avx2(
-    planes: &mut [u64],
-    h: usize,
-    lo: usize,
-    mask: u32,
-    low: &[u64],
-    high: &[u64],
-) {
-    xor_into_planes_portable(planes, h, lo, mask, low, high)
+avx2_or_portable! {
+    /// XORs the rows from `lo` of a set (low and high words) into the planes of [`Distances`]
+    /// whose bit is set in `mask` (bit q is plane q + 1): on 256-bit vectors where the
+    /// processor has them, as [`grow_band`].
+    fn xor_into_planes, xor_into_planes_avx2 = xor_into_planes_portable(
+        planes: &mut [u64],
+        h: usize,
+        lo: usize,
+        mask: u32,
+        low: &[u64],
+        high: &[u64]
+    ) -> ()
 }
 
 /// [`xor_into_planes`] for any processor (and the body of its AVX2 version).
