@@ -44,8 +44,8 @@ macro_rules! avx2_or_portable {
     };
 }
 
-/// A set of cells as one bit per cell, row by row.
-#[derive(Debug, Clone, PartialEq, Eq)]
+/// A set of cells as one bit per cell, row by row (by default of a grid of no cells).
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct BitRows {
     width: u32,
     height: u32,
@@ -814,10 +814,24 @@ fn grow_rows_halves(
     r: u32,
     out: &mut BitRows,
     scratch: &mut RowScratch,
-    mut layer: impl FnMut(u32, usize, &[u64], &[u64], &[u64], &[u64]),
+    layer: impl FnMut(u32, usize, &[u64], &[u64], &[u64], &[u64]),
 ) {
+    let w = passable.width as usize;
+    load_halves(passable, scratch);
+    let [_, _, sl, sh, ..] = &mut scratch.halves;
+    let (cx, cy) = (centre as usize % w, centre as usize / w);
+    if cx < 64 {
+        sl[cy + 1] = 1 << cx;
+    } else {
+        sh[cy + 1] = 1 << (cx - 64);
+    }
+    grow_halves_from(passable, centre, 1, r, out, scratch, layer);
+}
+
+/// Readies `scratch` for [`grow_halves_from`] on `passable` (two words a row): its low and
+/// high words of passability, and empty sets.
+fn load_halves(passable: &BitRows, scratch: &mut RowScratch) {
     let (w, h) = (passable.width as usize, passable.height as usize);
-    out.reset(passable.width, passable.height);
     let [pl, ph, sl, sh, tl, th, _, _] = &mut scratch.halves;
     let (lmask, hmask) = match w {
         0..64 => ((1u64 << w) - 1, 0),
@@ -834,13 +848,26 @@ fn grow_rows_halves(
         v.clear();
         v.resize(h + 2, 0);
     }
-    let (cx, cy) = (centre as usize % w, centre as usize / w);
-    if cx < 64 {
-        sl[cy + 1] = 1 << cx;
-    } else {
-        sh[cy + 1] = 1 << (cx - 64);
-    }
-    for k in 1..=r as usize {
+}
+
+/// The layers `from ..= r` of [`grow_rows_halves`], the set within `from − 1` steps of
+/// `centre` being in the scratch's third and fourth halves (rows 1 ..= height, after
+/// [`load_halves`]); the set within `r` steps (or less, once saturated) goes to `out`.
+#[inline(always)]
+fn grow_halves_from(
+    passable: &BitRows,
+    centre: CellIndex,
+    from: u32,
+    r: u32,
+    out: &mut BitRows,
+    scratch: &mut RowScratch,
+    mut layer: impl FnMut(u32, usize, &[u64], &[u64], &[u64], &[u64]),
+) {
+    let (w, h) = (passable.width as usize, passable.height as usize);
+    out.reset(passable.width, passable.height);
+    let [pl, ph, sl, sh, tl, th, _, _] = &mut scratch.halves;
+    let cy = centre as usize / w;
+    for k in from as usize..=r as usize {
         // Within k steps is within one step of the set within k − 1 steps, which lies in rows
         // cy ± (k − 1): only rows cy ± k change, and both sets are zero outside them.
         let (lo, hi) = (cy.saturating_sub(k), (cy + k).min(h - 1));
@@ -978,6 +1005,54 @@ impl Distances {
         d
     }
 
+    /// The least distance of the reached cells of `cells` (words row by row as in
+    /// [`BitRows`], nonzero only in `rows`), or `u32::MAX` if none is reached: bit by bit from
+    /// the highest, keeping the cells that can still hold the least, a few word operations a
+    /// row and plane.
+    fn least_in(&self, cells: &[u64], rows: &[u32]) -> u32 {
+        let (h, words) = (self.height as usize, self.words);
+        let stride = words * h;
+        let word = |p: usize, y: u32, q: usize| self.planes[p * stride + q * h + y as usize];
+        // Bit 0 of a distance is the parity of the cell's x + y (see `Distances::at`).
+        let even = |y: u32| {
+            if (y + self.parity) & 1 == 0 {
+                0x5555_5555_5555_5555u64
+            } else {
+                0xAAAA_AAAA_AAAA_AAAAu64
+            }
+        };
+        let mut left: Vec<(u32, usize, u64)> = Vec::new();
+        for &y in rows {
+            for q in 0..words {
+                let c = cells[y as usize * words + q] & word(0, y, q);
+                if c != 0 {
+                    left.push((y, q, c));
+                }
+            }
+        }
+        if left.is_empty() {
+            return u32::MAX;
+        }
+        let mut least = 0u32;
+        for p in (0..self.count).rev() {
+            let zero = |y: u32, q: usize| {
+                if p == 0 {
+                    even(y)
+                } else {
+                    !word(p, y, q)
+                }
+            };
+            if left.iter().any(|&(y, q, c)| c & zero(y, q) != 0) {
+                for (y, q, c) in left.iter_mut() {
+                    *c &= zero(*y, *q);
+                }
+            } else {
+                least |= 1 << p;
+            }
+        }
+        least
+    }
+
     /// Sets the distance of cell `c` (of the parity of its offset from the centre, as every
     /// path length is), or [`UNREACHED`].
     #[inline]
@@ -1041,15 +1116,42 @@ pub fn reach4_rows_dist(
         }
         return;
     }
+    load_halves(passable, scratch);
+    let (cx, cy) = (centre % passable.width, centre / passable.width);
+    let [_, _, sl, sh, ..] = &mut scratch.halves;
+    if cx < 64 {
+        sl[cy as usize + 1] = 1 << cx;
+    } else {
+        sh[cy as usize + 1] = 1 << (cx - 64);
+    }
+    dist_layers_from(passable, centre, 1, r, out, dist, scratch);
+}
+
+/// The layers `from ..= r` of [`reach4_rows_dist`] on a grid of two words a row (see
+/// [`grow_halves_from`]): the set within `from − 1` steps is in the scratch's halves, and the
+/// planes hold what that set's cells must end with, each XORed with the bits of `from`
+/// (no cell reached yet for `from = 1`: the centre's distance 0 has no bits).
+fn dist_layers_from(
+    passable: &BitRows,
+    centre: CellIndex,
+    from: u32,
+    r: u32,
+    out: &mut BitRows,
+    dist: &mut Distances,
+    scratch: &mut RowScratch,
+) {
+    let h = passable.height as usize;
     // Plane p is the XOR of the sets within k steps at every k where bit p of k differs from
     // that of k + 1, and of the final set if bit p of (last layer + 1) is 1: a cell first
     // reached at d is in the sets within k ≥ d steps, and the number of XORs it takes then
-    // has the parity of bit p of d.
+    // has the parity of bit p of d (for a cell already in the set within `from − 1` steps,
+    // of bit p of `from`).
     let planes = &mut dist.planes;
-    let mut last = 0u32;
-    grow_rows_halves(
+    let mut last = from - 1;
+    grow_halves_from(
         passable,
         centre,
+        from,
         r,
         out,
         scratch,
@@ -1121,9 +1223,48 @@ pub struct RepairScratch {
     seeds: Vec<(u16, CellIndex)>,
     blocked: Vec<CellIndex>,
     opened: Vec<CellIndex>,
+    /// Cells with their distance and membership before a repair changed them.
+    undo: Vec<(CellIndex, u16, bool)>,
+    /// The cells [`first_changed_layer`] reads (rows of words as in [`BitRows`]), and their rows.
+    near_blocked: Vec<u64>,
+    near_opened: Vec<u64>,
+    rows: Vec<u32>,
 }
 
 impl RepairScratch {
+    /// Sorts what `changes` changed into `blocked` and `opened`: a cell's state before its
+    /// first change (passable if that change blocked it) against its state in `passable`
+    /// (a cell toggled back and forth changed nothing). The centre's changes change nothing:
+    /// it belongs to its set whatever its passability.
+    fn net_changes(
+        &mut self,
+        changes: &[(CellIndex, bool)],
+        centre: CellIndex,
+        passable: &BitRows,
+    ) {
+        let epoch = self.next_epoch((passable.width * passable.height) as usize);
+        let RepairScratch {
+            queued,
+            blocked,
+            opened,
+            ..
+        } = self;
+        blocked.clear();
+        opened.clear();
+        for &(c, became_blocked) in changes {
+            if c == centre || queued[c as usize] == epoch {
+                continue;
+            }
+            queued[c as usize] = epoch;
+            let (before, now) = (became_blocked, passable.get(c));
+            if before && !now {
+                blocked.push(c);
+            } else if !before && now {
+                opened.push(c);
+            }
+        }
+    }
+
     /// A new mark for the cells of a `cells`-cell grid.
     fn next_epoch(&mut self, cells: usize) -> u32 {
         if self.queued.len() < cells {
@@ -1177,8 +1318,8 @@ fn next_in_order(
 ///   cells still to be opened count as obstacles until their turn).
 ///
 /// The centre belongs to the set whatever its passability (as in [`reach4_rows_set`]), so a
-/// change of it changes nothing. Returns false, leaving `set` and `dist` unusable, when
-/// more than `budget` cells would change: then a new search is cheaper.
+/// change of it changes nothing. Returns false, leaving `set` and `dist` as they were, when
+/// more than `budget` cells would change: then a new search (or [`resume_rows`]) is cheaper.
 #[allow(clippy::too_many_arguments)]
 pub fn repair_rows(
     set: &mut BitRows,
@@ -1187,6 +1328,19 @@ pub fn repair_rows(
     r: u32,
     passable: &BitRows,
     changes: &[(CellIndex, bool)],
+    scratch: &mut RepairScratch,
+    budget: usize,
+) -> bool {
+    scratch.net_changes(changes, centre, passable);
+    repair_net_changes(set, dist, r, passable, scratch, budget)
+}
+
+/// [`repair_rows`] for the changes [`RepairScratch::net_changes`] has sorted into `scratch`.
+fn repair_net_changes(
+    set: &mut BitRows,
+    dist: &mut Distances,
+    r: u32,
+    passable: &BitRows,
     scratch: &mut RepairScratch,
     budget: usize,
 ) -> bool {
@@ -1203,30 +1357,25 @@ pub fn repair_rows(
     };
     let r16 = r.min(MAX_DIST_RADIUS) as u16;
     let mut work = 0usize;
-    // What changed: a cell's state before its first change (passable if that change blocked
-    // it) against its state now.
-    let epoch = scratch.next_epoch(cells);
-    let RepairScratch {
-        queued,
-        blocked,
-        opened,
-        ..
-    } = &mut *scratch;
-    blocked.clear();
-    opened.clear();
-    for &(c, became_blocked) in changes {
-        if c == centre || queued[c as usize] == epoch {
-            continue;
-        }
-        queued[c as usize] = epoch;
-        let (before, now) = (became_blocked, passable.get(c));
-        if before && !now {
-            blocked.push(c);
-        } else if !before && now {
-            opened.push(c);
-        }
+    // Each cell's distance and membership before the repair first changes them, so that a
+    // repair that gives up leaves the set as it found it.
+    scratch.undo.clear();
+    macro_rules! keep {
+        ($undo:expr, $c:expr) => {{
+            let c = $c;
+            $undo.push((c, dist.get(c), set.get(c)));
+        }};
     }
-    if !blocked.is_empty() {
+    macro_rules! give_up {
+        ($undo:expr) => {{
+            for &(c, d, held) in $undo.iter().rev() {
+                dist.set(c, d);
+                set.set(c, held);
+            }
+            return false;
+        }};
+    }
+    if !scratch.blocked.is_empty() {
         let epoch = scratch.next_epoch(cells);
         let RepairScratch {
             queued,
@@ -1235,6 +1384,7 @@ pub fn repair_rows(
             cells: lost,
             seeds,
             blocked,
+            undo,
             ..
         } = &mut *scratch;
         // The cells that lose every shortest path, in order of distance from the successors
@@ -1245,6 +1395,7 @@ pub fn repair_rows(
             if k == UNREACHED {
                 continue;
             }
+            keep!(undo, b);
             dist.set(b, UNREACHED);
             set.set(b, false);
             for n in neighbours(b) {
@@ -1272,7 +1423,7 @@ pub fn repair_rows(
             lost.push(y);
             work += 1;
             if work > budget {
-                return false;
+                give_up!(undo);
             }
             for s in neighbours(y) {
                 if s != CellIndex::MAX && dist.get(s) == dy + 1 && queued[s as usize] != epoch {
@@ -1283,6 +1434,7 @@ pub fn repair_rows(
         }
         // Their new distances: from the cells that kept theirs, then among themselves.
         for &a in lost.iter() {
+            keep!(undo, a);
             dist.set(a, UNREACHED);
         }
         seeds.clear();
@@ -1323,6 +1475,7 @@ pub fn repair_rows(
             queued,
             spread,
             opened,
+            undo,
             ..
         } = &mut *scratch;
         for &u in opened.iter() {
@@ -1339,6 +1492,7 @@ pub fn repair_rows(
             if m >= r16 || m + 1 >= dist.get(u) {
                 continue;
             }
+            keep!(undo, u);
             dist.set(u, m + 1);
             set.set(u, true);
             spread.clear();
@@ -1353,12 +1507,13 @@ pub fn repair_rows(
                         && passable.get(y)
                         && queued[y as usize] != pending
                     {
+                        keep!(undo, y);
                         dist.set(y, d + 1);
                         set.set(y, true);
                         spread.push_back((d + 1, y));
                         work += 1;
                         if work > budget {
-                            return false;
+                            give_up!(undo);
                         }
                     }
                 }
@@ -1366,6 +1521,182 @@ pub fn repair_rows(
         }
     }
     true
+}
+
+/// Brings a reach set of [`reach4_rows_dist`] (its cells `set` and distances `dist`, within
+/// `r` steps of `centre`) up to date after the passability changes `changes` (as in
+/// [`repair_rows`]; `passable` is the map after all of them), the cheaper of two exact ways:
+/// nothing when no change lies within reach; a [`repair_rows`] within `budget` cells, which
+/// pays when few distances change; else the search resumed at the first layer the changes
+/// can alter ([`resume_rows`]), which pays when they lie far out. Returns false, leaving
+/// `set` and `dist` as they were, when neither pays (a repair over budget with changes near
+/// the centre, or on a grid of more than two words a row): then search anew.
+#[allow(clippy::too_many_arguments)]
+pub fn update_rows(
+    set: &mut BitRows,
+    dist: &mut Distances,
+    centre: CellIndex,
+    r: u32,
+    passable: &BitRows,
+    changes: &[(CellIndex, bool)],
+    repair: &mut RepairScratch,
+    scratch: &mut RowScratch,
+    budget: usize,
+) -> bool {
+    let k0 = first_changed_layer(dist, centre, passable, changes, repair);
+    if k0 > r {
+        return true; // Nothing within r steps changed.
+    }
+    if repair_net_changes(set, dist, r, passable, repair, budget) {
+        return true;
+    }
+    // Resumed early, a search costs about what a new one does, plus reading the planes.
+    if passable.words == 2 && k0 > RESUME_AFTER {
+        resume_rows(set, dist, centre, r, k0, passable, scratch);
+        return true;
+    }
+    false
+}
+
+/// Fewest layers a resumed search skips for [`update_rows`] to resume it rather than search
+/// anew: a search's first layers are its cheapest (few rows), and an agent's own set mostly
+/// changes next to it (the obstacles it sees), where resuming saves nothing. Measured
+/// (simple.hgs at R = 136, horizon 150 / confined.hgs with 16 + 8 agents, instructions): 8
+/// 2.810 / 2.056 G, 16 2.800 / 2.054 G, 32 2.785 / 2.052 G, 48 2.800 / 2.053 G; no resuming
+/// 2.918 / 2.048 G.
+const RESUME_AFTER: u32 = 32;
+
+/// The first layer of a search of [`reach4_rows_dist`] (distances `dist` from `centre`) that
+/// the passability changes `changes` can alter, `passable` being the map after them: the
+/// least of the old distances of the cells that became obstacles and of 1 + the least old
+/// distance next to each cell that opened (`u32::MAX` when none is reached).
+///
+/// A cell within k0 − 1 steps before is so now, at the same distance, and no other cell is:
+/// its old shortest path has no new obstacle (each lies k0 or more steps out), and a new path
+/// shorter than k0 would enter a newly opened cell from a cell it reaches through the old map,
+/// which puts that cell k0 or more steps out.
+fn first_changed_layer(
+    dist: &Distances,
+    centre: CellIndex,
+    passable: &BitRows,
+    changes: &[(CellIndex, bool)],
+    repair: &mut RepairScratch,
+) -> u32 {
+    let (w, h) = (passable.width, passable.height);
+    repair.net_changes(changes, centre, passable);
+    // The cells whose distances bound k0, as bits of the rows they lie in: the new obstacles,
+    // and the neighbours of the opened cells (whose bound is one more).
+    let words = passable.words;
+    let RepairScratch {
+        blocked,
+        opened,
+        near_blocked,
+        near_opened,
+        rows,
+        ..
+    } = repair;
+    for m in [&mut *near_blocked, &mut *near_opened] {
+        m.clear();
+        m.resize(words * h as usize, 0);
+    }
+    rows.clear();
+    let mut mark = |m: &mut Vec<u64>, c: CellIndex| {
+        let (x, y) = (c % w, c / w);
+        let i = y as usize * words + (x / 64) as usize;
+        if m[i] == 0 {
+            rows.push(y);
+        }
+        m[i] |= 1 << (x % 64);
+    };
+    for &b in blocked.iter() {
+        mark(near_blocked, b);
+    }
+    for &o in opened.iter() {
+        let (x, y) = (o % w, o / w);
+        let near = [
+            (y > 0).then(|| o - w),
+            (x > 0).then(|| o - 1),
+            (x + 1 < w).then(|| o + 1),
+            (y + 1 < h).then(|| o + w),
+        ];
+        for n in near.into_iter().flatten() {
+            mark(near_opened, n);
+        }
+    }
+    rows.sort_unstable();
+    rows.dedup();
+    let least_blocked = dist.least_in(near_blocked, rows);
+    let least_opened = dist.least_in(near_opened, rows);
+    least_blocked.min(least_opened.saturating_add(1))
+}
+
+/// The search of [`reach4_rows_dist`] (cells `set`, distances `dist`, within `r` steps of
+/// `centre`, on a grid of two words a row) resumed at layer `k0` on the map `passable`, `k0`
+/// being at most the first layer its changes alter ([`first_changed_layer`]), so that the
+/// old set within k0 − 1 steps, read off the planes, is the new one: what a new search gives,
+/// for the layers k0 ..= r of one and a few word operations a row and plane.
+fn resume_rows(
+    set: &mut BitRows,
+    dist: &mut Distances,
+    centre: CellIndex,
+    r: u32,
+    k0: u32,
+    passable: &BitRows,
+    scratch: &mut RowScratch,
+) {
+    debug_assert!(passable.words == 2 && (1..=r).contains(&k0));
+    let h = passable.height as usize;
+    // The set within k0 − 1 steps: a bit-sliced d ≤ k0 − 1 over the reached cells (bit 0 of a
+    // distance is the parity of the cell's x + y). Each kept cell's planes are XORed with the
+    // bits of k0, which the resumed layers XOR back in.
+    load_halves(passable, scratch);
+    let [_, _, sl, sh, _, _, below, equal] = &mut scratch.halves;
+    let (count, parity, stride) = (dist.count, dist.parity, 2 * h);
+    let within = k0 - 1;
+    let planes = &mut dist.planes;
+    // Row by row within a plane's half rows (contiguous), so that the loops vectorise.
+    for (q, kept_rows) in [&mut sl[1..=h], &mut sh[1..=h]].into_iter().enumerate() {
+        below.clear();
+        below.resize(h, 0);
+        equal.clear();
+        equal.resize(h, u64::MAX);
+        for p in (0..count).rev() {
+            let take = within >> p & 1 == 1;
+            for y in 0..h {
+                let bits = if p == 0 {
+                    if (y as u32 + parity) & 1 == 0 {
+                        0xAAAA_AAAA_AAAA_AAAA
+                    } else {
+                        0x5555_5555_5555_5555
+                    }
+                } else {
+                    planes[p * stride + q * h + y]
+                };
+                if take {
+                    below[y] |= equal[y] & !bits;
+                    equal[y] &= bits;
+                } else {
+                    equal[y] &= !bits;
+                }
+            }
+        }
+        let reached = &planes[q * h..(q + 1) * h];
+        for ((kept, reached), (below, equal)) in kept_rows
+            .iter_mut()
+            .zip(reached)
+            .zip(below.iter().zip(equal.iter()))
+        {
+            *kept = (below | equal) & reached;
+        }
+        for p in 1..count {
+            let flip = if k0 >> p & 1 == 1 { u64::MAX } else { 0 };
+            let plane = &mut planes[p * stride + q * h..p * stride + (q + 1) * h];
+            for (word, kept) in plane.iter_mut().zip(kept_rows.iter()) {
+                *word = (*word ^ flip) & kept;
+            }
+        }
+    }
+    dist_layers_from(passable, centre, k0, r, set, dist, scratch);
 }
 
 /// [`reach4_rows`] for grids of at most 128 columns: every row is one `u128`, and only the
@@ -2049,7 +2380,8 @@ mod tests {
         /// closing a gap, cells cut off, detours past the radius), obstacles removed (decay),
         /// changes of the centre, one cell toggled twice in one batch, neighbours changed in
         /// one batch, on grids of one, two and three words a row; a repair that runs out of
-        /// budget says so. The new search's distances are a plain BFS's.
+        /// budget says so and leaves the set as it was. The new search's distances are a
+        /// plain BFS's.
         #[test]
         fn repaired_row_sets_equal_new_searches(
             (w, h) in prop_oneof![(1u32..64, 1u32..30), (64u32..=128, 1u32..40), (129u32..150, 1u32..8)],
@@ -2082,11 +2414,13 @@ mod tests {
                         changes.push((c, blocked));
                     }
                 }
+                let before = (set.clone(), dist.clone());
                 let ok = repair_rows(&mut set, &mut dist, centre, r, &pass, &changes, &mut repair, budget);
                 let (mut fresh, mut fresh_dist) = (BitRows::new(1, 1, false), Distances::default());
                 reach4_rows_dist(&pass, centre, r, &mut fresh, &mut fresh_dist, &mut scratch);
                 if !ok {
                     prop_assert!(budget < usize::MAX, "only a bounded repair gives up");
+                    prop_assert_eq!(&(set.clone(), dist.clone()), &before, "a repair that gives up changes nothing");
                     set = fresh;
                     dist = fresh_dist;
                     continue;
@@ -2104,6 +2438,75 @@ mod tests {
                         prop_assert_eq!(d, s.distance(c), "cell {}", c);
                     }
                 }
+            }
+        }
+    }
+
+    proptest! {
+        /// A whole-row reach set brought up to date after passability changes
+        /// ([`update_rows`]: nothing, a repair, or the search resumed) equals a new search on
+        /// the changed map, cells and every plane of its distances; so does the search resumed
+        /// at any layer up to the first the changes alter. Obstacles appear inside the set
+        /// (near the centre, at the edge of the radius, past it) and vanish (decay), the centre
+        /// changes, cells toggle twice in one batch, runs of neighbours change in one batch,
+        /// batch after batch on the updated planes; repairs with and without a budget; grids
+        /// of one, two and three words a row.
+        #[test]
+        fn updated_and_resumed_row_sets_equal_new_searches(
+            (w, h) in prop_oneof![(1u32..64, 1u32..30), (64u32..=128, 1u32..40), (129u32..150, 1u32..8)],
+            obstacles in proptest::collection::vec((0u32..150, 0u32..40), 0..300),
+            at in (0u32..150, 0u32..40),
+            r in prop_oneof![1u32..8, 20u32..70, 100u32..300],
+            batches in proptest::collection::vec(
+                proptest::collection::vec((0u32..150, 0u32..40, 0u32..4), 1..12), 1..6),
+            budget in prop_oneof![Just(usize::MAX), 0usize..40],
+            earlier in 0u32..1000,
+        ) {
+            let mut g = crate::model::Grid::new(w as u64, h as u64).unwrap();
+            for (x, y) in obstacles {
+                g.set_free_at(Point::new((x % w) as i64, (y % h) as i64), false);
+            }
+            let centre = g.index(Point::new((at.0 % w) as i64, (at.1 % h) as i64)).unwrap();
+            g.set_free(centre, true);
+            let mut pass = BitRows::from_fn(w, h, |c| g.is_free(c));
+            let mut scratch = RowScratch::default();
+            let (mut set, mut dist) = (BitRows::new(1, 1, false), Distances::default());
+            reach4_rows_dist(&pass, centre, r, &mut set, &mut dist, &mut scratch);
+            let mut repair = RepairScratch::default();
+            for batch in batches {
+                let mut changes = Vec::new();
+                for (x, y, run) in batch {
+                    for j in 0..=run {
+                        let c = (y % h) * w + (x + j) % w;
+                        let blocked = pass.get(c);
+                        pass.set(c, !blocked);
+                        changes.push((c, blocked));
+                    }
+                }
+                let (mut fresh, mut fresh_dist) = (BitRows::new(1, 1, false), Distances::default());
+                reach4_rows_dist(&pass, centre, r, &mut fresh, &mut fresh_dist, &mut scratch);
+                if w > 64 && w <= 128 {
+                    // Resumed at a layer no later than the first the changes alter.
+                    let k0 = first_changed_layer(&dist, centre, &pass, &changes, &mut repair);
+                    if k0 <= r {
+                        let k = 1 + earlier % k0;
+                        let (mut resumed, mut resumed_dist) = (set.clone(), dist.clone());
+                        resume_rows(&mut resumed, &mut resumed_dist, centre, r, k, &pass, &mut scratch);
+                        prop_assert_eq!(&resumed, &fresh, "cells resumed at {} of {}", k, k0);
+                        prop_assert_eq!(&resumed_dist, &fresh_dist, "distances resumed at {} of {}", k, k0);
+                    }
+                }
+                let before = (set.clone(), dist.clone());
+                let ok = update_rows(&mut set, &mut dist, centre, r, &pass, &changes, &mut repair, &mut scratch, budget);
+                if !ok {
+                    prop_assert!(budget < usize::MAX, "only an over-budget repair gives up");
+                    prop_assert_eq!(&(set.clone(), dist.clone()), &before, "giving up changes nothing");
+                    set = fresh;
+                    dist = fresh_dist;
+                    continue;
+                }
+                prop_assert_eq!(&set, &fresh, "cells of {}x{} r {} after {:?}", w, h, r, changes);
+                prop_assert_eq!(&dist, &fresh_dist, "distances after {:?}", changes);
             }
         }
     }

@@ -739,7 +739,7 @@ impl PathCache {
                     let budget = e.dist.cells() / 1024;
                     let repaired = changes.len() <= MAX_REPAIR_CHANGES
                         && match Rc::make_mut(&mut e.set) {
-                            Reach::Rows(set) => bits::repair_rows(
+                            Reach::Rows(set) => bits::update_rows(
                                 set,
                                 &mut e.dist,
                                 centre,
@@ -747,6 +747,7 @@ impl PathCache {
                                 pass,
                                 changes,
                                 &mut self.repair,
+                                &mut self.scratch_rows,
                                 budget,
                             ),
                             Reach::Window(_) => false,
