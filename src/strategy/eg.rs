@@ -55,7 +55,7 @@ pub(crate) fn choose_frontier(ctx: &mut DecisionCtx<'_>) -> Option<Choice> {
         for (z, d) in near {
             let n = ctx.frontier_neighbourhood(z, false);
             // EG = λ_z / (d · Σ_{p∈N(z)} CF(p)); the sum is ≥ 1 since z counts the agent.
-            let gain = n.jobs as f64 / (d * n.certain.max(1) as f64);
+            let gain = n.jobs as f64 / (d * n.counters.max(1) as f64);
             ctx.record(JobTarget::Frontier(z), Margin::Cpm, d, gain);
             scored.push((z, z, d, gain));
         }
@@ -77,7 +77,7 @@ pub(crate) fn choose_frontier(ctx: &mut DecisionCtx<'_>) -> Option<Choice> {
     for (z, d) in far {
         let n = ctx.frontier_neighbourhood(z, true);
         // EG = λ_z / (d · Σ_{p∈N(z)} (CF(p) + UF(p))).
-        let gain = n.jobs as f64 / (d * n.both.max(1) as f64);
+        let gain = n.jobs as f64 / (d * n.counters.max(1) as f64);
         ctx.record(JobTarget::Frontier(z), Margin::Upm, d, gain);
         scored.push((z, z, d, gain));
     }
@@ -110,10 +110,9 @@ pub(crate) fn choose_task(ctx: &mut DecisionCtx<'_>) -> Option<Choice> {
         let mut scored = Vec::with_capacity(cands.len());
         for (t, d) in cands {
             let n = ctx.task_neighbourhood(t, !in_cpm);
-            let counters = if in_cpm { n.certain } else { n.both };
             // EG = κ_z / (d · Σ counters) · (1 + μ λ_z).
             let gain =
-                n.jobs as f64 / (d * counters.max(1) as f64) * (1.0 + mu * n.frontiers as f64);
+                n.jobs as f64 / (d * n.counters.max(1) as f64) * (1.0 + mu * n.frontiers as f64);
             ctx.record(JobTarget::Task(t), margin, d, gain);
             let cell = ctx.world().tasks.get(t).cell;
             scored.push((t, cell, d, gain));
@@ -197,14 +196,14 @@ mod tests {
         let mut rng = stream(1, Stream::Agent(0));
         let mut ctx = DecisionCtx::new(&w, &mut c, 0, &mut rng, false);
         let n = ctx.frontier_neighbourhood(3, false);
-        assert_eq!((n.jobs, n.certain), (8, 6));
+        assert_eq!((n.jobs, n.counters), (8, 6));
         // With R_u = 6, CF + UF of (5,1) counts both hunters (d 4 and 2).
         let n = ctx.frontier_neighbourhood(9 + 5, true);
         // N((5,1)) within 3: (3,0), (3,2), (4,0), (4,2), (5,1), (6,1), (7,0), (7,2), (8,1).
         assert_eq!(n.jobs, 9);
         // Within 6 of A: (3,0) 3, (3,2) 3, (4,0) 4, (4,2) 4, (5,1) 4, (6,1) 5; of B: all but
         // (3,0) and (3,2) (5 each: also within 6). So every one counts B, six count A.
-        assert_eq!(n.both, 9 + 6);
+        assert_eq!(n.counters, 9 + 6);
     }
 
     #[test]

@@ -104,10 +104,9 @@ impl Choice {
 pub struct Neighbourhood {
     /// λ_z for frontiers, κ_z for tasks: jobs of the same kind within R_c, `z` included.
     pub jobs: u32,
-    /// Σ CF over those jobs.
-    pub certain: u32,
-    /// Σ (CF + UF) over those jobs (computed only when asked for).
-    pub both: u32,
+    /// The counter sum over those jobs the gain of the margin asked for divides by (M4.6):
+    /// Σ CF for a job in the CPM, Σ (CF + UF) for one in the UPM.
+    pub counters: u32,
     /// λ_z of a task: frontiers within R_c on the board (0 for frontiers).
     pub frontiers: u32,
 }
@@ -438,11 +437,11 @@ impl<'a> DecisionCtx<'a> {
     }
 
     /// The neighbourhood of frontier `z` (MODEL M4.5): frontiers within R_c of it on the board,
-    /// and the sums of their counters; `both` also sums CF + UF (for UPM candidates).
-    pub fn frontier_neighbourhood(&mut self, z: CellIndex, both: bool) -> Neighbourhood {
+    /// and the sum of their counters for a candidate in the UPM (`upm`: CF + UF) or the CPM.
+    pub fn frontier_neighbourhood(&mut self, z: CellIndex, upm: bool) -> Neighbourhood {
         let (rc, _) = self.margins();
         if let Some(r) = self.cache.fast_radius(rc) {
-            return self.fast_neighbourhood(MapKind::Board, z, r, both, true);
+            return self.fast_neighbourhood(MapKind::Board, z, r, upm, true);
         }
         let maps = self.world.maps();
         let ball = self.cache.ball(&maps, MapKind::Board, z, rc);
@@ -450,9 +449,8 @@ impl<'a> DecisionCtx<'a> {
         for &(p, _) in ball.iter() {
             if self.world.board.is_frontier(p) {
                 n.jobs += 1;
-                let (cf, cfuf) = self.counters(p, true, both);
-                n.certain += cf;
-                n.both += cfuf;
+                let (cf, cfuf) = self.counters(p, true, upm);
+                n.counters += if upm { cfuf } else { cf };
             }
         }
         n
@@ -460,7 +458,7 @@ impl<'a> DecisionCtx<'a> {
 
     /// Neighbourhood sums with bit-parallel reach sets (4-connected path lengths): the jobs are
     /// the cells of `jobs` within `r` steps of `z` on `kind`; Σ CF(p) = Σ over the team's
-    /// agents a of |N(z) ∩ B_a(R_c)|, and Σ (CF + UF) likewise with B_a(R_u) when `both`.
+    /// agents a of |N(z) ∩ B_a(R_c)|, or Σ (CF + UF) likewise with B_a(R_u) when `upm`.
     /// Agents too far to reach any job of N(z) are skipped (Chebyshev distance bounds path
     /// length from below).
     fn fast_neighbourhood(
@@ -468,7 +466,7 @@ impl<'a> DecisionCtx<'a> {
         kind: MapKind,
         z: CellIndex,
         r: u32,
-        both: bool,
+        upm: bool,
         frontiers: bool,
     ) -> Neighbourhood {
         let maps = self.world.maps();
@@ -478,7 +476,7 @@ impl<'a> DecisionCtx<'a> {
             self.world.tasks.detected_bits()
         };
         let nz = self.cache.masked_reach(&maps, kind, z, r, jobs);
-        let n = self.sum_over(&nz, kind, z, r, both, frontiers);
+        let n = self.sum_over(&nz, kind, z, r, upm, frontiers);
         self.cache.recycle(nz);
         n
     }
@@ -490,7 +488,7 @@ impl<'a> DecisionCtx<'a> {
         kind: MapKind,
         z: CellIndex,
         r: u32,
-        both: bool,
+        upm: bool,
         frontiers: bool,
     ) -> Neighbourhood {
         let (_, ru) = self.margins();
@@ -501,18 +499,19 @@ impl<'a> DecisionCtx<'a> {
         if n.jobs == 0 {
             return n;
         }
-        n.certain = self.counted_sum(kind, z, r, r, nz);
-        if both {
-            // Wide R_u (the paper's 110) sets are whole rows, one layer-free bit-parallel
-            // search per agent position, a fraction of a plain search.
-            match self.cache.fast_radius(ru) {
-                Some(rb) => n.both = self.counted_sum(kind, z, r, rb, nz),
-                None => {
-                    let mut cells = Vec::new();
-                    nz.for_each_cell(self.world.grid.width(), |c| cells.push(c));
-                    for p in cells {
-                        n.both += self.counters(p, frontiers, true).1;
-                    }
+        if !upm {
+            n.counters = self.counted_sum(kind, z, r, r, nz);
+            return n;
+        }
+        // Wide R_u (the paper's 110) sets are whole rows, one layer-free bit-parallel search
+        // per agent position, a fraction of a plain search.
+        match self.cache.fast_radius(ru) {
+            Some(rb) => n.counters = self.counted_sum(kind, z, r, rb, nz),
+            None => {
+                let mut cells = Vec::new();
+                nz.for_each_cell(self.world.grid.width(), |c| cells.push(c));
+                for p in cells {
+                    n.counters += self.counters(p, frontiers, true).1;
                 }
             }
         }
@@ -559,13 +558,14 @@ impl<'a> DecisionCtx<'a> {
     }
 
     /// The neighbourhood of task `z` (MODEL M4.5): detected tasks within R_c of it on the team's
-    /// planning map with their counter sums, and the frontiers within R_c on the board (λ_z).
-    pub fn task_neighbourhood(&mut self, z: TaskId, both: bool) -> Neighbourhood {
+    /// planning map with their counter sum (CF + UF with `upm`, else CF), and the frontiers
+    /// within R_c on the board (λ_z).
+    pub fn task_neighbourhood(&mut self, z: TaskId, upm: bool) -> Neighbourhood {
         let (rc, _) = self.margins();
         let kind = self.world.task_map(self.agent);
         let cell = self.world.tasks.get(z).cell;
         if let Some(r) = self.cache.fast_radius(rc) {
-            let mut n = self.fast_neighbourhood(kind, cell, r, both, false);
+            let mut n = self.fast_neighbourhood(kind, cell, r, upm, false);
             let maps = self.world.maps();
             n.frontiers = self
                 .cache
@@ -586,9 +586,8 @@ impl<'a> DecisionCtx<'a> {
         };
         for c in near_tasks {
             n.jobs += 1;
-            let (cf, cfuf) = self.counters(c, false, both);
-            n.certain += cf;
-            n.both += cfuf;
+            let (cf, cfuf) = self.counters(c, false, upm);
+            n.counters += if upm { cfuf } else { cf };
         }
         let frontier_ball = self.cache.ball(&maps, MapKind::Board, cell, rc);
         n.frontiers = frontier_ball
