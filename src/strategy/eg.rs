@@ -51,40 +51,65 @@ pub(crate) fn choose_frontier(ctx: &mut DecisionCtx<'_>) -> Option<Choice> {
         .filter(|&(f, d)| d > 0.0 && ctx.frontier_selectable(f, true))
         .collect();
     if !near.is_empty() {
-        let mut scored = Vec::with_capacity(near.len());
-        for (z, d) in near {
-            let n = ctx.frontier_neighbourhood(z, false);
-            // EG = λ_z / (d · Σ_{p∈N(z)} CF(p)); the sum is ≥ 1 since z counts the agent.
-            let gain = n.jobs as f64 / (d * n.counters.max(1) as f64);
-            ctx.record(JobTarget::Frontier(z), Margin::Cpm, d, gain);
-            scored.push((z, z, d, gain));
-        }
-        return ctx
-            .break_tie(&best_candidates(&scored))
-            .map(|(z, _, d, gain)| Choice {
-                job: JobTarget::Frontier(z),
-                margin: Margin::Cpm,
-                distance: d,
-                gain,
-            });
+        return best_frontier(ctx, near, Margin::Cpm);
     }
     let far: Vec<(u32, f64)> = ctx
         .frontiers_within(ru)
         .into_iter()
         .filter(|&(f, d)| !length_le(d, rc) && ctx.frontier_selectable(f, false))
         .collect();
-    let mut scored = Vec::with_capacity(far.len());
-    for (z, d) in far {
-        let n = ctx.frontier_neighbourhood(z, true);
-        // EG = λ_z / (d · Σ_{p∈N(z)} (CF(p) + UF(p))).
+    best_frontier(ctx, far, Margin::Upm)
+}
+
+/// The frontier of highest expected gain among `candidates` (with their distances), all in
+/// `margin` (M4.6, M4.7):
+/// EG = λ_z / (d · Σ_{p∈N(z)} CF(p)) in the CPM, λ_z / (d · Σ_{p∈N(z)} (CF(p) + UF(p))) in the
+/// UPM; the sum is ≥ 1 since z counts the agent.
+///
+/// With wide neighbourhoods (large R_c), unless a trace wants every candidate's score, the
+/// nearest are scored first and a candidate whose gain cannot reach the best so far within
+/// the tie tolerance is set aside before its counter sum: the sum is at least the deciding
+/// agent's own share of it, so λ_z / (d · own) bounds the gain from above (floating-point
+/// products and quotients are monotone), and the threshold it is held to is at most
+/// [`best_candidates`]'. So the candidates set aside are never among the best or their ties,
+/// and the choice is the one of scoring them all. (With window-sized neighbourhoods the sums
+/// cost little and the bound does not pay: confined.hgs 278.1 M instructions without it,
+/// 279.3 M with it; with 16 + 8 agents 1.93 G and 2.08 G.)
+fn best_frontier(
+    ctx: &mut DecisionCtx<'_>,
+    mut candidates: Vec<(u32, f64)>,
+    margin: Margin,
+) -> Option<Choice> {
+    let upm = margin == Margin::Upm;
+    let prune = ctx.wide_neighbourhoods() && !ctx.wants_candidates();
+    if prune {
+        candidates.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
+    }
+    let mut best = f64::NEG_INFINITY;
+    let mut scored = Vec::with_capacity(candidates.len());
+    for (z, d) in candidates {
+        let n = if prune {
+            // As best_candidates' threshold, from a best no greater than the final one.
+            let floor = best * (1.0 - 1e-12);
+            let Some(n) = ctx.frontier_neighbourhood_if(z, upm, |jobs, own| {
+                jobs as f64 / (d * own.max(1) as f64) >= floor
+            }) else {
+                ctx.pass_over();
+                continue;
+            };
+            n
+        } else {
+            ctx.frontier_neighbourhood(z, upm)
+        };
         let gain = n.jobs as f64 / (d * n.counters.max(1) as f64);
-        ctx.record(JobTarget::Frontier(z), Margin::Upm, d, gain);
+        best = best.max(gain);
+        ctx.record(JobTarget::Frontier(z), margin, d, gain);
         scored.push((z, z, d, gain));
     }
     ctx.break_tie(&best_candidates(&scored))
         .map(|(z, _, d, gain)| Choice {
             job: JobTarget::Frontier(z),
-            margin: Margin::Upm,
+            margin,
             distance: d,
             gain,
         })
@@ -149,6 +174,61 @@ mod tests {
         let mut rng = stream(1, Stream::Agent(agent));
         let mut ctx = DecisionCtx::new(world, cache, agent, &mut rng, false);
         ExpectedGain.choose(&mut ctx)
+    }
+
+    proptest::proptest! {
+        /// With wide neighbourhoods (R_c past a window's 63 cells), the candidates the gain
+        /// bound sets aside change no choice: a decision without a trace gives the choice (and
+        /// counts the candidates) a decision that scores every one, as for a trace, does. Open
+        /// and obstructed boards (symmetric ones tie often), CPM and UPM decisions, one to
+        /// four hunters, ties by index or drawn at random.
+        #[test]
+        fn candidates_set_aside_by_the_gain_bound_change_no_choice(
+            (w, h) in (66usize..128, 4usize..20),
+            obstacles in proptest::collection::vec((0usize..128, 0usize..20), 0..120),
+            hunters in proptest::collection::vec((0usize..128, 0usize..20), 1..5),
+            seen in proptest::collection::vec((0usize..128, 0usize..20, 1usize..40), 1..10),
+            rc in proptest::sample::select(vec![64.0, 70.0, 90.0]),
+            extra in proptest::sample::select(vec![0.0, 20.0, 60.0]),
+            random_ties in proptest::bool::ANY,
+        ) {
+            let starts: Vec<Point> =
+                hunters.iter().map(|&(x, y)| p((x % w) as i64, (y % h) as i64)).collect();
+            let mut rows = vec![vec!['.'; w]; h];
+            for (x, y) in obstacles {
+                let (x, y) = (x % w, y % h);
+                if !starts.contains(&p(x as i64, y as i64)) {
+                    rows[y][x] = '#';
+                }
+            }
+            let rows: Vec<String> = rows.into_iter().map(|r| r.into_iter().collect()).collect();
+            let rows: Vec<&str> = rows.iter().map(String::as_str).collect();
+            let (mut world, mut cache) = world(grid(&rows), &starts, (rc, rc + extra), &[], (30.0, 40.0));
+            let mut cells = starts.clone();
+            for (x, y, run) in seen {
+                for i in 0..run {
+                    let (x, y) = ((x + i) % w, y % h);
+                    if rows[y].as_bytes()[x] == b'.' {
+                        cells.push(p(x as i64, y as i64));
+                    }
+                }
+            }
+            reveal(&mut world, &cells);
+            if random_ties {
+                // Ties drawn at random (M9.9): the tied set itself must be the same.
+                world.teams[0].spec.ties = crate::model::TieBreak::Random;
+            }
+            for agent in 0..starts.len() as u32 {
+                let mut pick = |detail: bool| {
+                    let mut rng = stream(1, Stream::Agent(agent));
+                    let mut ctx = DecisionCtx::new(&world, &mut cache, agent, &mut rng, detail);
+                    let choice = ExpectedGain.choose(&mut ctx);
+                    (choice, ctx.weighed())
+                };
+                let (bounded, scored_all) = (pick(false), pick(true));
+                proptest::prop_assert_eq!(bounded, scored_all, "hunter {}", agent);
+            }
+        }
     }
 
     fn both_ways(world: &World, cache: &mut PathCache, agent: u32) -> Option<Choice> {

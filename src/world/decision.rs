@@ -211,6 +211,16 @@ impl<'a> DecisionCtx<'a> {
         }
     }
 
+    /// Counts a candidate the rule weighed and set aside without its full score, as one that
+    /// cannot win (only when no trace asked to see every candidate, which wants its score).
+    pub fn pass_over(&mut self) {
+        debug_assert!(
+            self.candidates.is_none(),
+            "a traced candidate needs its score"
+        );
+        self.weighed += 1;
+    }
+
     /// How many candidates the rule has recorded in this decision.
     pub fn weighed(&self) -> u32 {
         self.weighed
@@ -453,6 +463,48 @@ impl<'a> DecisionCtx<'a> {
                 n.counters += if upm { cfuf } else { cf };
             }
         }
+        n
+    }
+
+    /// Whether frontier neighbourhoods (radius R_c) are bit-parallel sets of whole rows, whose
+    /// counter sums cost an intersection of whole grids an agent: where a bound that sets a
+    /// candidate aside before its sum pays (see [`Self::frontier_neighbourhood_if`]).
+    pub fn wide_neighbourhoods(&self) -> bool {
+        let (rc, _) = self.margins();
+        self.cache
+            .fast_radius(rc)
+            .is_some_and(|r| r > super::bits::MAX_WINDOW_RADIUS)
+    }
+
+    /// [`Self::frontier_neighbourhood`] for a rule that needs it only when `keep(λ_z, own)`
+    /// holds, `own` being the deciding agent's own share of the counter sum (|N(z) ∩ B(R_c)|
+    /// of its own set, or B(R_u) with `upm`), which the sum is at least: `None`, the sum not
+    /// taken, when it does not. Always the neighbourhood where the sets are not bit-parallel.
+    pub fn frontier_neighbourhood_if(
+        &mut self,
+        z: CellIndex,
+        upm: bool,
+        keep: impl FnOnce(u32, u32) -> bool,
+    ) -> Option<Neighbourhood> {
+        let (rc, ru) = self.margins();
+        let (Some(r), Some(set_r)) = (
+            self.cache.fast_radius(rc),
+            self.cache.fast_radius(if upm { ru } else { rc }),
+        ) else {
+            return Some(self.frontier_neighbourhood(z, upm));
+        };
+        let maps = self.world.maps();
+        let nz = self.cache.masked_reach(
+            &maps,
+            MapKind::Board,
+            z,
+            r,
+            self.world.board.frontier_bits(),
+        );
+        let pos = self.agent().pos;
+        let own = nz.count_and(&self.cache.reach(&maps, MapKind::Board, pos, set_r));
+        let n = keep(nz.len(), own).then(|| self.sum_over(&nz, MapKind::Board, z, r, upm, true));
+        self.cache.recycle(nz);
         n
     }
 
