@@ -66,22 +66,23 @@ pub(crate) fn choose_frontier(ctx: &mut DecisionCtx<'_>) -> Option<Choice> {
 /// EG = λ_z / (d · Σ_{p∈N(z)} CF(p)) in the CPM, λ_z / (d · Σ_{p∈N(z)} (CF(p) + UF(p))) in the
 /// UPM; the sum is ≥ 1 since z counts the agent.
 ///
-/// With wide neighbourhoods (large R_c), unless a trace wants every candidate's score, the
-/// nearest are scored first and a candidate whose gain cannot reach the best so far within
-/// the tie tolerance is set aside before its counter sum: the sum is at least the deciding
-/// agent's own share of it, so λ_z / (d · own) bounds the gain from above (floating-point
-/// products and quotients are monotone), and the threshold it is held to is at most
-/// [`best_candidates`]'. So the candidates set aside are never among the best or their ties,
-/// and the choice is the one of scoring them all. (With window-sized neighbourhoods the sums
-/// cost little and the bound does not pay: confined.hgs 278.1 M instructions without it,
-/// 279.3 M with it; with 16 + 8 agents 1.93 G and 2.08 G.)
+/// Where the bound pays ([`DecisionCtx::gain_bound_pays`]: CPM candidates, and UPM ones with
+/// wide neighbourhoods), unless a trace wants every candidate's score, the nearest are scored
+/// first and a candidate whose gain cannot reach the best so far within the tie tolerance is
+/// set aside before its counter sum: the sum is at least the deciding agent's own share of it,
+/// so λ_z / (d · own) bounds the gain from above (floating-point products and quotients are
+/// monotone), and the threshold it is held to is at most [`best_candidates`]'. So the
+/// candidates set aside are never among the best or their ties, and the choice is the one of
+/// scoring them all. (UPM candidates with window-sized neighbourhoods are all scored: there
+/// the own share costs more than the sums it spares, 16 + 8 agents on confined.hgs 1.93 G
+/// instructions scoring them all, 2.08 G with the bound.)
 fn best_frontier(
     ctx: &mut DecisionCtx<'_>,
     mut candidates: Vec<(u32, f64)>,
     margin: Margin,
 ) -> Option<Choice> {
     let upm = margin == Margin::Upm;
-    let prune = ctx.wide_neighbourhoods() && !ctx.wants_candidates();
+    let prune = ctx.gain_bound_pays(upm) && !ctx.wants_candidates();
     if prune {
         candidates.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
     }
@@ -177,18 +178,18 @@ mod tests {
     }
 
     proptest::proptest! {
-        /// With wide neighbourhoods (R_c past a window's 63 cells), the candidates the gain
-        /// bound sets aside change no choice: a decision without a trace gives the choice (and
-        /// counts the candidates) a decision that scores every one, as for a trace, does. Open
-        /// and obstructed boards (symmetric ones tie often), CPM and UPM decisions, one to
-        /// four hunters, ties by index or drawn at random.
+        /// The candidates the gain bound sets aside change no choice: a decision without a
+        /// trace gives the choice (and counts the candidates) a decision that scores every
+        /// one, as for a trace, does. Window-sized and wide neighbourhoods (R_c past a window's
+        /// 63 cells), open and obstructed boards (symmetric ones tie often), CPM and UPM
+        /// decisions, one to four hunters, ties by index or drawn at random.
         #[test]
         fn candidates_set_aside_by_the_gain_bound_change_no_choice(
-            (w, h) in (66usize..128, 4usize..20),
+            (w, h) in (8usize..128, 4usize..20),
             obstacles in proptest::collection::vec((0usize..128, 0usize..20), 0..120),
             hunters in proptest::collection::vec((0usize..128, 0usize..20), 1..5),
             seen in proptest::collection::vec((0usize..128, 0usize..20, 1usize..40), 1..10),
-            rc in proptest::sample::select(vec![64.0, 70.0, 90.0]),
+            rc in proptest::sample::select(vec![2.0, 5.0, 10.0, 30.0, 64.0, 70.0, 90.0]),
             extra in proptest::sample::select(vec![0.0, 20.0, 60.0]),
             random_ties in proptest::bool::ANY,
         ) {

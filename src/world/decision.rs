@@ -466,14 +466,17 @@ impl<'a> DecisionCtx<'a> {
         n
     }
 
-    /// Whether frontier neighbourhoods (radius R_c) are bit-parallel sets of whole rows, whose
-    /// counter sums cost an intersection of whole grids an agent: where a bound that sets a
-    /// candidate aside before its sum pays (see [`Self::frontier_neighbourhood_if`]).
-    pub fn wide_neighbourhoods(&self) -> bool {
+    /// Whether a bound that sets a frontier candidate aside before its counter sum pays (see
+    /// [`Self::frontier_neighbourhood_if`]): with bit-parallel sets, for a candidate in the CPM
+    /// (the deciding agent's share is an intersection of two sets of radius R_c), and in the
+    /// UPM only when the neighbourhoods are whole rows, whose sums cost a whole-grid
+    /// intersection an agent (with windows the share, over the agent's whole-row B(R_u), would
+    /// cost more than the sum it may spare).
+    pub fn gain_bound_pays(&self, upm: bool) -> bool {
         let (rc, _) = self.margins();
         self.cache
             .fast_radius(rc)
-            .is_some_and(|r| r > super::bits::MAX_WINDOW_RADIUS)
+            .is_some_and(|r| !upm || r > super::bits::MAX_WINDOW_RADIUS)
     }
 
     /// [`Self::frontier_neighbourhood`] for a rule that needs it only when `keep(λ_z, own)`
