@@ -340,6 +340,9 @@ pub struct PathCache {
     rows_bytes: usize,
     rows_clock: u64,
     repair: bits::RepairScratch,
+    /// The least radius whose reach sets are whole rows though a window would do (see
+    /// [`PathCache::whole_rows`]).
+    rows_from: u32,
     /// Whether the bit-parallel fast path may be used (tests compare it with the plain one).
     pub(crate) bit_parallel: bool,
     /// Counters of the current decision, by (cell, kind of counter); see [`CounterMemo`].
@@ -410,6 +413,8 @@ impl PathCache {
             rows_bytes: 0,
             rows_clock: 0,
             repair: bits::RepairScratch::default(),
+            // A window from this radius spans nine tenths of the grid's longer side or more.
+            rows_from: (9 * grid.width().max(grid.height())).div_ceil(20),
             balls: HashMap::new(),
             scratch: Search::new(&topology),
             memo: CounterMemo::new(grid.len()),
@@ -429,6 +434,16 @@ impl PathCache {
 
     pub fn moves(&self) -> Moves {
         self.moves
+    }
+
+    /// Whether reach sets of radius `r` are kept as whole rows rather than windows: past a
+    /// window's radius, and from the radius whose window spans nearly the whole grid. There
+    /// whole rows are no larger, and they keep their distances, so that a passability change
+    /// is repaired or their search resumed rather than searched anew (on the paper's 100 × 100
+    /// maps, instructions with windows and with rows: Figure 6a's point 61 .. 91 at horizon
+    /// 300 1.12 G and 0.79 G, 46 .. 106 1.37 G and 1.22 G; but 31 .. 61 0.47 G and 0.58 G).
+    pub(crate) fn whole_rows(&self, r: u32) -> bool {
+        r > bits::MAX_WINDOW_RADIUS || r >= self.rows_from
     }
 
     pub(crate) fn metric(&self) -> DistanceKind {
@@ -629,7 +644,7 @@ impl PathCache {
     /// The cells within `r` steps of `centre` on `kind` (cached until a passability change
     /// within its reach).
     pub fn reach(&mut self, maps: &Maps, kind: MapKind, centre: CellIndex, r: u32) -> Rc<Reach> {
-        if r > bits::MAX_WINDOW_RADIUS {
+        if self.whole_rows(r) {
             return self.row_reach(maps, kind, centre, r);
         }
         const SLOTS: usize = 6;
@@ -865,8 +880,8 @@ impl PathCache {
     ) -> Vec<(CellIndex, f64)> {
         let w = self.width as i64;
         let mut out = Vec::new();
-        // Past a window's radius the kept whole-row set has every distance.
-        if r > bits::MAX_WINDOW_RADIUS {
+        // Whole rows (see `whole_rows`): the kept set has every distance.
+        if self.whole_rows(r) {
             if let Some(entry) = self.row_entry(maps, kind, centre, r, true) {
                 if let Reach::Rows(rows) = &*entry.set {
                     rows.for_each_common(set, |c| out.push((c, entry.dist.get(c) as f64)));

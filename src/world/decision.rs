@@ -476,7 +476,7 @@ impl<'a> DecisionCtx<'a> {
         let (rc, _) = self.margins();
         self.cache
             .fast_radius(rc)
-            .is_some_and(|r| !upm || r > super::bits::MAX_WINDOW_RADIUS)
+            .is_some_and(|r| !upm || self.cache.whole_rows(r))
     }
 
     /// [`Self::frontier_neighbourhood`] for a rule that needs it only when `keep(λ_z, own)`
