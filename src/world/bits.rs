@@ -2374,6 +2374,75 @@ mod tests {
         }
     }
 
+    /// A repair test's grid (one, two or three words a row), obstacles, centre, radius (small,
+    /// around a window's, past the grid), batches of toggles (see [`toggle`]) and budget.
+    #[allow(clippy::type_complexity)]
+    fn repair_case() -> impl Strategy<
+        Value = (
+            u32,
+            u32,
+            Vec<(u32, u32)>,
+            (u32, u32),
+            u32,
+            Vec<Vec<(u32, u32, u32)>>,
+            usize,
+        ),
+    > {
+        (
+            prop_oneof![
+                (1u32..64, 1u32..30),
+                (64u32..=128, 1u32..40),
+                (129u32..150, 1u32..8)
+            ],
+            proptest::collection::vec((0u32..150, 0u32..40), 0..300),
+            (0u32..150, 0u32..40),
+            prop_oneof![0u32..8, 20u32..70, 100u32..300],
+            proptest::collection::vec(
+                proptest::collection::vec((0u32..150, 0u32..40, 0u32..4), 1..12),
+                1..6,
+            ),
+            prop_oneof![Just(usize::MAX), 0usize..40],
+        )
+            .prop_map(|((w, h), obstacles, at, r, batches, budget)| {
+                (w, h, obstacles, at, r, batches, budget)
+            })
+    }
+
+    /// The passability of a `w` × `h` grid with `obstacles` (coordinates taken modulo the
+    /// sides) and the free cell `at` (likewise), for the repair tests.
+    fn map_with_centre(
+        w: u32,
+        h: u32,
+        obstacles: &[(u32, u32)],
+        at: (u32, u32),
+    ) -> (BitRows, CellIndex) {
+        let mut g = crate::model::Grid::new(w as u64, h as u64).unwrap();
+        for &(x, y) in obstacles {
+            g.set_free_at(Point::new((x % w) as i64, (y % h) as i64), false);
+        }
+        let centre = g
+            .index(Point::new((at.0 % w) as i64, (at.1 % h) as i64))
+            .unwrap();
+        g.set_free(centre, true);
+        (BitRows::from_fn(w, h, |c| g.is_free(c)), centre)
+    }
+
+    /// Toggles the cells of `batch` in `pass` and returns the changes (each entry a cell, or
+    /// a short run of neighbours: walls seen at once; coordinates modulo the sides).
+    fn toggle(pass: &mut BitRows, batch: &[(u32, u32, u32)]) -> Vec<(CellIndex, bool)> {
+        let (w, h) = (pass.width, pass.height);
+        let mut changes = Vec::new();
+        for &(x, y, run) in batch {
+            for j in 0..=run {
+                let c = (y % h) * w + (x + j) % w;
+                let blocked = pass.get(c);
+                pass.set(c, !blocked);
+                changes.push((c, blocked));
+            }
+        }
+        changes
+    }
+
     proptest! {
         /// A whole-row reach set repaired after passability changes equals a new search on
         /// the changed map, cells and distances: obstacles appearing inside the set (walls
@@ -2384,36 +2453,15 @@ mod tests {
         /// plain BFS's.
         #[test]
         fn repaired_row_sets_equal_new_searches(
-            (w, h) in prop_oneof![(1u32..64, 1u32..30), (64u32..=128, 1u32..40), (129u32..150, 1u32..8)],
-            obstacles in proptest::collection::vec((0u32..150, 0u32..40), 0..300),
-            at in (0u32..150, 0u32..40),
-            r in prop_oneof![0u32..8, 60u32..70, 100u32..300],
-            batches in proptest::collection::vec(
-                proptest::collection::vec((0u32..150, 0u32..40, 0u32..4), 1..12), 1..6),
-            budget in prop_oneof![Just(usize::MAX), 0usize..40],
+            (w, h, obstacles, at, r, batches, budget) in repair_case(),
         ) {
-            let mut g = crate::model::Grid::new(w as u64, h as u64).unwrap();
-            for (x, y) in obstacles {
-                g.set_free_at(Point::new((x % w) as i64, (y % h) as i64), false);
-            }
-            let centre = g.index(Point::new((at.0 % w) as i64, (at.1 % h) as i64)).unwrap();
-            g.set_free(centre, true);
-            let mut pass = BitRows::from_fn(w, h, |c| g.is_free(c));
+            let (mut pass, centre) = map_with_centre(w, h, &obstacles, at);
             let mut scratch = RowScratch::default();
             let (mut set, mut dist) = (BitRows::new(1, 1, false), Distances::default());
             reach4_rows_dist(&pass, centre, r, &mut set, &mut dist, &mut scratch);
             let mut repair = RepairScratch::default();
             for batch in batches {
-                // Each entry toggles a cell, or a short run of neighbours (walls seen at once).
-                let mut changes = Vec::new();
-                for (x, y, run) in batch {
-                    for j in 0..=run {
-                        let c = (y % h) * w + (x + j) % w;
-                        let blocked = pass.get(c);
-                        pass.set(c, !blocked);
-                        changes.push((c, blocked));
-                    }
-                }
+                let changes = toggle(&mut pass, &batch);
                 let before = (set.clone(), dist.clone());
                 let ok = repair_rows(&mut set, &mut dist, centre, r, &pass, &changes, &mut repair, budget);
                 let (mut fresh, mut fresh_dist) = (BitRows::new(1, 1, false), Distances::default());
@@ -2453,36 +2501,16 @@ mod tests {
         /// of one, two and three words a row.
         #[test]
         fn updated_and_resumed_row_sets_equal_new_searches(
-            (w, h) in prop_oneof![(1u32..64, 1u32..30), (64u32..=128, 1u32..40), (129u32..150, 1u32..8)],
-            obstacles in proptest::collection::vec((0u32..150, 0u32..40), 0..300),
-            at in (0u32..150, 0u32..40),
-            r in prop_oneof![1u32..8, 20u32..70, 100u32..300],
-            batches in proptest::collection::vec(
-                proptest::collection::vec((0u32..150, 0u32..40, 0u32..4), 1..12), 1..6),
-            budget in prop_oneof![Just(usize::MAX), 0usize..40],
+            (w, h, obstacles, at, r, batches, budget) in repair_case(),
             earlier in 0u32..1000,
         ) {
-            let mut g = crate::model::Grid::new(w as u64, h as u64).unwrap();
-            for (x, y) in obstacles {
-                g.set_free_at(Point::new((x % w) as i64, (y % h) as i64), false);
-            }
-            let centre = g.index(Point::new((at.0 % w) as i64, (at.1 % h) as i64)).unwrap();
-            g.set_free(centre, true);
-            let mut pass = BitRows::from_fn(w, h, |c| g.is_free(c));
+            let (mut pass, centre) = map_with_centre(w, h, &obstacles, at);
             let mut scratch = RowScratch::default();
             let (mut set, mut dist) = (BitRows::new(1, 1, false), Distances::default());
             reach4_rows_dist(&pass, centre, r, &mut set, &mut dist, &mut scratch);
             let mut repair = RepairScratch::default();
             for batch in batches {
-                let mut changes = Vec::new();
-                for (x, y, run) in batch {
-                    for j in 0..=run {
-                        let c = (y % h) * w + (x + j) % w;
-                        let blocked = pass.get(c);
-                        pass.set(c, !blocked);
-                        changes.push((c, blocked));
-                    }
-                }
+                let changes = toggle(&mut pass, &batch);
                 let (mut fresh, mut fresh_dist) = (BitRows::new(1, 1, false), Distances::default());
                 reach4_rows_dist(&pass, centre, r, &mut fresh, &mut fresh_dist, &mut scratch);
                 if w > 64 && w <= 128 {
