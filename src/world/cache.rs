@@ -270,10 +270,10 @@ type ReachSlot = (MapKind, u32, Vec<Option<(Rc<Reach>, u64)>>);
 /// A cached reach set: its map, centre and radius.
 type ReachKey = (MapKind, CellIndex, u32);
 
-/// A whole-row reach set (a radius past a window) with every cell's distance from its centre
-/// ([`bits::reach4_rows_dist`]), so that passability changes are repaired in it
-/// ([`bits::repair_rows`]) instead of searched again: at such radii nearly every change lies
-/// inside nearly every set, but it changes few of their distances.
+/// A whole-row reach set (see [`PathCache::whole_rows`]) with every cell's distance from its
+/// centre ([`bits::reach4_rows_dist`]), so that passability changes are repaired in it or its
+/// search resumed ([`bits::update_rows`]) instead of searched again: at such radii nearly
+/// every change lies inside nearly every set, but it changes few of their distances.
 #[derive(Debug, Clone)]
 struct RowEntry {
     set: Rc<Reach>,

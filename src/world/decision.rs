@@ -496,19 +496,11 @@ impl<'a> DecisionCtx<'a> {
         ) else {
             return Some(self.frontier_neighbourhood(z, upm));
         };
-        let maps = self.world.maps();
-        let nz = self.cache.masked_reach(
-            &maps,
-            MapKind::Board,
-            z,
-            r,
-            self.world.board.frontier_bits(),
-        );
-        let pos = self.agent().pos;
-        let own = nz.count_and(&self.cache.reach(&maps, MapKind::Board, pos, set_r));
-        let n = keep(nz.len(), own).then(|| self.sum_over(&nz, MapKind::Board, z, r, upm, true));
-        self.cache.recycle(nz);
-        n
+        self.fast_neighbourhood_if(MapKind::Board, z, r, upm, true, |ctx, nz| {
+            let (maps, pos) = (ctx.world.maps(), ctx.agent().pos);
+            let own = nz.count_and(&ctx.cache.reach(&maps, MapKind::Board, pos, set_r));
+            keep(nz.len(), own)
+        })
     }
 
     /// Neighbourhood sums with bit-parallel reach sets (4-connected path lengths): the jobs are
@@ -524,6 +516,21 @@ impl<'a> DecisionCtx<'a> {
         upm: bool,
         frontiers: bool,
     ) -> Neighbourhood {
+        self.fast_neighbourhood_if(kind, z, r, upm, frontiers, |_, _| true)
+            .expect("kept")
+    }
+
+    /// [`Self::fast_neighbourhood`] when `keep(self, jobs of N(z))` holds, else `None` (the
+    /// sums not taken).
+    fn fast_neighbourhood_if(
+        &mut self,
+        kind: MapKind,
+        z: CellIndex,
+        r: u32,
+        upm: bool,
+        frontiers: bool,
+        keep: impl FnOnce(&mut Self, &super::bits::Reach) -> bool,
+    ) -> Option<Neighbourhood> {
         let maps = self.world.maps();
         let jobs = if frontiers {
             self.world.board.frontier_bits()
@@ -531,7 +538,7 @@ impl<'a> DecisionCtx<'a> {
             self.world.tasks.detected_bits()
         };
         let nz = self.cache.masked_reach(&maps, kind, z, r, jobs);
-        let n = self.sum_over(&nz, kind, z, r, upm, frontiers);
+        let n = keep(self, &nz).then(|| self.sum_over(&nz, kind, z, r, upm, frontiers));
         self.cache.recycle(nz);
         n
     }
