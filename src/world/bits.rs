@@ -1009,7 +1009,7 @@ impl Distances {
     /// [`BitRows`], nonzero only in `rows`), or `u32::MAX` if none is reached: bit by bit from
     /// the highest, keeping the cells that can still hold the least, a few word operations a
     /// row and plane.
-    fn least_in(&self, cells: &[u64], rows: &[u32]) -> u32 {
+    fn least_in(&self, cells: &[u64], rows: &[u32], left: &mut Vec<(u32, usize, u64)>) -> u32 {
         let (h, words) = (self.height as usize, self.words);
         let stride = words * h;
         let word = |p: usize, y: u32, q: usize| self.planes[p * stride + q * h + y as usize];
@@ -1021,7 +1021,7 @@ impl Distances {
                 0xAAAA_AAAA_AAAA_AAAAu64
             }
         };
-        let mut left: Vec<(u32, usize, u64)> = Vec::new();
+        left.clear();
         for &y in rows {
             for q in 0..words {
                 let c = cells[y as usize * words + q] & word(0, y, q);
@@ -1229,6 +1229,8 @@ pub struct RepairScratch {
     near_blocked: Vec<u64>,
     near_opened: Vec<u64>,
     rows: Vec<u32>,
+    /// The words [`Distances::least_in`] still looks at.
+    left: Vec<(u32, usize, u64)>,
 }
 
 impl RepairScratch {
@@ -1593,6 +1595,7 @@ fn first_changed_layer(
         near_blocked,
         near_opened,
         rows,
+        left,
         ..
     } = repair;
     for m in [&mut *near_blocked, &mut *near_opened] {
@@ -1625,8 +1628,8 @@ fn first_changed_layer(
     }
     rows.sort_unstable();
     rows.dedup();
-    let least_blocked = dist.least_in(near_blocked, rows);
-    let least_opened = dist.least_in(near_opened, rows);
+    let least_blocked = dist.least_in(near_blocked, rows, left);
+    let least_opened = dist.least_in(near_opened, rows, left);
     least_blocked.min(least_opened.saturating_add(1))
 }
 
@@ -2408,6 +2411,37 @@ mod tests {
             })
     }
 
+    /// After a repair or update that said `ok` with `budget`: one that gave up (only with a
+    /// bounded budget) left the set and distances as they were `before`, and they become the
+    /// new search's (`fresh`) for the next batch; one that did not equals the new search.
+    /// Returns `ok`.
+    #[allow(clippy::too_many_arguments)]
+    fn matches_new_search(
+        ok: bool,
+        budget: usize,
+        before: (BitRows, Distances),
+        set: &mut BitRows,
+        dist: &mut Distances,
+        fresh: BitRows,
+        fresh_dist: Distances,
+        changes: &[(CellIndex, bool)],
+    ) -> Result<bool, TestCaseError> {
+        if !ok {
+            prop_assert!(budget < usize::MAX, "only a bounded repair gives up");
+            prop_assert_eq!(
+                &(set.clone(), dist.clone()),
+                &before,
+                "giving up changes nothing"
+            );
+            *set = fresh;
+            *dist = fresh_dist;
+            return Ok(false);
+        }
+        prop_assert_eq!(&*set, &fresh, "cells after {:?}", changes);
+        prop_assert_eq!(&*dist, &fresh_dist, "distances after {:?}", changes);
+        Ok(true)
+    }
+
     /// The passability of a `w` × `h` grid with `obstacles` (coordinates taken modulo the
     /// sides) and the free cell `at` (likewise), for the repair tests.
     fn map_with_centre(
@@ -2466,15 +2500,9 @@ mod tests {
                 let ok = repair_rows(&mut set, &mut dist, centre, r, &pass, &changes, &mut repair, budget);
                 let (mut fresh, mut fresh_dist) = (BitRows::new(1, 1, false), Distances::default());
                 reach4_rows_dist(&pass, centre, r, &mut fresh, &mut fresh_dist, &mut scratch);
-                if !ok {
-                    prop_assert!(budget < usize::MAX, "only a bounded repair gives up");
-                    prop_assert_eq!(&(set.clone(), dist.clone()), &before, "a repair that gives up changes nothing");
-                    set = fresh;
-                    dist = fresh_dist;
+                if !matches_new_search(ok, budget, before, &mut set, &mut dist, fresh, fresh_dist, &changes)? {
                     continue;
                 }
-                prop_assert_eq!(&set, &fresh, "cells of {}x{} r {} after {:?}", w, h, r, changes);
-                prop_assert_eq!(&dist, &fresh_dist, "distances after {:?}", changes);
                 if pass.get(centre) {
                     let mut now = crate::model::Grid::new(w as u64, h as u64).unwrap();
                     (0..w * h).for_each(|c| now.set_free(c, pass.get(c)));
@@ -2526,15 +2554,7 @@ mod tests {
                 }
                 let before = (set.clone(), dist.clone());
                 let ok = update_rows(&mut set, &mut dist, centre, r, &pass, &changes, &mut repair, &mut scratch, budget);
-                if !ok {
-                    prop_assert!(budget < usize::MAX, "only an over-budget repair gives up");
-                    prop_assert_eq!(&(set.clone(), dist.clone()), &before, "giving up changes nothing");
-                    set = fresh;
-                    dist = fresh_dist;
-                    continue;
-                }
-                prop_assert_eq!(&set, &fresh, "cells of {}x{} r {} after {:?}", w, h, r, changes);
-                prop_assert_eq!(&dist, &fresh_dist, "distances after {:?}", changes);
+                matches_new_search(ok, budget, before, &mut set, &mut dist, fresh, fresh_dist, &changes)?;
             }
         }
     }
