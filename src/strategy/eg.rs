@@ -45,20 +45,84 @@ impl ExpectedGain {
 /// A hunter's frontier (M4.6 hunter equations, M4.7): CPM first, then UPM.
 pub(crate) fn choose_frontier(ctx: &mut DecisionCtx<'_>) -> Option<Choice> {
     let (rc, ru) = ctx.margins();
-    let near: Vec<(u32, f64)> = ctx
-        .frontiers_within(rc)
+    let within_rc = ctx.frontiers_within(rc);
+    // Every known frontier near the agent, selectable or not, for the gain ceiling.
+    let known = ctx.gain_ceiling_pays().then(|| within_rc.clone());
+    let near: Vec<(u32, f64)> = within_rc
         .into_iter()
         .filter(|&(f, d)| d > 0.0 && ctx.frontier_selectable(f, true))
         .collect();
     if !near.is_empty() {
-        return best_frontier(ctx, near, Margin::Cpm);
+        let ceiling = known.and_then(|known| GainCeiling::new(ctx, &known));
+        return best_frontier(ctx, near, Margin::Cpm, ceiling);
     }
     let far: Vec<(u32, f64)> = ctx
         .frontiers_within(ru)
         .into_iter()
         .filter(|&(f, d)| !length_le(d, rc) && ctx.frontier_selectable(f, false))
         .collect();
-    best_frontier(ctx, far, Margin::Upm)
+    best_frontier(ctx, far, Margin::Upm, None)
+}
+
+/// A bound on a CPM candidate's expected gain that needs neither its neighbourhood nor its
+/// sum, by its distance alone (MODEL M4.5, M4.6), for whole-row neighbourhoods (large R_c,
+/// where the neighbourhood is a search of R_c layers over the whole grid).
+///
+/// A candidate z at distance d from the deciding agent has λ_z ≤ |F| (its jobs are frontiers),
+/// and its neighbourhood holds every frontier p with d(agent, p) ≤ R_c − d (then d(z, p) ≤ R_c,
+/// the triangle inequality on the board), so its sum Σ_{p∈N(z)} CF(p) is at least J(d), the
+/// sum of CF over the known frontiers that near the agent. So EG ≤ |F| / (d · max(J(d), 1)),
+/// floating-point quotients and products being monotone. With R_c a large part of the grid
+/// the neighbourhoods of all candidates overlap in most of their frontiers, so the gain
+/// mostly falls with d and most candidates cannot reach the nearest ones' gains.
+struct GainCeiling {
+    frontiers: f64,
+    radius: f64,
+    /// The known frontiers near the agent by distance, with the sum of CF over those up to
+    /// each (inclusive).
+    by_distance: Vec<(f64, u64)>,
+}
+
+impl GainCeiling {
+    /// For a decision with `known` frontiers within R_c of the agent (with their distances)
+    /// where it pays ([`DecisionCtx::gain_ceiling_pays`]) and no trace wants every candidate's
+    /// score.
+    fn new(ctx: &mut DecisionCtx<'_>, known: &[(u32, f64)]) -> Option<GainCeiling> {
+        if ctx.wants_candidates() {
+            return None;
+        }
+        let counters = ctx.frontier_counters_near(known)?;
+        let mut by_distance: Vec<(f64, u64)> = known
+            .iter()
+            .zip(counters)
+            .map(|(&(_, d), cf)| (d, cf as u64))
+            .collect();
+        by_distance.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+        let mut sum = 0;
+        for e in by_distance.iter_mut() {
+            sum += e.1;
+            e.1 = sum;
+        }
+        let (rc, _) = ctx.margins();
+        Some(GainCeiling {
+            frontiers: ctx.world().board.frontier_bits().count() as f64,
+            radius: ctx.fast_radius(rc)? as f64,
+            by_distance,
+        })
+    }
+
+    /// The bound for a candidate at distance `d`.
+    fn at(&self, d: f64) -> f64 {
+        let near = self
+            .by_distance
+            .partition_point(|&(dp, _)| dp + d <= self.radius);
+        let sum = if near == 0 {
+            0
+        } else {
+            self.by_distance[near - 1].1
+        };
+        self.frontiers / (d * sum.max(1) as f64)
+    }
 }
 
 /// The frontier of highest expected gain among `candidates` (with their distances), all in
@@ -80,6 +144,7 @@ fn best_frontier(
     ctx: &mut DecisionCtx<'_>,
     mut candidates: Vec<(u32, f64)>,
     margin: Margin,
+    ceiling: Option<GainCeiling>,
 ) -> Option<Choice> {
     let upm = margin == Margin::Upm;
     let prune = ctx.gain_bound_pays(upm) && !ctx.wants_candidates();
@@ -92,6 +157,10 @@ fn best_frontier(
         let n = if prune {
             // As best_candidates' threshold, from a best no greater than the final one.
             let floor = best * (1.0 - 1e-12);
+            if ceiling.as_ref().is_some_and(|c| c.at(d) < floor) {
+                ctx.pass_over();
+                continue;
+            }
             let Some(n) = ctx.frontier_neighbourhood_if(z, upm, |jobs, own| {
                 jobs as f64 / (d * own.max(1) as f64) >= floor
             }) else {
@@ -177,6 +246,78 @@ mod tests {
         ExpectedGain.choose(&mut ctx)
     }
 
+    /// A board `w` × `h` with `obstacles`, hunters at `hunters` with margins `margins`, and
+    /// the free cells of the runs `seen` (and the hunters' cells) revealed; coordinates modulo
+    /// the sides.
+    fn random_board(
+        (w, h): (usize, usize),
+        obstacles: &[(usize, usize)],
+        hunters: &[(usize, usize)],
+        seen: &[(usize, usize, usize)],
+        margins: (f64, f64),
+    ) -> (World, PathCache, Vec<Point>) {
+        let starts: Vec<Point> = hunters
+            .iter()
+            .map(|&(x, y)| p((x % w) as i64, (y % h) as i64))
+            .collect();
+        let mut rows = vec![vec!['.'; w]; h];
+        for &(x, y) in obstacles {
+            let (x, y) = (x % w, y % h);
+            if !starts.contains(&p(x as i64, y as i64)) {
+                rows[y][x] = '#';
+            }
+        }
+        let rows: Vec<String> = rows.into_iter().map(|r| r.into_iter().collect()).collect();
+        let rows: Vec<&str> = rows.iter().map(String::as_str).collect();
+        let (mut world, cache) = world(grid(&rows), &starts, margins, &[], (30.0, 40.0));
+        let mut cells = starts.clone();
+        for &(x, y, run) in seen {
+            for i in 0..run {
+                let (x, y) = ((x + i) % w, y % h);
+                if rows[y].as_bytes()[x] == b'.' {
+                    cells.push(p(x as i64, y as i64));
+                }
+            }
+        }
+        reveal(&mut world, &cells);
+        (world, cache, starts)
+    }
+
+    proptest::proptest! {
+        /// The gain ceiling bounds every CPM candidate's expected gain from above, whatever
+        /// the candidate's distance: open and obstructed boards, one to four hunters, R_c
+        /// from a few cells to past a window's 63 (the ceiling is made for whole-row
+        /// neighbourhoods, which small boards have from small radii on).
+        #[test]
+        fn the_gain_ceiling_bounds_every_cpm_gain(
+            (w, h) in (8usize..128, 4usize..20),
+            obstacles in proptest::collection::vec((0usize..128, 0usize..20), 0..120),
+            hunters in proptest::collection::vec((0usize..128, 0usize..20), 1..5),
+            seen in proptest::collection::vec((0usize..128, 0usize..20, 1usize..40), 1..10),
+            rc in proptest::sample::select(vec![2.0, 5.0, 10.0, 30.0, 64.0, 70.0, 90.0]),
+        ) {
+            let (world, mut cache, starts) =
+                random_board((w, h), &obstacles, &hunters, &seen, (rc, rc));
+            for agent in 0..starts.len() as u32 {
+                let mut rng = stream(1, Stream::Agent(agent));
+                let mut ctx = DecisionCtx::new(&world, &mut cache, agent, &mut rng, false);
+                let known = ctx.frontiers_within(rc);
+                let Some(ceiling) = GainCeiling::new(&mut ctx, &known) else {
+                    continue;
+                };
+                for &(z, d) in known.iter().filter(|&&(_, d)| d > 0.0) {
+                    let n = ctx.frontier_neighbourhood(z, false);
+                    let gain = n.jobs as f64 / (d * n.counters.max(1) as f64);
+                    proptest::prop_assert!(
+                        gain <= ceiling.at(d),
+                        "hunter {} candidate {} at {}: gain {} above {}",
+                        agent, z, d, gain, ceiling.at(d)
+                    );
+                }
+            }
+        }
+    }
+
     proptest::proptest! {
         /// The candidates the gain bound sets aside change no choice: a decision without a
         /// trace gives the choice (and counts the candidates) a decision that scores every
@@ -193,28 +334,8 @@ mod tests {
             extra in proptest::sample::select(vec![0.0, 20.0, 60.0]),
             random_ties in proptest::bool::ANY,
         ) {
-            let starts: Vec<Point> =
-                hunters.iter().map(|&(x, y)| p((x % w) as i64, (y % h) as i64)).collect();
-            let mut rows = vec![vec!['.'; w]; h];
-            for (x, y) in obstacles {
-                let (x, y) = (x % w, y % h);
-                if !starts.contains(&p(x as i64, y as i64)) {
-                    rows[y][x] = '#';
-                }
-            }
-            let rows: Vec<String> = rows.into_iter().map(|r| r.into_iter().collect()).collect();
-            let rows: Vec<&str> = rows.iter().map(String::as_str).collect();
-            let (mut world, mut cache) = world(grid(&rows), &starts, (rc, rc + extra), &[], (30.0, 40.0));
-            let mut cells = starts.clone();
-            for (x, y, run) in seen {
-                for i in 0..run {
-                    let (x, y) = ((x + i) % w, y % h);
-                    if rows[y].as_bytes()[x] == b'.' {
-                        cells.push(p(x as i64, y as i64));
-                    }
-                }
-            }
-            reveal(&mut world, &cells);
+            let (mut world, mut cache, starts) =
+                random_board((w, h), &obstacles, &hunters, &seen, (rc, rc + extra));
             if random_ties {
                 // Ties drawn at random (M9.9): the tied set itself must be the same.
                 world.teams[0].spec.ties = crate::model::TieBreak::Random;

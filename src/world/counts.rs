@@ -144,8 +144,50 @@ impl SetCounts {
         set_r: u32,
         nz: &Reach,
         epoch: u64,
-        mut current: impl FnMut(usize, CellIndex) -> Rc<Reach>,
+        current: impl FnMut(usize, CellIndex) -> Rc<Reach>,
     ) -> u32 {
+        self.sync_near(agents, z, nz_r, set_r, epoch, current);
+        match nz {
+            // Σ_c∈nz per_cell[c] is Σ_i |nz ∩ counted_i| by definition; for a set of whole rows
+            // (large margins: hundreds of jobs) a few agents' intersections, a popcount a word,
+            // cost less than a lookup a job.
+            Reach::Rows(_) if self.counted.len() <= ROWS_INTERSECTED_UP_TO => self
+                .counted
+                .iter()
+                .flatten()
+                .map(|(_, set)| nz.count_and(set))
+                .sum(),
+            _ => self.sum_over(nz),
+        }
+    }
+
+    /// Per cell, how many agents' sets of radius `set_r` hold it (CF or CF + UF of MODEL
+    /// M4.3), exact at the cells within `nz_r` steps of `z`: [`SetCounts::sum_near`]'s counts,
+    /// which a sum over a set there adds up.
+    pub(crate) fn per_cell_near(
+        &mut self,
+        agents: impl Iterator<Item = (usize, CellIndex)>,
+        z: CellIndex,
+        nz_r: u32,
+        set_r: u32,
+        epoch: u64,
+        current: impl FnMut(usize, CellIndex) -> Rc<Reach>,
+    ) -> &[u32] {
+        self.sync_near(agents, z, nz_r, set_r, epoch, current);
+        &self.per_cell
+    }
+
+    /// Grows the synced box of decision `epoch` to hold what a set within `nz_r` steps of `z`
+    /// needs (see [`SetCounts::sum_near`]).
+    fn sync_near(
+        &mut self,
+        agents: impl Iterator<Item = (usize, CellIndex)>,
+        z: CellIndex,
+        nz_r: u32,
+        set_r: u32,
+        epoch: u64,
+        mut current: impl FnMut(usize, CellIndex) -> Rc<Reach>,
+    ) {
         let w = self.width as i64;
         let diagonal = |c: CellIndex| {
             let (x, y) = (c as i64 % w, c as i64 / w);
@@ -176,18 +218,6 @@ impl SetCounts {
                 }
             }
             self.synced = grown;
-        }
-        match nz {
-            // Σ_c∈nz per_cell[c] is Σ_i |nz ∩ counted_i| by definition; for a set of whole rows
-            // (large margins: hundreds of jobs) a few agents' intersections, a popcount a word,
-            // cost less than a lookup a job.
-            Reach::Rows(_) if self.counted.len() <= ROWS_INTERSECTED_UP_TO => self
-                .counted
-                .iter()
-                .flatten()
-                .map(|(_, set)| nz.count_and(set))
-                .sum(),
-            _ => self.sum_over(nz),
         }
     }
 
@@ -432,7 +462,8 @@ mod tests {
         #![proptest_config(ProptestConfig::with_cases(300))]
         /// The sums a decision reads equal the plain Σ_a |N(z) ∩ B_a| however the agents moved
         /// since (steps and jumps, so that counted sets are left behind near z while their
-        /// agents are far) and however many decisions read them, at several z each.
+        /// agents are far) and however many decisions read them, at several z each; so do the
+        /// counts of the cells near z one by one (`per_cell_near`).
         #[test]
         fn sums_near_a_job_equal_the_plain_sums_after_any_moves(
             (width, height) in (3u32..140, 3u32..40),
@@ -493,6 +524,17 @@ mod tests {
                     }
                     let nz = set_of(&pass, z, nz_r).masked(&jobs);
                     let plain: u32 = pos.iter().map(|&p| nz.count_and(&set_of(&pass, p, set_r))).sum();
+                    // Each cell within nz_r of z is counted as often as the agents' sets hold it.
+                    let near = set_of(&pass, z, nz_r);
+                    let sets: Vec<Rc<Reach>> = pos.iter().map(|&p| set_of(&pass, p, set_r)).collect();
+                    let agents = pos.iter().copied().enumerate();
+                    let per_cell = c.per_cell_near(agents, z, nz_r, set_r, epoch, |_, p| set_of(&pass, p, set_r)).to_vec();
+                    let mut cells = Vec::new();
+                    near.for_each_cell(width, |cell| cells.push(cell));
+                    for cell in cells {
+                        let holding = sets.iter().filter(|s| s.contains(cell, width)).count() as u32;
+                        prop_assert_eq!(per_cell[cell as usize], holding, "decision {} cell {} near z = {}", epoch, cell, z);
+                    }
                     let agents = pos.iter().copied().enumerate();
                     let summed = c.sum_near(agents, z, nz_r, set_r, &nz, epoch, |_, p| set_of(&pass, p, set_r));
                     prop_assert_eq!(summed, plain, "decision {} at z = {}", epoch, z);

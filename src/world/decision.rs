@@ -479,6 +479,22 @@ impl<'a> DecisionCtx<'a> {
             .is_some_and(|r| !upm || self.cache.whole_rows(r))
     }
 
+    /// Whether a bound on a CPM candidate's gain by its distance alone, before its
+    /// neighbourhood, pays: with bit-parallel sets whose neighbourhoods are whole rows (a
+    /// search over the grid each; with windows it would set aside a few candidates in a
+    /// hundred).
+    pub fn gain_ceiling_pays(&self) -> bool {
+        let (rc, _) = self.margins();
+        self.cache
+            .fast_radius(rc)
+            .is_some_and(|r| self.cache.whole_rows(r))
+    }
+
+    /// [`PathCache::fast_radius`]: the integer radius of bit-parallel reach sets for a margin.
+    pub fn fast_radius(&self, radius: f64) -> Option<u32> {
+        self.cache.fast_radius(radius)
+    }
+
     /// [`Self::frontier_neighbourhood`] for a rule that needs it only when `keep(λ_z, own)`
     /// holds, `own` being the deciding agent's own share of the counter sum (|N(z) ∩ B(R_c)|
     /// of its own set, or B(R_u) with `upm`), which the sum is at least: `None`, the sum not
@@ -590,6 +606,41 @@ impl<'a> DecisionCtx<'a> {
         set_r: u32,
         nz: &super::bits::Reach,
     ) -> u32 {
+        self.with_team_counts(kind, set_r, |counts, agents, epoch, sets| {
+            counts.sum_near(agents, z, nz_r, set_r, nz, epoch, |_, p| sets.get(p))
+        })
+    }
+
+    /// CF(p) (MODEL M4.3) of each of `cells`, frontiers within R_c of the deciding agent on
+    /// the board, from the team's kept counts of sets of radius R_c
+    /// ([`super::counts::SetCounts::per_cell_near`]); `None` where the sets are not
+    /// bit-parallel.
+    pub fn frontier_counters_near(&mut self, cells: &[(CellIndex, f64)]) -> Option<Vec<u32>> {
+        let (rc, _) = self.margins();
+        let r = self.cache.fast_radius(rc)?;
+        let pos = self.agent().pos;
+        Some(
+            self.with_team_counts(MapKind::Board, r, |counts, agents, epoch, sets| {
+                let per_cell = counts.per_cell_near(agents, pos, r, r, epoch, |_, p| sets.get(p));
+                cells.iter().map(|&(c, _)| per_cell[c as usize]).collect()
+            }),
+        )
+    }
+
+    /// `read` applied to the team's kept counts of sets of radius `set_r` on `kind`, with the
+    /// team's agents (index in the team, position), the decision's number and the agents'
+    /// sets.
+    fn with_team_counts<T>(
+        &mut self,
+        kind: MapKind,
+        set_r: u32,
+        read: impl FnOnce(
+            &mut super::counts::SetCounts,
+            TeamPositions<'_>,
+            u64,
+            &mut TeamSets<'_, '_>,
+        ) -> T,
+    ) -> T {
         let maps = self.world.maps();
         let team = self.team();
         let (first, members) = (team.first, team.members());
@@ -597,26 +648,30 @@ impl<'a> DecisionCtx<'a> {
         let epoch = self.cache.counts.decision();
         // Out of the cache while its sets are fetched into it (both live in the cache).
         let mut counts = std::mem::take(&mut self.cache.counts);
-        let agents = &self.world.agents;
-        let cache = &mut *self.cache;
-        let n = counts
-            .of(
+        let agents = TeamPositions {
+            agents: &self.world.agents,
+            first,
+            members: members.clone(),
+        };
+        let mut sets = TeamSets {
+            cache: &mut *self.cache,
+            maps: &maps,
+            kind,
+            r: set_r,
+        };
+        let out = read(
+            counts.of(
                 (first, kind, set_r),
                 grid.width(),
                 grid.len(),
                 members.len(),
-            )
-            .sum_near(
-                members.map(|a| ((a - first) as usize, agents[a as usize].pos)),
-                z,
-                nz_r,
-                set_r,
-                nz,
-                epoch,
-                |_, pos| cache.reach(&maps, kind, pos, set_r),
-            );
+            ),
+            agents,
+            epoch,
+            &mut sets,
+        );
         self.cache.counts = counts;
-        n
+        out
     }
 
     /// The neighbourhood of task `z` (MODEL M4.5): detected tasks within R_c of it on the team's
@@ -710,6 +765,36 @@ pub fn best_candidates<T: Copy>(
     // Stable: equal cells keep their order, as `min_by_key` took the first.
     out.sort_by_key(|c| c.1);
     out
+}
+
+/// A team's agents as (index in the team, position), for its kept counts.
+struct TeamPositions<'a> {
+    agents: &'a [Agent],
+    first: AgentId,
+    members: std::ops::Range<AgentId>,
+}
+
+impl Iterator for TeamPositions<'_> {
+    type Item = (usize, CellIndex);
+
+    fn next(&mut self) -> Option<(usize, CellIndex)> {
+        let a = self.members.next()?;
+        Some(((a - self.first) as usize, self.agents[a as usize].pos))
+    }
+}
+
+/// The reach sets of one radius on one map of a team's agents, from the cache.
+struct TeamSets<'c, 'm> {
+    cache: &'c mut PathCache,
+    maps: &'c super::cache::Maps<'m>,
+    kind: MapKind,
+    r: u32,
+}
+
+impl TeamSets<'_, '_> {
+    fn get(&mut self, pos: CellIndex) -> std::rc::Rc<super::bits::Reach> {
+        self.cache.reach(self.maps, self.kind, pos, self.r)
+    }
 }
 
 #[cfg(test)]
