@@ -682,6 +682,40 @@ impl BitRows {
     }
 }
 
+impl BitRows {
+    /// self ∩ `other` (a set of the same grid) into `out`, reusing its memory, with
+    /// |self ∩ other| and |self ∩ other ∩ `also`| counted in the same pass (a neighbourhood's
+    /// jobs and the deciding agent's share of them, at large margins).
+    pub fn intersect_counting(&self, other: &BitRows, also: &BitRows, out: &mut BitRows) -> (u32, u32) {
+        out.width = self.width;
+        out.height = self.height;
+        out.words = self.words;
+        out.bits.clear();
+        out.bits.resize(self.bits.len(), 0);
+        and_counting(&self.bits, &other.bits, &also.bits, &mut out.bits)
+    }
+}
+
+avx2_or_portable! {
+    /// out_i = a_i ∩ b_i, with Σ |out_i| and Σ |out_i ∩ c_i| ([`BitRows::intersect_counting`]).
+    fn and_counting, and_counting_avx2 = and_counting_portable(a: &[u64], b: &[u64], c: &[u64], out: &mut [u64]) -> (u32, u32)
+}
+
+/// [`and_counting`] for any processor (and the body of its AVX2 version).
+#[inline(always)]
+fn and_counting_portable(a: &[u64], b: &[u64], c: &[u64], out: &mut [u64]) -> (u32, u32) {
+    let n = out.len();
+    let (a, b, c) = (&a[..n], &b[..n], &c[..n]);
+    let (mut all, mut shared) = (0, 0);
+    for i in 0..n {
+        let x = a[i] & b[i];
+        out[i] = x;
+        all += x.count_ones();
+        shared += (x & c[i]).count_ones();
+    }
+    (all, shared)
+}
+
 avx2_or_portable! {
     /// Σ |a_i ∩ b_i| over two sets' words ([`BitRows::count_and`]).
     fn count_words_and, count_and_avx2 = count_and_portable(a: &[u64], b: &[u64]) -> u32

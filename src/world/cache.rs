@@ -860,6 +860,30 @@ impl PathCache {
         }
     }
 
+    /// [`PathCache::masked_reach`] with its number of cells and the number of them in `also`
+    /// (0 without), counted as it is made where it is whole rows.
+    pub(crate) fn masked_reach_counted(
+        &mut self,
+        maps: &Maps,
+        kind: MapKind,
+        centre: CellIndex,
+        r: u32,
+        set: &BitRows,
+        also: Option<&Reach>,
+    ) -> (Reach, u32, u32) {
+        if let (true, Some(Reach::Rows(also))) = (self.whole_rows(r), also) {
+            let reach = self.reach(maps, kind, centre, r);
+            if let Reach::Rows(rows) = &*reach {
+                let mut out = std::mem::replace(&mut self.spare_rows, BitRows::new(0, 0, false));
+                let (len, shared) = rows.intersect_counting(set, also, &mut out);
+                return (Reach::Rows(out), len, shared);
+            }
+        }
+        let out = self.masked_reach(maps, kind, centre, r, set);
+        let (len, shared) = (out.len(), also.map_or(0, |a| out.count_and(a)));
+        (out, len, shared)
+    }
+
     /// Returns a set from [`PathCache::masked_reach`] for reuse.
     pub(crate) fn recycle(&mut self, set: Reach) {
         match set {

@@ -512,11 +512,9 @@ impl<'a> DecisionCtx<'a> {
         ) else {
             return Some(self.frontier_neighbourhood(z, upm));
         };
-        self.fast_neighbourhood_if(MapKind::Board, z, r, upm, true, |ctx, nz| {
-            let (maps, pos) = (ctx.world.maps(), ctx.agent().pos);
-            let own = nz.count_and(&ctx.cache.reach(&maps, MapKind::Board, pos, set_r));
-            keep(nz.len(), own)
-        })
+        let (maps, pos) = (self.world.maps(), self.agent().pos);
+        let own_set = self.cache.reach(&maps, MapKind::Board, pos, set_r);
+        self.fast_neighbourhood_if(MapKind::Board, z, r, upm, true, Some(&own_set), keep)
     }
 
     /// Neighbourhood sums with bit-parallel reach sets (4-connected path lengths): the jobs are
@@ -532,12 +530,13 @@ impl<'a> DecisionCtx<'a> {
         upm: bool,
         frontiers: bool,
     ) -> Neighbourhood {
-        self.fast_neighbourhood_if(kind, z, r, upm, frontiers, |_, _| true)
+        self.fast_neighbourhood_if(kind, z, r, upm, frontiers, None, |_, _| true)
             .expect("kept")
     }
 
-    /// [`Self::fast_neighbourhood`] when `keep(self, jobs of N(z))` holds, else `None` (the
-    /// sums not taken).
+    /// [`Self::fast_neighbourhood`] when `keep(|N(z)|, |N(z) ∩ own|)` holds (0 for the second
+    /// without `own`), else `None` (the sums not taken).
+    #[allow(clippy::too_many_arguments)]
     fn fast_neighbourhood_if(
         &mut self,
         kind: MapKind,
@@ -545,7 +544,8 @@ impl<'a> DecisionCtx<'a> {
         r: u32,
         upm: bool,
         frontiers: bool,
-        keep: impl FnOnce(&mut Self, &super::bits::Reach) -> bool,
+        own: Option<&super::bits::Reach>,
+        keep: impl FnOnce(u32, u32) -> bool,
     ) -> Option<Neighbourhood> {
         let maps = self.world.maps();
         let jobs = if frontiers {
@@ -553,16 +553,20 @@ impl<'a> DecisionCtx<'a> {
         } else {
             self.world.tasks.detected_bits()
         };
-        let nz = self.cache.masked_reach(&maps, kind, z, r, jobs);
-        let n = keep(self, &nz).then(|| self.sum_over(&nz, kind, z, r, upm, frontiers));
+        let (nz, n_jobs, n_own) = self.cache.masked_reach_counted(&maps, kind, z, r, jobs, own);
+        let n = keep(n_jobs, n_own)
+            .then(|| self.sum_over(&nz, n_jobs, kind, z, r, upm, frontiers));
         self.cache.recycle(nz);
         n
     }
 
-    /// The sums of [`Self::fast_neighbourhood`] over the jobs `nz` of a neighbourhood.
+    /// The sums of [`Self::fast_neighbourhood`] over the jobs `nz` of a neighbourhood (`jobs`
+    /// of them).
+    #[allow(clippy::too_many_arguments)]
     fn sum_over(
         &mut self,
         nz: &super::bits::Reach,
+        jobs: u32,
         kind: MapKind,
         z: CellIndex,
         r: u32,
@@ -571,7 +575,7 @@ impl<'a> DecisionCtx<'a> {
     ) -> Neighbourhood {
         let (_, ru) = self.margins();
         let mut n = Neighbourhood {
-            jobs: nz.len(),
+            jobs,
             ..Neighbourhood::default()
         };
         if n.jobs == 0 {
