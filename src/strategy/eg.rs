@@ -68,15 +68,20 @@ pub(crate) fn choose_frontier(ctx: &mut DecisionCtx<'_>) -> Option<Choice> {
 /// sum, by its distance alone (MODEL M4.5, M4.6), for whole-row neighbourhoods (large R_c,
 /// where the neighbourhood is a search of R_c layers over the whole grid).
 ///
-/// A candidate z at distance d from the deciding agent has λ_z ≤ |F| (its jobs are frontiers),
-/// and its neighbourhood holds every frontier p with d(agent, p) ≤ R_c − d (then d(z, p) ≤ R_c,
-/// the triangle inequality on the board), so its sum Σ_{p∈N(z)} CF(p) is at least J(d), the
-/// sum of CF over the known frontiers that near the agent. So EG ≤ |F| / (d · max(J(d), 1)),
-/// floating-point quotients and products being monotone. With R_c a large part of the grid
+/// A candidate z at distance d from the deciding agent has in its neighbourhood only frontiers
+/// within R_c + d of the agent, and among them every frontier p with d(agent, p) ≤ R_c − d
+/// (the triangle inequality on the board, both ways). So λ_z ≤ U(d), the frontiers within R_c
+/// of the agent and those beyond whose Manhattan distance is at most R_c + d, and the sum
+/// Σ_{p∈N(z)} CF(p) is at least J(d), the sum of CF over the known frontiers within R_c − d of
+/// the agent: EG ≤ U(d) / (d · max(J(d), 1)), floating-point quotients and products being
+/// monotone. With R_c a large part of the grid
 /// the neighbourhoods of all candidates overlap in most of their frontiers, so the gain
 /// mostly falls with d and most candidates cannot reach the nearest ones' gains.
 struct GainCeiling {
-    frontiers: f64,
+    /// The frontiers within R_c of the agent.
+    inside: u32,
+    /// The Manhattan distances from the agent of the others, in increasing order.
+    outside: Vec<u32>,
     radius: f64,
     /// The known frontiers near the agent by distance, with the sum of CF over those up to
     /// each (inclusive).
@@ -104,8 +109,11 @@ impl GainCeiling {
             e.1 = sum;
         }
         let (rc, _) = ctx.margins();
+        let (inside, mut outside) = ctx.frontiers_around()?;
+        outside.sort_unstable();
         Some(GainCeiling {
-            frontiers: ctx.world().board.frontier_bits().count() as f64,
+            inside,
+            outside,
             radius: ctx.fast_radius(rc)? as f64,
             by_distance,
         })
@@ -121,7 +129,10 @@ impl GainCeiling {
         } else {
             self.by_distance[near - 1].1
         };
-        self.frontiers / (d * sum.max(1) as f64)
+        let within = self
+            .outside
+            .partition_point(|&m| m as f64 <= self.radius + d);
+        (self.inside as usize + within) as f64 / (d * sum.max(1) as f64)
     }
 }
 

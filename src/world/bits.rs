@@ -640,6 +640,20 @@ impl BitRows {
         }
     }
 
+    /// Calls `f(cell)` for every cell of self not in `other` (a set of the same grid), in
+    /// increasing cell index.
+    pub fn for_each_minus(&self, other: &BitRows, mut f: impl FnMut(CellIndex)) {
+        let words = self.words;
+        for (i, (a, b)) in self.bits.iter().zip(&other.bits).enumerate() {
+            let mut bits = a & !b;
+            while bits != 0 {
+                let x = (i % words) * 64 + bits.trailing_zeros() as usize;
+                f(((i / words) * self.width as usize + x) as CellIndex);
+                bits &= bits - 1;
+            }
+        }
+    }
+
     /// Makes this `a ∩ b` (two sets of one grid), reusing its memory.
     pub fn assign_and(&mut self, a: &BitRows, b: &BitRows) {
         self.width = a.width;
@@ -686,7 +700,12 @@ impl BitRows {
     /// self ∩ `other` (a set of the same grid) into `out`, reusing its memory, with
     /// |self ∩ other| and |self ∩ other ∩ `also`| counted in the same pass (a neighbourhood's
     /// jobs and the deciding agent's share of them, at large margins).
-    pub fn intersect_counting(&self, other: &BitRows, also: &BitRows, out: &mut BitRows) -> (u32, u32) {
+    pub fn intersect_counting(
+        &self,
+        other: &BitRows,
+        also: &BitRows,
+        out: &mut BitRows,
+    ) -> (u32, u32) {
         out.width = self.width;
         out.height = self.height;
         out.words = self.words;

@@ -553,9 +553,10 @@ impl<'a> DecisionCtx<'a> {
         } else {
             self.world.tasks.detected_bits()
         };
-        let (nz, n_jobs, n_own) = self.cache.masked_reach_counted(&maps, kind, z, r, jobs, own);
-        let n = keep(n_jobs, n_own)
-            .then(|| self.sum_over(&nz, n_jobs, kind, z, r, upm, frontiers));
+        let (nz, n_jobs, n_own) = self
+            .cache
+            .masked_reach_counted(&maps, kind, z, r, jobs, own);
+        let n = keep(n_jobs, n_own).then(|| self.sum_over(&nz, n_jobs, kind, z, r, upm, frontiers));
         self.cache.recycle(nz);
         n
     }
@@ -629,6 +630,27 @@ impl<'a> DecisionCtx<'a> {
                 cells.iter().map(|&(c, _)| per_cell[c as usize]).collect()
             }),
         )
+    }
+
+    /// How many frontiers of the board lie within R_c of the deciding agent, and the Manhattan
+    /// distances from it of the others (which bound their path lengths from below), for where
+    /// the agent's set of radius R_c is whole rows; `None` elsewhere.
+    pub fn frontiers_around(&mut self) -> Option<(u32, Vec<u32>)> {
+        let (rc, _) = self.margins();
+        let r = self.cache.fast_radius(rc)?;
+        let (maps, pos) = (self.world.maps(), self.agent().pos);
+        let own = self.cache.reach(&maps, MapKind::Board, pos, r);
+        let super::bits::Reach::Rows(own) = &*own else {
+            return None;
+        };
+        let frontiers = self.world.board.frontier_bits();
+        let w = self.world.grid.width() as i64;
+        let (x, y) = (pos as i64 % w, pos as i64 / w);
+        let mut outside = Vec::new();
+        frontiers.for_each_minus(own, |c| {
+            outside.push(((c as i64 % w - x).abs() + (c as i64 / w - y).abs()) as u32)
+        });
+        Some((frontiers.count_and(own), outside))
     }
 
     /// `read` applied to the team's kept counts of sets of radius `set_r` on `kind`, with the
