@@ -80,59 +80,62 @@ pub(crate) fn choose_frontier(ctx: &mut DecisionCtx<'_>) -> Option<Choice> {
 struct GainCeiling {
     /// The frontiers within R_c of the agent.
     inside: u32,
-    /// The Manhattan distances from the agent of the others, in increasing order.
-    outside: Vec<u32>,
-    radius: f64,
-    /// The known frontiers near the agent by distance, with the sum of CF over those up to
-    /// each (inclusive).
-    by_distance: Vec<(f64, u64)>,
+    /// Index m: how many of the others lie within Manhattan distance m of the agent (the last
+    /// entry for any larger m).
+    outside_within: Vec<u32>,
+    radius: u32,
+    /// Index k ≤ R_c: the sum of CF over the known frontiers within k steps of the agent.
+    cf_within: Vec<u64>,
 }
 
 impl GainCeiling {
     /// For a decision with `known` frontiers within R_c of the agent (with their distances)
     /// where it pays ([`DecisionCtx::gain_ceiling_pays`]) and no trace wants every candidate's
-    /// score.
+    /// score. Distances are path lengths there, whole numbers: both sums are by distance.
     fn new(ctx: &mut DecisionCtx<'_>, known: &[(u32, f64)]) -> Option<GainCeiling> {
         if ctx.wants_candidates() {
             return None;
         }
-        let counters = ctx.frontier_counters_near(known)?;
-        let mut by_distance: Vec<(f64, u64)> = known
-            .iter()
-            .zip(counters)
-            .map(|(&(_, d), cf)| (d, cf as u64))
-            .collect();
-        by_distance.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
-        let mut sum = 0;
-        for e in by_distance.iter_mut() {
-            sum += e.1;
-            e.1 = sum;
-        }
         let (rc, _) = ctx.margins();
-        let (inside, mut outside) = ctx.frontiers_around()?;
-        outside.sort_unstable();
+        let radius = ctx.fast_radius(rc)?;
+        let counters = ctx.frontier_counters_near(known)?;
+        let mut cf_within = vec![0u64; radius as usize + 1];
+        for (&(_, d), cf) in known.iter().zip(counters) {
+            cf_within[(d as usize).min(radius as usize)] += cf as u64;
+        }
+        running_sums(&mut cf_within);
+        let (inside, outside) = ctx.frontiers_around()?;
+        let mut outside_within = vec![0u32; outside.iter().max().map_or(1, |&m| m as usize + 1)];
+        for m in outside {
+            outside_within[m as usize] += 1;
+        }
+        running_sums(&mut outside_within);
         Some(GainCeiling {
             inside,
-            outside,
-            radius: ctx.fast_radius(rc)? as f64,
-            by_distance,
+            outside_within,
+            radius,
+            cf_within,
         })
     }
 
-    /// The bound for a candidate at distance `d`.
+    /// The bound for a candidate at distance `d` (a whole number, at least 1).
     fn at(&self, d: f64) -> f64 {
-        let near = self
-            .by_distance
-            .partition_point(|&(dp, _)| dp + d <= self.radius);
-        let sum = if near == 0 {
-            0
-        } else {
-            self.by_distance[near - 1].1
+        let d_steps = d as u64;
+        let sum = match (self.radius as u64).checked_sub(d_steps) {
+            Some(k) => self.cf_within[k as usize],
+            None => 0,
         };
-        let within = self
-            .outside
-            .partition_point(|&m| m as f64 <= self.radius + d);
-        (self.inside as usize + within) as f64 / (d * sum.max(1) as f64)
+        let last = self.outside_within.len() as u64 - 1;
+        let within = self.outside_within[(self.radius as u64 + d_steps).min(last) as usize];
+        (self.inside + within) as f64 / (d * sum.max(1) as f64)
+    }
+}
+
+/// Each entry becomes the sum of those up to it.
+fn running_sums<T: Copy + std::ops::AddAssign>(v: &mut [T]) {
+    for i in 1..v.len() {
+        let before = v[i - 1];
+        v[i] += before;
     }
 }
 
