@@ -131,6 +131,41 @@ impl GainCeiling {
     }
 }
 
+/// Sorts candidates (cell, distance) by distance, then cell: many of them in one pass by whole
+/// distances when every distance is one and the cells come in increasing order (as the members
+/// of a whole-row set do; stable, so each distance keeps them in that order), else by
+/// comparison.
+fn sort_nearest_first(candidates: &mut Vec<(u32, f64)>) {
+    // A few candidates (small margins) sort faster in place than into buckets.
+    let buckets = candidates.len() >= 64
+        && candidates
+            .iter()
+            .all(|&(_, d)| d.fract() == 0.0 && (0.0..65536.0).contains(&d))
+        && candidates.windows(2).all(|w| w[0].0 < w[1].0);
+    if !buckets {
+        candidates.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
+        return;
+    }
+    let longest = candidates
+        .iter()
+        .map(|&(_, d)| d as usize)
+        .max()
+        .unwrap_or(0);
+    // Where each distance's candidates start.
+    let mut start = vec![0usize; longest + 2];
+    for &(_, d) in candidates.iter() {
+        start[d as usize + 1] += 1;
+    }
+    running_sums(&mut start);
+    let mut sorted = vec![(0, 0.0); candidates.len()];
+    for &c in candidates.iter() {
+        let at = &mut start[c.1 as usize];
+        sorted[*at] = c;
+        *at += 1;
+    }
+    *candidates = sorted;
+}
+
 /// Each entry becomes the sum of those up to it.
 fn running_sums<T: Copy + std::ops::AddAssign>(v: &mut [T]) {
     for i in 1..v.len() {
@@ -163,7 +198,7 @@ fn best_frontier(
     let upm = margin == Margin::Upm;
     let prune = ctx.gain_bound_pays(upm) && !ctx.wants_candidates();
     if prune {
-        candidates.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
+        sort_nearest_first(&mut candidates);
     }
     let mut best = f64::NEG_INFINITY;
     let mut scored = Vec::with_capacity(candidates.len());
@@ -295,6 +330,32 @@ mod tests {
         }
         reveal(&mut world, &cells);
         (world, cache, starts)
+    }
+
+    proptest::proptest! {
+        /// Candidates sorted nearest first come in the order of (distance, cell), whether
+        /// sorted by whole distances (cells in increasing order) or by comparison (fractional
+        /// distances, cells out of order).
+        #[test]
+        fn candidates_sorted_nearest_first_are_in_distance_then_cell_order(
+            cells in proptest::collection::btree_set(0u32..5000, 0..300),
+            distances in proptest::collection::vec(1u32..200, 300),
+            fractional in proptest::bool::ANY,
+            shuffled in proptest::bool::ANY,
+        ) {
+            let mut candidates: Vec<(u32, f64)> = cells
+                .iter()
+                .zip(&distances)
+                .map(|(&c, &d)| (c, d as f64 + if fractional { 0.5 } else { 0.0 }))
+                .collect();
+            if shuffled {
+                candidates.reverse();
+            }
+            let mut expected = candidates.clone();
+            expected.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
+            sort_nearest_first(&mut candidates);
+            proptest::prop_assert_eq!(candidates, expected);
+        }
     }
 
     proptest::proptest! {
