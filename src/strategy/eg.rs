@@ -295,6 +295,27 @@ mod tests {
         ExpectedGain.choose(&mut ctx)
     }
 
+    /// A random board for [`random_board`]: sides 8–127 × 4–19, obstacles, one to four
+    /// hunters, runs of revealed cells, and an R_c from a few cells to past a window's 63.
+    #[allow(clippy::type_complexity)]
+    fn board_case() -> impl proptest::strategy::Strategy<
+        Value = (
+            (usize, usize),
+            Vec<(usize, usize)>,
+            Vec<(usize, usize)>,
+            Vec<(usize, usize, usize)>,
+            f64,
+        ),
+    > {
+        (
+            (8usize..128, 4usize..20),
+            proptest::collection::vec((0usize..128, 0usize..20), 0..120),
+            proptest::collection::vec((0usize..128, 0usize..20), 1..5),
+            proptest::collection::vec((0usize..128, 0usize..20, 1usize..40), 1..10),
+            proptest::sample::select(vec![2.0, 5.0, 10.0, 30.0, 64.0, 70.0, 90.0]),
+        )
+    }
+
     /// A board `w` × `h` with `obstacles`, hunters at `hunters` with margins `margins`, and
     /// the free cells of the runs `seen` (and the hunters' cells) revealed; coordinates modulo
     /// the sides.
@@ -365,11 +386,7 @@ mod tests {
         /// neighbourhoods, which small boards have from small radii on).
         #[test]
         fn the_gain_ceiling_bounds_every_cpm_gain(
-            (w, h) in (8usize..128, 4usize..20),
-            obstacles in proptest::collection::vec((0usize..128, 0usize..20), 0..120),
-            hunters in proptest::collection::vec((0usize..128, 0usize..20), 1..5),
-            seen in proptest::collection::vec((0usize..128, 0usize..20, 1usize..40), 1..10),
-            rc in proptest::sample::select(vec![2.0, 5.0, 10.0, 30.0, 64.0, 70.0, 90.0]),
+            ((w, h), obstacles, hunters, seen, rc) in board_case(),
         ) {
             let (world, mut cache, starts) =
                 random_board((w, h), &obstacles, &hunters, &seen, (rc, rc));
@@ -401,11 +418,7 @@ mod tests {
         /// decisions, one to four hunters, ties by index or drawn at random.
         #[test]
         fn candidates_set_aside_by_the_gain_bound_change_no_choice(
-            (w, h) in (8usize..128, 4usize..20),
-            obstacles in proptest::collection::vec((0usize..128, 0usize..20), 0..120),
-            hunters in proptest::collection::vec((0usize..128, 0usize..20), 1..5),
-            seen in proptest::collection::vec((0usize..128, 0usize..20, 1usize..40), 1..10),
-            rc in proptest::sample::select(vec![2.0, 5.0, 10.0, 30.0, 64.0, 70.0, 90.0]),
+            ((w, h), obstacles, hunters, seen, rc) in board_case(),
             extra in proptest::sample::select(vec![0.0, 20.0, 60.0]),
             random_ties in proptest::bool::ANY,
         ) {

@@ -852,8 +852,7 @@ impl PathCache {
                 Reach::Window(out)
             }
             Reach::Rows(rows) => {
-                // Whole rows (large margins): one such set a candidate, so not allocated anew.
-                let mut out = std::mem::replace(&mut self.spare_rows, BitRows::new(0, 0, false));
+                let mut out = self.take_spare_rows();
                 rows.intersect_into(set, &mut out);
                 Reach::Rows(out)
             }
@@ -874,7 +873,7 @@ impl PathCache {
         if let (true, Some(Reach::Rows(also))) = (self.whole_rows(r), also) {
             let reach = self.reach(maps, kind, centre, r);
             if let Reach::Rows(rows) = &*reach {
-                let mut out = std::mem::replace(&mut self.spare_rows, BitRows::new(0, 0, false));
+                let mut out = self.take_spare_rows();
                 let (len, shared) = rows.intersect_counting(set, also, &mut out);
                 return (Reach::Rows(out), len, shared);
             }
@@ -882,6 +881,12 @@ impl PathCache {
         let out = self.masked_reach(maps, kind, centre, r, set);
         let (len, shared) = (out.len(), also.map_or(0, |a| out.count_and(a)));
         (out, len, shared)
+    }
+
+    /// The whole-row set kept for reuse: one such set a candidate at large margins, so not
+    /// allocated anew.
+    fn take_spare_rows(&mut self) -> BitRows {
+        std::mem::replace(&mut self.spare_rows, BitRows::new(0, 0, false))
     }
 
     /// Returns a set from [`PathCache::masked_reach`] for reuse.

@@ -161,25 +161,17 @@ impl SetCounts {
         }
     }
 
-    /// Per cell, how many agents' sets of radius `set_r` hold it (CF or CF + UF of MODEL
-    /// M4.3), exact at the cells within `nz_r` steps of `z`: [`SetCounts::sum_near`]'s counts,
-    /// which a sum over a set there adds up.
-    pub(crate) fn per_cell_near(
-        &mut self,
-        agents: impl Iterator<Item = (usize, CellIndex)>,
-        z: CellIndex,
-        nz_r: u32,
-        set_r: u32,
-        epoch: u64,
-        current: impl FnMut(usize, CellIndex) -> Rc<Reach>,
-    ) -> &[u32] {
-        self.sync_near(agents, z, nz_r, set_r, epoch, current);
+    /// Per cell, how many agents' sets hold it (CF or CF + UF of MODEL M4.3, by the sets'
+    /// radius): exact at the cells within `nz_r` steps of `z` after
+    /// [`SetCounts::sync_near`]`(…, z, nz_r, …)` in the current decision, as the sums of
+    /// [`SetCounts::sum_near`] are.
+    pub(crate) fn per_cell(&self) -> &[u32] {
         &self.per_cell
     }
 
     /// Grows the synced box of decision `epoch` to hold what a set within `nz_r` steps of `z`
     /// needs (see [`SetCounts::sum_near`]).
-    fn sync_near(
+    pub(crate) fn sync_near(
         &mut self,
         agents: impl Iterator<Item = (usize, CellIndex)>,
         z: CellIndex,
@@ -463,7 +455,7 @@ mod tests {
         /// The sums a decision reads equal the plain Σ_a |N(z) ∩ B_a| however the agents moved
         /// since (steps and jumps, so that counted sets are left behind near z while their
         /// agents are far) and however many decisions read them, at several z each; so do the
-        /// counts of the cells near z one by one (`per_cell_near`).
+        /// counts of the cells near z one by one (`per_cell` after `sync_near`).
         #[test]
         fn sums_near_a_job_equal_the_plain_sums_after_any_moves(
             (width, height) in (3u32..140, 3u32..40),
@@ -528,7 +520,8 @@ mod tests {
                     let near = set_of(&pass, z, nz_r);
                     let sets: Vec<Rc<Reach>> = pos.iter().map(|&p| set_of(&pass, p, set_r)).collect();
                     let agents = pos.iter().copied().enumerate();
-                    let per_cell = c.per_cell_near(agents, z, nz_r, set_r, epoch, |_, p| set_of(&pass, p, set_r)).to_vec();
+                    c.sync_near(agents, z, nz_r, set_r, epoch, |_, p| set_of(&pass, p, set_r));
+                    let per_cell = c.per_cell().to_vec();
                     let mut cells = Vec::new();
                     near.for_each_cell(width, |cell| cells.push(cell));
                     for cell in cells {

@@ -618,7 +618,7 @@ impl<'a> DecisionCtx<'a> {
 
     /// CF(p) (MODEL M4.3) of each of `cells`, frontiers within R_c of the deciding agent on
     /// the board, from the team's kept counts of sets of radius R_c
-    /// ([`super::counts::SetCounts::per_cell_near`]); `None` where the sets are not
+    /// ([`super::counts::SetCounts::per_cell`]); `None` where the sets are not
     /// bit-parallel.
     pub fn frontier_counters_near(&mut self, cells: &[(CellIndex, f64)]) -> Option<Vec<u32>> {
         let (rc, _) = self.margins();
@@ -626,7 +626,8 @@ impl<'a> DecisionCtx<'a> {
         let pos = self.agent().pos;
         Some(
             self.with_team_counts(MapKind::Board, r, |counts, agents, epoch, sets| {
-                let per_cell = counts.per_cell_near(agents, pos, r, r, epoch, |_, p| sets.get(p));
+                counts.sync_near(agents, pos, r, r, epoch, |_, p| sets.get(p));
+                let per_cell = counts.per_cell();
                 cells.iter().map(|&(c, _)| per_cell[c as usize]).collect()
             }),
         )
