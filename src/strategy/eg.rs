@@ -46,8 +46,9 @@ impl ExpectedGain {
 pub(crate) fn choose_frontier(ctx: &mut DecisionCtx<'_>) -> Option<Choice> {
     let (rc, ru) = ctx.margins();
     let within_rc = ctx.frontiers_within(rc);
-    // Every known frontier near the agent, selectable or not, for the gain ceiling.
-    let known = ctx.gain_ceiling_pays().then(|| within_rc.clone());
+    // Every known frontier near the agent, selectable or not, for the gain ceiling (not when a
+    // trace wants every candidate's score, as `best_frontier` then scores them all).
+    let known = (ctx.gain_ceiling_pays() && !ctx.wants_candidates()).then(|| within_rc.clone());
     let near: Vec<(u32, f64)> = within_rc
         .into_iter()
         .filter(|&(f, d)| d > 0.0 && ctx.frontier_selectable(f, true))
@@ -74,9 +75,9 @@ pub(crate) fn choose_frontier(ctx: &mut DecisionCtx<'_>) -> Option<Choice> {
 /// of the agent and those beyond whose Manhattan distance is at most R_c + d, and the sum
 /// Σ_{p∈N(z)} CF(p) is at least J(d), the sum of CF over the known frontiers within R_c − d of
 /// the agent: EG ≤ U(d) / (d · max(J(d), 1)), floating-point quotients and products being
-/// monotone. With R_c a large part of the grid
-/// the neighbourhoods of all candidates overlap in most of their frontiers, so the gain
-/// mostly falls with d and most candidates cannot reach the nearest ones' gains.
+/// monotone. With R_c a large part of the grid the neighbourhoods of all candidates overlap in
+/// most of their frontiers, so the gain mostly falls with d and most candidates cannot reach
+/// the nearest ones' gains.
 struct GainCeiling {
     /// The frontiers within R_c of the agent.
     inside: u32,
@@ -90,12 +91,9 @@ struct GainCeiling {
 
 impl GainCeiling {
     /// For a decision with `known` frontiers within R_c of the agent (with their distances)
-    /// where it pays ([`DecisionCtx::gain_ceiling_pays`]) and no trace wants every candidate's
-    /// score. Distances are path lengths there, whole numbers: both sums are by distance.
+    /// where it pays ([`DecisionCtx::gain_ceiling_pays`]). Distances are path lengths there,
+    /// whole numbers: both sums are by distance.
     fn new(ctx: &mut DecisionCtx<'_>, known: &[(u32, f64)]) -> Option<GainCeiling> {
-        if ctx.wants_candidates() {
-            return None;
-        }
         let (rc, _) = ctx.margins();
         let radius = ctx.fast_radius(rc)?;
         let counters = ctx.frontier_counters_near(known)?;

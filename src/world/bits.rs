@@ -709,7 +709,7 @@ impl BitRows {
         out.width = self.width;
         out.height = self.height;
         out.words = self.words;
-        out.bits.clear();
+        // Every word is written below: no need to clear a set of the right length first.
         out.bits.resize(self.bits.len(), 0);
         and_counting(&self.bits, &other.bits, &also.bits, &mut out.bits)
     }
