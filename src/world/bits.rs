@@ -2514,6 +2514,19 @@ mod tests {
         (BitRows::from_fn(w, h, |c| g.is_free(c)), centre)
     }
 
+    /// The cells within `r` steps of `centre` through `pass` and their distances, searched
+    /// anew ([`reach4_rows_dist`]).
+    fn searched(
+        pass: &BitRows,
+        centre: CellIndex,
+        r: u32,
+        scratch: &mut RowScratch,
+    ) -> (BitRows, Distances) {
+        let (mut set, mut dist) = (BitRows::new(1, 1, false), Distances::default());
+        reach4_rows_dist(pass, centre, r, &mut set, &mut dist, scratch);
+        (set, dist)
+    }
+
     /// Toggles the cells of `batch` in `pass` and returns the changes (each entry a cell, or
     /// a short run of neighbours: walls seen at once; coordinates modulo the sides).
     fn toggle(pass: &mut BitRows, batch: &[(u32, u32, u32)]) -> Vec<(CellIndex, bool)> {
@@ -2544,15 +2557,13 @@ mod tests {
         ) {
             let (mut pass, centre) = map_with_centre(w, h, &obstacles, at);
             let mut scratch = RowScratch::default();
-            let (mut set, mut dist) = (BitRows::new(1, 1, false), Distances::default());
-            reach4_rows_dist(&pass, centre, r, &mut set, &mut dist, &mut scratch);
+            let (mut set, mut dist) = searched(&pass, centre, r, &mut scratch);
             let mut repair = RepairScratch::default();
             for batch in batches {
                 let changes = toggle(&mut pass, &batch);
                 let before = (set.clone(), dist.clone());
                 let ok = repair_rows(&mut set, &mut dist, centre, r, &pass, &changes, &mut repair, budget);
-                let (mut fresh, mut fresh_dist) = (BitRows::new(1, 1, false), Distances::default());
-                reach4_rows_dist(&pass, centre, r, &mut fresh, &mut fresh_dist, &mut scratch);
+                let (fresh, fresh_dist) = searched(&pass, centre, r, &mut scratch);
                 if !matches_new_search(ok, budget, before, &mut set, &mut dist, fresh, fresh_dist, &changes)? {
                     continue;
                 }
@@ -2587,13 +2598,11 @@ mod tests {
         ) {
             let (mut pass, centre) = map_with_centre(w, h, &obstacles, at);
             let mut scratch = RowScratch::default();
-            let (mut set, mut dist) = (BitRows::new(1, 1, false), Distances::default());
-            reach4_rows_dist(&pass, centre, r, &mut set, &mut dist, &mut scratch);
+            let (mut set, mut dist) = searched(&pass, centre, r, &mut scratch);
             let mut repair = RepairScratch::default();
             for batch in batches {
                 let changes = toggle(&mut pass, &batch);
-                let (mut fresh, mut fresh_dist) = (BitRows::new(1, 1, false), Distances::default());
-                reach4_rows_dist(&pass, centre, r, &mut fresh, &mut fresh_dist, &mut scratch);
+                let (fresh, fresh_dist) = searched(&pass, centre, r, &mut scratch);
                 if w > 64 && w <= 128 {
                     // Resumed at a layer no later than the first the changes alter.
                     let k0 = first_changed_layer(&dist, centre, &pass, &changes, &mut repair);

@@ -515,10 +515,10 @@ mod tests {
                         continue;
                     }
                     let nz = set_of(&pass, z, nz_r).masked(&jobs);
-                    let plain: u32 = pos.iter().map(|&p| nz.count_and(&set_of(&pass, p, set_r))).sum();
+                    let sets: Vec<Rc<Reach>> = pos.iter().map(|&p| set_of(&pass, p, set_r)).collect();
+                    let plain: u32 = sets.iter().map(|s| nz.count_and(s)).sum();
                     // Each cell within nz_r of z is counted as often as the agents' sets hold it.
                     let near = set_of(&pass, z, nz_r);
-                    let sets: Vec<Rc<Reach>> = pos.iter().map(|&p| set_of(&pass, p, set_r)).collect();
                     let agents = pos.iter().copied().enumerate();
                     c.sync_near(agents, z, nz_r, set_r, epoch, |_, p| set_of(&pass, p, set_r));
                     let per_cell = c.per_cell().to_vec();
