@@ -352,7 +352,6 @@ pub fn reach4_shortcut(
     } else {
         0
     };
-    let mut clear = true;
     out.rows.clear();
     out.rows.reserve_exact(side as usize);
     scratch.pass.clear();
@@ -365,16 +364,23 @@ pub fn reach4_shortcut(
             })
             .collect();
     }
-    for (j, (&pass, &diamond)) in scratch.pass.iter().zip(&scratch.diamond).enumerate() {
-        let y = y0 + j as i64;
-        let in_grid = if y >= 0 && y < passable.height as i64 {
-            in_grid_cols
-        } else {
-            0
-        };
-        clear &= diamond & in_grid & !pass == 0;
-        out.rows.push(diamond & pass);
-    }
+    let (pass, diamond) = (
+        &scratch.pass[..side as usize],
+        &scratch.diamond[..side as usize],
+    );
+    out.rows.extend(
+        pass.iter()
+            .zip(diamond)
+            .map(|(&pass, &diamond)| diamond & pass),
+    );
+    // An obstacle in the diamond, on the grid (rows off it read as obstacles).
+    let on_grid =
+        (-y0).max(0) as usize..(passable.height as i64 - y0).clamp(0, side as i64) as usize;
+    let blocked = pass[on_grid.clone()]
+        .iter()
+        .zip(&diamond[on_grid])
+        .fold(0, |acc, (&pass, &diamond)| acc | (diamond & !pass));
+    let clear = blocked & in_grid_cols == 0;
     out.cx = cx;
     out.cy = cy;
     out.r = r;
@@ -507,7 +513,7 @@ fn grow_window_halves(
 }
 
 macro_rules! grow_window {
-    ($name:ident, $word:ty, $rows:expr) => {
+    ($name:ident, $word:ty, $rows:expr, $step:ident) => {
         /// The layered growth of [`search_window`] on rows of this word width: `pass` holds the
         /// window's passability rows (bits past the window's side clear); `layer(k, y, x0,
         /// bits)` gets, row by row, the cells first reached at distance `k`.
@@ -542,15 +548,7 @@ macro_rules! grow_window {
                     &mut t[lo + 1..lo + n + 1],
                     &p[lo..lo + n],
                 );
-                let mut grew: $word = 0;
-                for i in 0..n {
-                    let cur = src[i + 1];
-                    // The centre stays in the set even when it is an obstacle.
-                    let g = ((cur | cur << 1 | cur >> 1 | src[i] | src[i + 2]) & pr[i]) | cur;
-                    dst[i] = g;
-                    grew |= g ^ cur;
-                }
-                if grew == 0 {
+                if $step(src, dst, pr) == 0 {
                     break; // Nothing new: the set is saturated (and t is stale).
                 }
                 for (i, (&g, &cur)) in dst.iter().zip(&src[1..n + 1]).enumerate() {
@@ -567,10 +565,48 @@ macro_rules! grow_window {
     };
 }
 
-grow_window!(grow_window_u64, u64, 66);
+grow_window!(grow_window_u64, u64, 66, grow_step_u64);
 // The one-row-at-a-time build of wide windows, kept as the reference of [`grow_window_halves`].
 #[cfg(test)]
-grow_window!(grow_window_u128, u128, 130);
+grow_window!(grow_window_u128, u128, 130, grow_step_portable);
+
+avx2_or_portable! {
+    /// One layer of [`grow_window_u64`] over `dst.len()` rows: `dst` becomes the rows within
+    /// one step of `src` (the same rows with one above and one below) through `pass`;
+    /// returns the bits that grew. On 256-bit vectors where the processor has them.
+    fn grow_step_u64, grow_step_u64_avx2 = grow_step_portable(
+        src: &[u64],
+        dst: &mut [u64],
+        pass: &[u64]
+    ) -> u64
+}
+
+/// [`grow_step_u64`] for any word (and the body of its AVX2 version).
+#[inline(always)]
+fn grow_step_portable<W>(src: &[W], dst: &mut [W], pass: &[W]) -> W
+where
+    W: Copy
+        + Default
+        + PartialEq
+        + std::ops::BitOr<Output = W>
+        + std::ops::BitAnd<Output = W>
+        + std::ops::BitXor<Output = W>
+        + std::ops::BitOrAssign
+        + std::ops::Shl<u32, Output = W>
+        + std::ops::Shr<u32, Output = W>,
+{
+    let n = dst.len();
+    let (src, pass) = (&src[..n + 2], &pass[..n]);
+    let mut grew = W::default();
+    for i in 0..n {
+        let cur = src[i + 1];
+        // The centre stays in the set even when it is an obstacle.
+        let g = ((cur | cur << 1 | cur >> 1 | src[i] | src[i + 2]) & pass[i]) | cur;
+        dst[i] = g;
+        grew |= g ^ cur;
+    }
+    grew
+}
 
 /// Scratch rows for [`reach4_rows`] and [`reach4_rows_set`].
 #[derive(Debug, Clone, Default)]
