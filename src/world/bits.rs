@@ -2072,7 +2072,10 @@ impl Window {
                     .iter_mut()
                     .zip(self.rows[first..end].iter().zip(grid.chunks_exact(2)));
                 let row = |p: &[u64]| p[0] as u128 | (p[1] as u128) << 64;
-                if x0 >= 0 {
+                if x0 >= 0 && side <= 64 {
+                    // Our rows fit one word: only the low word of the shifted row counts.
+                    rows.for_each(|(o, (&a, p))| *o = (a as u64 & (row(p) >> x0) as u64) as u128);
+                } else if x0 >= 0 {
                     rows.for_each(|(o, (&a, p))| *o = a & row(p) >> x0);
                 } else {
                     rows.for_each(|(o, (&a, p))| *o = a & row(p) << -x0);
@@ -2106,10 +2109,17 @@ impl Window {
         let ours = &self.rows[first as usize..end as usize];
         let theirs = &other.rows[(first + dy) as usize..(end + dy) as usize];
         let pairs = ours.iter().zip(theirs);
-        if shift >= 0 {
-            pairs.map(|(&a, &b)| (a & b >> shift).count_ones()).sum()
-        } else {
-            pairs.map(|(&a, &b)| (a & b << -shift).count_ones()).sum()
+        let narrow = self.r < 32;
+        // Our rows fit one word when narrow: only the low word of their shifted row counts.
+        match (shift >= 0, narrow) {
+            (true, true) => pairs
+                .map(|(&a, &b)| (a as u64 & (b >> shift) as u64).count_ones())
+                .sum(),
+            (true, false) => pairs.map(|(&a, &b)| (a & b >> shift).count_ones()).sum(),
+            (false, true) => pairs
+                .map(|(&a, &b)| (a as u64 & (b << -shift) as u64).count_ones())
+                .sum(),
+            (false, false) => pairs.map(|(&a, &b)| (a & b << -shift).count_ones()).sum(),
         }
     }
 
