@@ -154,6 +154,35 @@ impl CachedSearch {
         self.search.as_ref().expect("ensured")
     }
 
+    /// Whether an aimed field (see [`Search::run_toward`]) that reached its target is still
+    /// exactly what it was searched to be after the passability changes since: it settled the
+    /// cells S whose length plus Manhattan distance to the target is at most the target's
+    /// length d. Every cell on a shortest path to a cell of S is in S (the bound grows by at
+    /// most one a step), so a cell blocked outside S lies on none of their shortest paths; and a
+    /// path through a newly opened cell with no neighbour in S enters it from a cell outside S,
+    /// whose length plus bound already exceeds d, so it shortens nothing in S and brings no cell
+    /// into it. Changes near the field that touch neither (the usual case with many hunters
+    /// sensing around it) then keep it.
+    fn survives_changes(&self, maps: &Maps, kind: MapKind) -> bool {
+        /// Longest change log looked through; past it the field is searched anew.
+        const MOST_CHANGES: usize = 64;
+        let Some(search) = &self.search else {
+            return false;
+        };
+        if kind != MapKind::Board || !search.aimed() || !self.reach.is_finite() {
+            return false;
+        }
+        let changes = maps.board.changes_since(self.version);
+        changes.len() <= MOST_CHANGES
+            && changes.iter().all(|&(c, blocked)| {
+                if blocked {
+                    search.distance(c).is_none()
+                } else {
+                    !search.touches_settled(c)
+                }
+            })
+    }
+
     /// Makes this a search from `source` that has settled `target` (or found it unreachable),
     /// reusing the previous one if it still holds. Used for path fields from a goal.
     fn ensure_reaching(
@@ -171,7 +200,8 @@ impl CachedSearch {
                     && (s.distance(target).is_some()
                         || self.stop.is_none() && self.limit.is_infinite())
             })
-            && !maps.changed_near(kind, source, self.reach, self.version);
+            && (!maps.changed_near(kind, source, self.reach, self.version)
+                || self.survives_changes(maps, kind));
         if reusable {
             self.version = maps.version(kind);
         } else {
@@ -1008,6 +1038,95 @@ impl PathCache {
 mod tests {
     use super::*;
     use crate::world::board::Known;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// A stepping field kept through passability changes (`survives_changes`) has the
+        /// distances of a new aimed search on the changed board at every cell, and it is kept
+        /// in some cases with changes near it. Boards up to two words wide, a few obstacles,
+        /// then a batch of cells blocked or opened (some next to the field, some on it).
+        #[test]
+        fn a_stepping_field_kept_through_changes_is_a_new_search(
+            (w, h) in (2u32..100, 2u32..24),
+            obstacles in proptest::collection::vec((0u32..100, 0u32..24), 0..60),
+            changes in proptest::collection::vec(((0u32..100, 0u32..24), any::<bool>()), 1..12),
+            (goal, from) in ((0u32..100, 0u32..24), (0u32..100, 0u32..24)),
+        ) {
+            let at = |(x, y): (u32, u32)| (y % h) * w + x % w;
+            let grid = Grid::new(w as u64, h as u64).unwrap();
+            let mut board = Board::new(w, h);
+            for &o in &obstacles {
+                board.set_known(at(o), Known::Obstacle);
+            }
+            let (goal, from) = (at(goal), at(from));
+            board.set_known(goal, Known::Free);
+            board.set_known(from, Known::Free);
+            let mut cache = PathCache::new(&grid, Moves::Four, DistanceKind::Path, 1);
+            let maps = Maps { board: &board, grid: &grid };
+            cache.plan_field(&maps, MapKind::Board, 0, goal, from);
+            for &(c, blocked) in &changes {
+                let c = at(c);
+                if c != goal && c != from {
+                    board.set_known(c, if blocked { Known::Obstacle } else { Known::Free });
+                }
+            }
+            let maps = Maps { board: &board, grid: &grid };
+            if cache.plan[0].survives_changes(&maps, MapKind::Board) {
+                let kept = cache.plan[0].search.as_ref().unwrap();
+                let mut fresh = Search::new(&cache.topology);
+                fresh.run_toward(&board, goal, from);
+                for c in 0..w * h {
+                    prop_assert_eq!(kept.distance(c), fresh.distance(c), "cell {}", c);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_stepping_field_is_kept_when_a_change_beside_it_touches_none_of_its_cells() {
+        // On an open 20 × 20 board the field from (2, 10) aimed at (8, 10) settles the cells
+        // of the straight row between them (length plus bound = 6) and no others.
+        let grid = Grid::new(20, 20).unwrap();
+        let mut board = Board::new(20, 20);
+        let mut cache = PathCache::new(&grid, Moves::Four, DistanceKind::Path, 1);
+        let (goal, from) = (10 * 20 + 2, 10 * 20 + 8);
+        let maps = Maps {
+            board: &board,
+            grid: &grid,
+        };
+        cache.plan_field(&maps, MapKind::Board, 0, goal, from);
+        // Two rows off the field's row: near it, on none of its cells nor next to them.
+        board.set_known(12 * 20 + 5, Known::Obstacle);
+        let maps = Maps {
+            board: &board,
+            grid: &grid,
+        };
+        assert!(maps.changed_near(
+            MapKind::Board,
+            goal,
+            cache.plan[0].reach,
+            cache.plan[0].version
+        ));
+        assert!(cache.plan[0].survives_changes(&maps, MapKind::Board));
+        // Next to a settled cell, an opened cell may shorten a path: searched anew.
+        board.set_known(12 * 20 + 5, Known::Free);
+        board.set_known(11 * 20 + 5, Known::Obstacle);
+        board.set_known(11 * 20 + 5, Known::Free);
+        let maps = Maps {
+            board: &board,
+            grid: &grid,
+        };
+        assert!(!cache.plan[0].survives_changes(&maps, MapKind::Board));
+        // A blocked settled cell: searched anew.
+        let mut cache = PathCache::new(&grid, Moves::Four, DistanceKind::Path, 1);
+        cache.plan_field(&maps, MapKind::Board, 0, goal, from);
+        board.set_known(10 * 20 + 5, Known::Obstacle);
+        let maps = Maps {
+            board: &board,
+            grid: &grid,
+        };
+        assert!(!cache.plan[0].survives_changes(&maps, MapKind::Board));
+    }
 
     #[test]
     fn a_cached_ball_is_recomputed_only_after_a_nearby_passability_change() {

@@ -614,6 +614,24 @@ impl Search {
             .then(|| octile(self.counts[cell as usize]))
     }
 
+    /// Whether `cell` or one of its neighbours was settled by the last run.
+    pub(crate) fn touches_settled(&self, cell: CellIndex) -> bool {
+        let settled = |c: CellIndex| c != NONE && self.settled_stamp[c as usize] == self.epoch;
+        settled(cell)
+            || self
+                .topology
+                .neighbours_of(cell)
+                .iter()
+                .any(|&c| settled(c))
+    }
+
+    /// Whether the last run was [`Search::run_toward`]'s aimed search on a 4-connected grid,
+    /// which settles exactly the cells whose length plus Manhattan distance to its target is at
+    /// most the target's length.
+    pub(crate) fn aimed(&self) -> bool {
+        self.topology.moves() == Moves::Four
+    }
+
     /// The length to `cell`, or infinity.
     #[inline]
     pub(crate) fn distance_or_inf(&self, cell: CellIndex) -> f64 {
