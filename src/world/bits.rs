@@ -373,7 +373,8 @@ pub fn reach4_shortcut(
             .zip(diamond)
             .map(|(&pass, &diamond)| diamond & pass),
     );
-    // An obstacle in the diamond, on the grid (rows off it read as obstacles).
+    // Any obstacle in the diamond, on the grid: off-grid rows and columns read as obstacles
+    // but do not count.
     let on_grid =
         (-y0).max(0) as usize..(passable.height as i64 - y0).clamp(0, side as i64) as usize;
     let blocked = pass[on_grid.clone()]

@@ -625,9 +625,9 @@ impl Search {
                 .any(|&c| settled(c))
     }
 
-    /// Whether the last run was [`Search::run_toward`]'s aimed search on a 4-connected grid,
-    /// which settles exactly the cells whose length plus Manhattan distance to its target is at
-    /// most the target's length.
+    /// Whether [`Search::run_toward`] aims its search (4-connected moves; with diagonal ones it
+    /// is a full search): it then settles exactly the cells whose length plus Manhattan
+    /// distance to its target is at most the target's length.
     pub(crate) fn aimed(&self) -> bool {
         self.topology.moves() == Moves::Four
     }
