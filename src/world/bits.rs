@@ -528,7 +528,7 @@ macro_rules! grow_window {
         ) {
             const ROWS: usize = $rows;
             let side = 2 * r as usize + 1;
-            debug_assert!(side + 2 <= ROWS && pass.len() == side);
+            debug_assert!(side + 9 <= ROWS && pass.len() == side);
             let mut p = [0 as $word; ROWS];
             for (q, &v) in p.iter_mut().zip(pass) {
                 *q = v as $word;
@@ -544,14 +544,18 @@ macro_rules! grow_window {
             for k in 1..=c {
                 // Rows c ± k of the window, as slices of known lengths (no bounds tests).
                 let (lo, n) = (c - k, 2 * k + 1);
-                let (src, dst, pr) = (
-                    &s[lo..lo + n + 2],
-                    &mut t[lo + 1..lo + n + 1],
-                    &p[lo..lo + n],
-                );
-                if $step(src, dst, pr) == 0 {
+                // Whole blocks of eight rows (the vector loop's, with no remainder): the rows
+                // past the band stay empty, as no row of the set is next to them.
+                let m = n.next_multiple_of(8);
+                if $step(
+                    &s[lo..lo + m + 2],
+                    &mut t[lo + 1..lo + m + 1],
+                    &p[lo..lo + m],
+                ) == 0
+                {
                     break; // Nothing new: the set is saturated (and t is stale).
                 }
+                let (src, dst) = (&s[lo..lo + n + 2], &t[lo + 1..lo + n + 1]);
                 for (i, (&g, &cur)) in dst.iter().zip(&src[1..n + 1]).enumerate() {
                     let new = g & !cur;
                     if new != 0 {
@@ -566,10 +570,10 @@ macro_rules! grow_window {
     };
 }
 
-grow_window!(grow_window_u64, u64, 66, grow_step_u64);
+grow_window!(grow_window_u64, u64, 74, grow_step_u64);
 // The one-row-at-a-time build of wide windows, kept as the reference of [`grow_window_halves`].
 #[cfg(test)]
-grow_window!(grow_window_u128, u128, 130, grow_step_portable);
+grow_window!(grow_window_u128, u128, 138, grow_step_portable);
 
 avx2_or_portable! {
     /// One layer of [`grow_window_u64`] over `dst.len()` rows: `dst` becomes the rows within
