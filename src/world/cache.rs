@@ -699,6 +699,14 @@ impl PathCache {
             if still_valid(maps, kind, centre, r, w, version) {
                 return Rc::clone(w);
             }
+            // Searched anew in its own memory when nothing else holds it (a candidate's set
+            // usually): no allocation.
+            if let Some(Reach::Window(win)) = Rc::get_mut(w) {
+                let pass = pass_bits(maps, &self.true_pass, kind);
+                bits::reach4_shortcut(pass, centre, r, win, &mut self.scratch_bits);
+                *version = maps.version(kind);
+                return Rc::clone(w);
+            }
         }
         let pass = pass_bits(maps, &self.true_pass, kind);
         let reach = Rc::new(Reach::compute_set(
