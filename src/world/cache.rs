@@ -1050,9 +1050,9 @@ mod tests {
 
     proptest! {
         /// A stepping field kept through passability changes (`survives_changes`) has the
-        /// distances of a new aimed search on the changed board at every cell, and it is kept
-        /// in some cases with changes near it. Boards up to two words wide, a few obstacles,
-        /// then a batch of cells blocked or opened (some next to the field, some on it).
+        /// distances of a new aimed search on the changed board at every cell. Boards up to
+        /// two words wide, a few obstacles, then a batch of random cells blocked or opened (the
+        /// test below has fields that are kept, and ones that are not).
         #[test]
         fn a_stepping_field_kept_through_changes_is_a_new_search(
             (w, h) in (2u32..100, 2u32..24),
