@@ -1361,6 +1361,11 @@ impl RepairScratch {
         }
     }
 
+    /// How many cells the net changes hold (after [`RepairScratch::net_changes`]).
+    fn net_count(&self) -> usize {
+        self.blocked.len() + self.opened.len()
+    }
+
     /// A new mark for the cells of a `cells`-cell grid.
     fn next_epoch(&mut self, cells: usize) -> u32 {
         if self.queued.len() < cells {
@@ -1619,11 +1624,17 @@ fn repair_net_changes(
     true
 }
 
+/// Most net changes per cell of a repair's budget for which [`update_rows`] tries a repair:
+/// repairs that gave up met 25 net changes on average, those that held 3 (confined.hgs, 16 + 8
+/// and 64 + 32 agents, budget 9 cells), and one that gives up has cost its work for nothing.
+const REPAIR_CHANGES_PER_BUDGET: usize = 4;
+
 /// Brings a reach set of [`reach4_rows_dist`] (its cells `set` and distances `dist`, within
 /// `r` steps of `centre`) up to date after the passability changes `changes` (as in
 /// [`repair_rows`]; `passable` is the map after all of them), the cheaper of two exact ways:
 /// nothing when no change lies within reach; a [`repair_rows`] within `budget` cells, which
-/// pays when few distances change; else the search resumed at the first layer the changes
+/// pays when few distances change (tried only for a few net changes a cell of budget, see
+/// [`REPAIR_CHANGES_PER_BUDGET`]); else the search resumed at the first layer the changes
 /// can alter ([`resume_rows`]), which pays when they lie far out. Returns false, leaving
 /// `set` and `dist` as they were, when neither pays (a repair over budget with changes near
 /// the centre, or on a grid of more than two words a row): then search anew.
@@ -1643,7 +1654,9 @@ pub fn update_rows(
     if k0 > r {
         return true; // Nothing within r steps changed.
     }
-    if repair_net_changes(set, dist, r, passable, repair, budget) {
+    if repair.net_count() <= REPAIR_CHANGES_PER_BUDGET.saturating_mul(budget.max(1))
+        && repair_net_changes(set, dist, r, passable, repair, budget)
+    {
         return true;
     }
     // Resumed early, a search costs about what a new one does, plus reading the planes.
