@@ -1627,6 +1627,8 @@ fn repair_net_changes(
 /// Most net changes per cell of a repair's budget for which [`update_rows`] tries a repair:
 /// repairs that gave up met 25 net changes on average, those that held 3 (confined.hgs, 16 + 8
 /// and 64 + 32 agents, budget 9 cells), and one that gives up has cost its work for nothing.
+/// Measured (instructions): four spares 3.1% with 64 + 32 agents and 0.8% with 16 + 8; two and
+/// three cost simple.hgs at 136 .. 136 1.1% and 0.6%, whose repairs meet more changes.
 const REPAIR_CHANGES_PER_BUDGET: usize = 4;
 
 /// Brings a reach set of [`reach4_rows_dist`] (its cells `set` and distances `dist`, within
