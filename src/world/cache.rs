@@ -328,8 +328,11 @@ impl RowEntry {
 /// each); past it the least recently used half is dropped.
 const ROW_CACHE_BYTES: usize = 24 << 20;
 
-/// Longest change log a whole-row set is repaired through; past it a new search is cheaper.
-const MAX_REPAIR_CHANGES: usize = 256;
+/// Longest change log a whole-row set is repaired or resumed through; past it a new search is
+/// cheaper. Measured (instructions, confined.hgs with 16 + 8 / 64 + 32 agents, simple.hgs at
+/// 136 .. 136): 256 1.828 / 4.737 / 3.662 G, 64 1.823 / 4.713 / 3.663 G, 32 1.822 / 4.710 /
+/// 3.687 G, 16 1.823 / 4.722 / 3.762 G.
+const MAX_REPAIR_CHANGES: usize = 64;
 
 /// Connected regions of a map, for the Euclidean metric's "is there a path" question.
 #[derive(Debug, Clone, Default)]
