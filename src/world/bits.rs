@@ -2061,6 +2061,11 @@ pub fn for_each_bit(mut bits: u128, x0: i64, mut f: impl FnMut(i64)) {
 
 impl Window {
     /// The cells of the window that are also in `set`, as a window of the same centre.
+    /// Whether the window's rows (2r + 1 columns, so r < 32) fit one 64-bit word.
+    fn fits_one_word(&self) -> bool {
+        self.r < 32
+    }
+
     pub fn intersect(&self, set: &BitRows) -> Window {
         let mut out = Window::empty();
         self.intersect_into(set, &mut out);
@@ -2092,8 +2097,8 @@ impl Window {
                     .iter_mut()
                     .zip(self.rows[first..end].iter().zip(grid.chunks_exact(2)));
                 let row = |p: &[u64]| p[0] as u128 | (p[1] as u128) << 64;
-                if x0 >= 0 && side <= 64 {
-                    // Our rows fit one word: only the low word of the shifted row counts.
+                if x0 >= 0 && self.fits_one_word() {
+                    // Only the low word of the shifted row can meet ours.
                     rows.for_each(|(o, (&a, p))| *o = (a as u64 & (row(p) >> x0) as u64) as u128);
                 } else if x0 >= 0 {
                     rows.for_each(|(o, (&a, p))| *o = a & row(p) >> x0);
@@ -2129,9 +2134,8 @@ impl Window {
         let ours = &self.rows[first as usize..end as usize];
         let theirs = &other.rows[(first + dy) as usize..(end + dy) as usize];
         let pairs = ours.iter().zip(theirs);
-        let narrow = self.r < 32;
-        // Our rows fit one word when narrow: only the low word of their shifted row counts.
-        match (shift >= 0, narrow) {
+        // When our rows fit one word, only the low word of their shifted row can meet them.
+        match (shift >= 0, self.fits_one_word()) {
             (true, true) => pairs
                 .map(|(&a, &b)| (a as u64 & (b >> shift) as u64).count_ones())
                 .sum(),
