@@ -57,6 +57,13 @@ pub(crate) fn choose_frontier(ctx: &mut DecisionCtx<'_>) -> Option<Choice> {
         let ceiling = known.and_then(|known| GainCeiling::new(ctx, &known));
         return best_frontier(ctx, near, Margin::Cpm, ceiling);
     }
+    // In its UPM an agent may select only open frontiers and its own (M4.4: a frontier pending
+    // for another is selectable only in its CPM). With none on the board the UPM offers
+    // nothing, whatever the distances, so its search of radius R_u is spared: most UPM
+    // decisions of large teams, whose idle hunters are woken by jobs others take (M5.7).
+    if !ctx.any_frontier_selectable_in_upm() {
+        return None;
+    }
     let far: Vec<(u32, f64)> = ctx
         .frontiers_within(ru)
         .into_iter()
@@ -549,6 +556,48 @@ mod tests {
         let choice = both_ways(&w, &mut c, 0).unwrap();
         assert_eq!(choice.job, JobTarget::Frontier(9));
         assert!((choice.gain - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn m4_4_the_upm_offers_only_open_frontiers_and_the_agents_own() {
+        // R_c = 1, R_u = 4. Every frontier locked by B: A finds nothing, near or far (the UPM's
+        // search is then skipped, which must not hide what A may still select).
+        let (mut w, mut c) = strip(1.0, 4.0);
+        let locked = Some(Hold {
+            agent: 1,
+            status: HoldStatus::Locked,
+        });
+        for f in w.board.frontiers().to_vec() {
+            w.board.set_hold(f, locked);
+        }
+        assert_eq!(both_ways(&w, &mut c, 0), None);
+        // A's own pending job at (2,0), in its UPM (d = 2), is selectable again (M4.4) …
+        w.board.set_hold(
+            2,
+            Some(Hold {
+                agent: 0,
+                status: HoldStatus::Pending,
+            }),
+        );
+        let choice = both_ways(&w, &mut c, 0).unwrap();
+        assert_eq!(
+            (choice.job, choice.margin),
+            (JobTarget::Frontier(2), Margin::Upm)
+        );
+        // … and so is an open one; one pending for B there is not (outside A's CPM).
+        w.board.set_hold(2, None);
+        assert_eq!(
+            both_ways(&w, &mut c, 0).unwrap().job,
+            JobTarget::Frontier(2)
+        );
+        w.board.set_hold(
+            2,
+            Some(Hold {
+                agent: 1,
+                status: HoldStatus::Pending,
+            }),
+        );
+        assert_eq!(both_ways(&w, &mut c, 0), None);
     }
 
     /// Gatherers G1 at (0,2) and G2 at (9,2) on an open 10 × 5 map, R_c = 3, R_u = 6, μ = 0.5;

@@ -402,6 +402,16 @@ impl<'a> DecisionCtx<'a> {
         selectable(self.world.board.hold(cell), self.agent, in_cpm)
     }
 
+    /// Whether some frontier of the board is selectable outside the deciding agent's CPM
+    /// (MODEL M4.4: open, or held by the agent itself), at any distance.
+    pub fn any_frontier_selectable_in_upm(&self) -> bool {
+        let board = &self.world.board;
+        board
+            .frontiers()
+            .iter()
+            .any(|&f| selectable(board.hold(f), self.agent, false))
+    }
+
     /// Whether the deciding agent may select task `t` (MODEL M4.4).
     pub fn task_selectable(&self, t: TaskId, in_cpm: bool) -> bool {
         selectable(self.world.tasks.get(t).hold, self.agent, in_cpm)
