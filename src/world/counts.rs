@@ -8,13 +8,15 @@
 //! agent moved, or a passability change reached its set) and only when a decision reads cells
 //! it could cover; the swap touches the cells that enter or leave, not the whole set. So the
 //! counts are exact for whatever they are read at, never a stale snapshot (see
-//! [`SetCounts::sum_near`]).
+//! [`SetCounts::sum_near`]). Where the sets are windows (R_c up to 44 on the paper's maps) the
+//! counts are not kept at all: a sum is an intersection with each agent whose set can reach
+//! N(z), usually the deciding agent alone at R_c = 10.
 
 use std::rc::Rc;
 
 use crate::model::CellIndex;
 
-use super::bits::{self, Reach, Window};
+use super::bits::Reach;
 use super::cache::MapKind;
 
 /// Most agents in a team for which a whole-row set's sum is taken as one intersection per
@@ -39,6 +41,11 @@ pub(crate) struct SetCounts {
     /// The cells around which the counts are exact in the current decision (see
     /// [`SetCounts::sum_near`]).
     synced: SyncedBox,
+    /// Per agent: its current set as fetched in a decision (by number) for a sum of
+    /// intersections, apart from the counts (see [`SetCounts::sum_of_intersections`]).
+    fetched: Vec<Option<(u64, Rc<Reach>)>>,
+    /// Whether the agents' sets are windows (not whole rows): sums are then intersections.
+    windows: bool,
 }
 
 /// A box of cells in diagonal coordinates (u = x + y, v = x − y; inclusive bounds, possibly
@@ -82,7 +89,7 @@ impl SyncedBox {
 }
 
 impl SetCounts {
-    fn new(key: CountsKey, width: u32, cells: usize, agents: usize) -> SetCounts {
+    fn new(key: CountsKey, width: u32, cells: usize, agents: usize, windows: bool) -> SetCounts {
         SetCounts {
             key,
             width,
@@ -90,6 +97,8 @@ impl SetCounts {
             counted: vec![None; agents],
             checked: vec![0; agents],
             synced: SyncedBox::default(),
+            fetched: vec![None; agents],
+            windows,
         }
     }
 
@@ -135,6 +144,13 @@ impl SetCounts {
     /// counted. Otherwise the box grows to hold the square first (the agents in the grown box
     /// brought up to date, stale sets centred in it dropped): a few times a decision, as its
     /// jobs lie near the agent.
+    ///
+    /// Where the agents' sets are windows the sum is taken as intersections instead, with the
+    /// sets that can reach `nz` ([`SetCounts::sum_of_intersections`]): at R_c = 10 a lookup a
+    /// job and the swaps of the sets cost more (the standard confined mission 245.8 M
+    /// instructions through the counts, 236.1 M as intersections; 64 + 32 agents within 0.1%
+    /// either way). For a team of up to [`ROWS_INTERSECTED_UP_TO`] agents a whole-row `nz` is
+    /// intersected with every counted set.
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn sum_near(
         &mut self,
@@ -146,6 +162,9 @@ impl SetCounts {
         epoch: u64,
         current: impl FnMut(usize, CellIndex) -> Rc<Reach>,
     ) -> u32 {
+        if self.windows && matches!(nz, Reach::Window(_)) {
+            return self.sum_of_intersections(agents, z, nz_r + set_r, nz, epoch, current);
+        }
         self.sync_near(agents, z, nz_r, set_r, epoch, current);
         match nz {
             // Σ_c∈nz per_cell[c] is Σ_i |nz ∩ counted_i| by definition; for a set of whole rows
@@ -159,6 +178,36 @@ impl SetCounts {
                 .sum(),
             _ => self.sum_over(nz),
         }
+    }
+
+    /// Σ_a |`nz` ∩ B_a| over the agents standing within Manhattan distance `reach` of `z`
+    /// (`nz_r + set_r`: no other agent's set can share a cell with `nz`, see
+    /// [`SetCounts::sum_near`]), each B_a fetched once in decision `epoch` (positions and the
+    /// board do not change during one). The counts are neither read nor changed.
+    fn sum_of_intersections(
+        &mut self,
+        agents: impl Iterator<Item = (usize, CellIndex)>,
+        z: CellIndex,
+        reach: u32,
+        nz: &Reach,
+        epoch: u64,
+        mut current: impl FnMut(usize, CellIndex) -> Rc<Reach>,
+    ) -> u32 {
+        let w = self.width;
+        let (zx, zy) = (z % w, z / w);
+        let mut n = 0;
+        for (i, pos) in agents {
+            if (pos % w).abs_diff(zx) + (pos / w).abs_diff(zy) > reach {
+                continue;
+            }
+            let fetched = &mut self.fetched[i];
+            let set = match fetched {
+                Some((e, set)) if *e == epoch => set,
+                _ => &fetched.insert((epoch, current(i, pos))).1,
+            };
+            n += nz.count_and(set);
+        }
+        n
     }
 
     /// Per cell, how many agents' sets hold it (CF or CF + UF of MODEL M4.3, by the sets'
@@ -221,7 +270,7 @@ impl SetCounts {
     }
 
     /// Replaces `old`'s cells by `new`'s in the counts, touching only the cells in one of them
-    /// when both are sets of one shape (whole rows, or windows of one radius near each other).
+    /// when both are whole rows (windows are not counted: see [`SetCounts::sum_near`]).
     fn apply(&mut self, old: Option<&Reach>, new: Option<&Reach>) {
         let (per_cell, width) = (&mut self.per_cell, self.width);
         let mut change = |c: CellIndex, gained: bool| {
@@ -235,9 +284,6 @@ impl SetCounts {
         };
         match (old, new) {
             (Some(Reach::Rows(a)), Some(Reach::Rows(b))) => a.for_each_difference(b, change),
-            (Some(Reach::Window(a)), Some(Reach::Window(b))) if windows_align(a, b) => {
-                for_each_window_difference(a, b, width, change)
-            }
             (old, new) => {
                 if let Some(old) = old {
                     old.for_each_cell(width, |c| change(c, false));
@@ -247,44 +293,6 @@ impl SetCounts {
                 }
             }
         }
-    }
-}
-
-/// Whether two windows of one radius fit one 128-bit frame row by row.
-fn windows_align(a: &Window, b: &Window) -> bool {
-    let ((ax, _), (bx, _)) = (a.centre(), b.centre());
-    a.radius() == b.radius() && 2 * a.radius() as i64 + 1 + (ax - bx).abs() <= 128
-}
-
-/// Calls `f(cell, in_b)` for every cell in exactly one of windows `a` and `b` (see
-/// [`windows_align`]), `width` being the grid's.
-fn for_each_window_difference(
-    a: &Window,
-    b: &Window,
-    width: u32,
-    mut f: impl FnMut(CellIndex, bool),
-) {
-    let r = a.radius() as i64;
-    let ((ax, ay), (bx, by)) = (a.centre(), b.centre());
-    let x0 = ax.min(bx) - r;
-    let (shift_a, shift_b) = ((ax - r - x0) as u32, (bx - r - x0) as u32);
-    let row = |w: &Window, cy: i64, shift: u32, y: i64| -> u128 {
-        let j = y - (cy - r);
-        if j < 0 || j > 2 * r {
-            0
-        } else {
-            w.rows()[j as usize] << shift
-        }
-    };
-    for y in ay.min(by) - r..=ay.max(by) + r {
-        let (ra, rb) = (row(a, ay, shift_a, y), row(b, by, shift_b, y));
-        let in_b = rb;
-        bits::for_each_bit(ra ^ rb, x0, |x| {
-            f(
-                (y * width as i64 + x) as CellIndex,
-                in_b >> (x - x0) & 1 == 1,
-            )
-        });
     }
 }
 
@@ -308,18 +316,21 @@ impl Counts {
         self.decision
     }
 
-    /// The counts of `key`, made empty on first use (`agents` in the team, `cells` in the grid).
+    /// The counts of `key`, made empty on first use (`agents` in the team, `cells` in the grid,
+    /// the sets `windows` or whole rows).
     pub(crate) fn of(
         &mut self,
         key: CountsKey,
         width: u32,
         cells: usize,
         agents: usize,
+        windows: bool,
     ) -> &mut SetCounts {
         let i = match self.all.iter().position(|c| c.key == key) {
             Some(i) => i,
             None => {
-                self.all.push(SetCounts::new(key, width, cells, agents));
+                self.all
+                    .push(SetCounts::new(key, width, cells, agents, windows));
                 self.all.len() - 1
             }
         };
@@ -333,7 +344,7 @@ mod tests {
     //! each cell's count is the number of counted sets holding it, and a sum over a set is the
     //! sum of its intersections with the agents' sets.
     use super::*;
-    use crate::world::bits::{BitRows, RowScratch, Scratch};
+    use crate::world::bits::{BitRows, RowScratch, Scratch, MAX_WINDOW_RADIUS};
     use proptest::prelude::*;
 
     fn set_of(pass: &BitRows, centre: CellIndex, r: u32) -> Rc<Reach> {
@@ -409,7 +420,7 @@ mod tests {
                     }
                     _ => {}
                 }
-                let c = counts.of(key, width, cells, agents);
+                let c = counts.of(key, width, cells, agents, r <= MAX_WINDOW_RADIUS);
                 for a in 0..agents {
                     if next(6) == 0 {
                         c.remove(a);
@@ -471,7 +482,7 @@ mod tests {
                 pass.set(next(cells as u64) as CellIndex, false);
             }
             let mut counts = Counts::default();
-            let c = counts.of((0, MapKind::Board, set_r), width, cells, agents);
+            let c = counts.of((0, MapKind::Board, set_r), width, cells, agents, set_r <= MAX_WINDOW_RADIUS);
             let free = |c: CellIndex, pass: &BitRows| pass.get(c);
             let mut pos: Vec<CellIndex> = Vec::new();
             while pos.len() < agents {
@@ -542,6 +553,8 @@ mod tests {
         // Two first jobs next to the last one grow the synced box to all but one diagonal of
         // the square the last job needs (u = x + y or v = x − y one short on one side), and the
         // agent stands on that diagonal, 5 steps from the last job: it must be brought in.
+        // Both ways of summing: through the counts and their synced box (as for whole rows),
+        // and as intersections with the sets within 5 steps (as for windows).
         let (width, nz_r, set_r) = (30u32, 2, 3);
         let pass = BitRows::new(width, width, true);
         let jobs = BitRows::new(width, width, true);
@@ -554,10 +567,11 @@ mod tests {
             ((3, -2), [(-1, 0), (0, 1)]), // v one short above
             ((-3, 2), [(1, 0), (0, -1)]), // v one short below
         ];
-        for ((ax, ay), firsts) in cases {
+        for (((ax, ay), firsts), windows) in cases.into_iter().flat_map(|c| [(c, false), (c, true)])
+        {
             let agent = [(0, at(zx + ax, zy + ay))];
             let mut counts = Counts::default();
-            let c = counts.of((0, MapKind::Board, set_r), width, 900, 1);
+            let c = counts.of((0, MapKind::Board, set_r), width, 900, 1, windows);
             let current = |_: usize, p: CellIndex| set_of(&pass, p, set_r);
             for (fx, fy) in firsts {
                 let z = at(zx + fx, zy + fy);
@@ -571,21 +585,7 @@ mod tests {
             let plain = nz.count_and(&set_of(&pass, agent[0].1, set_r));
             assert!(plain > 0, "agent at ({ax}, {ay})");
             let summed = c.sum_near(agent.into_iter(), at(zx, zy), nz_r, set_r, &nz, 1, current);
-            assert_eq!(summed, plain, "agent at ({ax}, {ay})");
+            assert_eq!(summed, plain, "agent at ({ax}, {ay}), windows {windows}");
         }
-    }
-
-    #[test]
-    fn a_window_moved_one_step_changes_only_the_cells_at_its_edges() {
-        let pass = BitRows::new(30, 30, true);
-        let mut counts = Counts::default();
-        let c = counts.of((0, MapKind::Board, 3), 30, 900, 1);
-        c.swap_in(0, 15 * 30 + 15, set_of(&pass, 15 * 30 + 15, 3), 1);
-        let before = c.per_cell.clone();
-        c.swap_in(0, 15 * 30 + 16, set_of(&pass, 15 * 30 + 16, 3), 2);
-        let changed = (0..900).filter(|&i| c.per_cell[i] != before[i]).count();
-        // A diamond of radius 3 moved one column: 7 cells enter on one side, 7 leave.
-        assert_eq!(changed, 14);
-        assert_eq!(c.per_cell.iter().sum::<u32>(), 25);
     }
 }

@@ -690,6 +690,7 @@ impl<'a> DecisionCtx<'a> {
             first,
             members: members.clone(),
         };
+        let windows = !self.cache.whole_rows(set_r);
         let mut sets = TeamSets {
             cache: &mut *self.cache,
             maps: &maps,
@@ -702,6 +703,7 @@ impl<'a> DecisionCtx<'a> {
                 grid.width(),
                 grid.len(),
                 members.len(),
+                windows,
             ),
             agents,
             epoch,
