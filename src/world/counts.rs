@@ -8,8 +8,8 @@
 //! agent moved, or a passability change reached its set) and only when a decision reads cells
 //! it could cover; the swap touches the cells that enter or leave, not the whole set. So the
 //! counts are exact for whatever they are read at, never a stale snapshot (see
-//! [`SetCounts::sum_near`]). Where the sets are windows (R_c up to 44 on the paper's maps) the
-//! counts are not kept at all: a sum is an intersection with each agent whose set can reach
+//! [`SetCounts::sum_near`]). Where the sets are windows (radii up to 44 on the paper's maps)
+//! the counts are not kept at all: a sum is an intersection with each agent whose set can reach
 //! N(z), usually the deciding agent alone at R_c = 10.
 
 use std::rc::Rc;
@@ -26,7 +26,9 @@ const ROWS_INTERSECTED_UP_TO: usize = 8;
 /// What one [`SetCounts`] counts: a team (by its first agent), the map, the sets' radius.
 pub(crate) type CountsKey = (u32, MapKind, u32);
 
-/// Per cell, the number of a team's agents whose counted reach set holds it.
+/// A team's counter sums over its agents' reach sets of one radius: per cell, the number of
+/// agents whose counted set holds it (whole-row sets), or intersections with the agents' sets
+/// fetched once a decision (windows; see [`SetCounts::sum_near`]).
 #[derive(Debug, Clone)]
 pub(crate) struct SetCounts {
     key: CountsKey,
